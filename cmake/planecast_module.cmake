@@ -1,0 +1,62 @@
+# Helpers that keep every library and app declared the same way (STYLE §3.2).
+
+# Warnings for our own code only; third-party headers come in as SYSTEM includes.
+add_library(planecast_warnings INTERFACE)
+target_compile_options(planecast_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                                                    $<$<BOOL:${PLANECAST_WERROR}>:-Werror>)
+
+# Sanitizers apply to every target that links planecast_options (all of ours).
+add_library(planecast_options INTERFACE)
+if(PLANECAST_SANITIZE)
+  string(REPLACE ";" "," _pc_san "${PLANECAST_SANITIZE}")
+  target_compile_options(planecast_options INTERFACE -fsanitize=${_pc_san} -fno-omit-frame-pointer
+                                                     -fno-sanitize-recover=all)
+  target_link_options(planecast_options INTERFACE -fsanitize=${_pc_san})
+endif()
+
+# planecast_add_module(name SOURCES ... DEPS ... PRIVATE_DEPS ... TEST_SOURCES ... TEST_DEPS ...
+#                      [SLOW_TEST_SOURCES ...])
+# Tests from TEST_SOURCES carry the ctest label "fast" (run under the sanitizers too);
+# SLOW_TEST_SOURCES build a second binary labelled "slow".
+function(planecast_add_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;DEPS;PRIVATE_DEPS;TEST_SOURCES;TEST_DEPS;SLOW_TEST_SOURCES"
+                        ${ARGN})
+  add_library(planecast_${name} STATIC ${M_SOURCES})
+  add_library(planecast::${name} ALIAS planecast_${name})
+  target_include_directories(planecast_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                               PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_compile_features(planecast_${name} PUBLIC cxx_std_20)
+  target_link_libraries(planecast_${name} PUBLIC ${M_DEPS} planecast_options
+                                          PRIVATE ${M_PRIVATE_DEPS} planecast_warnings)
+  if(PLANECAST_BUILD_TESTS AND M_TEST_SOURCES)
+    planecast_add_test(planecast_${name}_tests LABEL fast SOURCES ${M_TEST_SOURCES}
+                       DEPS planecast::${name} ${M_TEST_DEPS})
+  endif()
+  if(PLANECAST_BUILD_TESTS AND M_SLOW_TEST_SOURCES)
+    planecast_add_test(planecast_${name}_slow_tests LABEL slow SOURCES ${M_SLOW_TEST_SOURCES}
+                       DEPS planecast::${name} ${M_TEST_DEPS})
+  endif()
+endfunction()
+
+# planecast_add_test(target LABEL fast|slow SOURCES ... DEPS ...): one gtest binary whose
+# TEST()s are discovered one by one into ctest.
+function(planecast_add_test target)
+  cmake_parse_arguments(T "" "LABEL" "SOURCES;DEPS" ${ARGN})
+  add_executable(${target} ${T_SOURCES})
+  target_link_libraries(${target} PRIVATE ${T_DEPS} GTest::gtest_main planecast_warnings
+                                          planecast_options)
+  target_compile_definitions(${target} PRIVATE
+    PLANECAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PLANECAST_SHARED_DIR="${PLANECAST_SHARED_DIR}"
+    PLANECAST_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${target} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60
+                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endfunction()
+
+# planecast_add_app(planecast-step SOURCES ... DEPS ...): one small executable per workflow step.
+function(planecast_add_app name)
+  cmake_parse_arguments(A "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${A_SOURCES})
+  target_link_libraries(${name} PRIVATE ${A_DEPS} planecast::app planecast_warnings
+                                        planecast_options)
+endfunction()

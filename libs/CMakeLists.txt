@@ -1,0 +1,6 @@
+# Libraries in data-flow order; each depends only on those above it (docs/architecture.md).
+foreach(lib IN ITEMS core phantom dicom volume window imageio render metrics report)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/CMakeLists.txt)
+    add_subdirectory(${lib})
+  endif()
+endforeach()

@@ -1,0 +1,49 @@
+// SPDX-License-Identifier: Apache-2.0 — planecast/core/atomic_file.hpp: outputs are written to a
+// temporary name beside the target and renamed on commit, so a failed run leaves nothing (SPEC
+// §10).
+#pragma once
+
+#include <filesystem>
+
+namespace planecast::core {
+
+/// One output file. Write to temp_path(); commit() renames it to the final path. If commit()
+/// is never called (an exception unwinds), the destructor removes the temporary.
+class AtomicOutput {
+public:
+    explicit AtomicOutput(std::filesystem::path final_path);
+    ~AtomicOutput();
+    AtomicOutput(const AtomicOutput&) = delete;
+    AtomicOutput& operator=(const AtomicOutput&) = delete;
+
+    const std::filesystem::path& temp_path() const noexcept { return m_temp; }
+    const std::filesystem::path& final_path() const noexcept { return m_final; }
+    /// Renames temp → final; throws Error{WriteFailed} naming the file on failure.
+    void commit();
+
+private:
+    std::filesystem::path m_final;
+    std::filesystem::path m_temp;
+    bool m_committed = false;
+};
+
+/// An output directory built under a temporary sibling name and renamed into place on commit;
+/// refuses (Errc::WriteFailed) when the parent is not writable. An existing non-empty target is
+/// replaced only on commit.
+class AtomicDirectory {
+public:
+    explicit AtomicDirectory(std::filesystem::path final_path);
+    ~AtomicDirectory();
+    AtomicDirectory(const AtomicDirectory&) = delete;
+    AtomicDirectory& operator=(const AtomicDirectory&) = delete;
+
+    const std::filesystem::path& temp_path() const noexcept { return m_temp; }
+    void commit();
+
+private:
+    std::filesystem::path m_final;
+    std::filesystem::path m_temp;
+    bool m_committed = false;
+};
+
+}  // namespace planecast::core

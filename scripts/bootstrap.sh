@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages planecast needs, only those missing. Idempotent.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config git
+  libdcmtk-dev dcmtk libopenjp2-7-dev     # DICOM (libs/dicom), dcm2pnm peer
+  libinsighttoolkit5-dev                  # ITK 5.2 (libs/volume)
+  libopenimageio-dev                      # OpenImageIO 2.4 (libs/imageio)
+  googletest libgtest-dev libbenchmark-dev
+  libcli11-dev nlohmann-json3-dev
+  dicom3tools dcm2niix                    # dciodvfy and the dcm2niix peer, used by tests
+  time                                    # /usr/bin/time for peak-memory figures
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if ((${#missing[@]} == 0)); then
+  echo "bootstrap: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+echo "bootstrap: installing ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; fi
+$SUDO apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
