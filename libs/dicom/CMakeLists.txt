@@ -1,0 +1,15 @@
+# planecast::dicom — the only library that includes DCMTK: scanning, series assembly and
+# decoding (scan_*.cpp, read_*.cpp) and the synthetic-study writer (write_*.cpp).
+find_package(DCMTK REQUIRED CONFIG)
+file(GLOB _dicom_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+file(GLOB _dicom_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*_test.cpp)
+file(GLOB _dicom_slow_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/slow/*_test.cpp)
+set(_dicom_dcmtk DCMTK::dcmdata DCMTK::dcmimgle DCMTK::dcmimage DCMTK::dcmjpeg DCMTK::dcmjpls
+                 DCMTK::dcmsr DCMTK::ofstd)
+planecast_add_module(dicom
+  SOURCES ${_dicom_sources}
+  DEPS planecast::core planecast::phantom
+  PRIVATE_DEPS ${_dicom_dcmtk} nlohmann_json::nlohmann_json
+  TEST_SOURCES ${_dicom_tests}
+  SLOW_TEST_SOURCES ${_dicom_slow_tests}
+  TEST_DEPS ${_dicom_dcmtk} nlohmann_json::nlohmann_json)

@@ -1,0 +1,14 @@
+# planecast::volume — the only library that includes ITK, and only in its sources (GCC only):
+# volume file IO (volume_io*.cpp) and resampling to a gridded volume (resample*.cpp).
+find_package(ITK 5.2 REQUIRED)
+file(GLOB _volume_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+file(GLOB _volume_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*_test.cpp)
+file(GLOB _volume_slow_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/slow/*_test.cpp)
+planecast_add_module(volume
+  SOURCES ${_volume_sources}
+  DEPS planecast::core
+  PRIVATE_DEPS ${ITK_LIBRARIES}
+  TEST_SOURCES ${_volume_tests}
+  SLOW_TEST_SOURCES ${_volume_slow_tests}
+  TEST_DEPS planecast::phantom)
+target_include_directories(planecast_volume SYSTEM PRIVATE ${ITK_INCLUDE_DIRS})
