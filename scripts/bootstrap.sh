@@ -11,6 +11,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev
   dicom3tools dcm2niix                    # dciodvfy and the dcm2niix peer, used by tests
   time                                    # /usr/bin/time for peak-memory figures
+  clang-format                            # formatting check (hygiene test)
 )
 
 missing=()
@@ -29,4 +30,4 @@ echo "bootstrap: installing ${missing[*]}"
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; fi
 $SUDO apt-get update -qq
-DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${missing[@]}"
