@@ -7,8 +7,11 @@ build=${1:-"$root/build"}
 out="$build/main"
 bin="$build/bin"
 mkdir -p "$out/phantoms"
+count=0
+start=$SECONDS
 for scene in "$root"/data-synthetic/scenes/*.json; do
   name=$(basename "$scene" .json)
   "$bin/planecast-phantom" --scene "$scene" --out "$out/phantoms/$name" --force
+  count=$((count + 1))
 done
-echo "main: phantom studies written under $out/phantoms"
+echo "main: $count phantom studies written under $out/phantoms in $((SECONDS - start)) s"

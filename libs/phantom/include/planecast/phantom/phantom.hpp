@@ -3,6 +3,7 @@
 #pragma once
 
 #include <optional>
+#include <span>
 #include <string_view>
 
 #include <planecast/core/geometry.hpp>
@@ -14,11 +15,42 @@ enum class Anatomy { Head, Heart };
 std::optional<Anatomy> parse_anatomy(std::string_view name) noexcept;  ///< "head", "heart"
 const char* to_string(Anatomy a) noexcept;
 
+/// Half-width (mm) of every shape's smooth edge: the profile rises from 0 to 1 over
+/// [-kEdgeHalfWidthMm, +kEdgeHalfWidthMm] across the surface (a C2 quintic smoothstep).
+inline constexpr double kEdgeHalfWidthMm = 0.75;
+
+/// HU of air, the value everywhere outside the phantom's body.
+inline constexpr double kAirHu = -1000.0;
+
+/// The heart phantom's exact test sphere (a lung nodule): a true sphere, so every plane
+/// through it cuts a circle. Its value is kHeartSphereHu inside, lung (-850 HU) around it.
+inline constexpr core::Vec3 kHeartSphereCentre{-60.0, 10.0, 10.0};
+inline constexpr double kHeartSphereRadiusMm = 10.0;
+inline constexpr double kHeartSphereHu = 100.0;
+
 /// HU of the phantom at LPS point `p` (mm). The phantom is centred at the LPS origin; shapes
-/// have smooth (band-limited) edges. Air outside is -1000 HU.
+/// have smooth (band-limited) edges. Air outside is -1000 HU. Thread-safe and allocation-free.
 double hu_at(Anatomy a, core::Vec3 p) noexcept;
 
+/// Partial-volume HU: the mean of hu_at over a slab of `thickness_mm` centred on `p` along
+/// the unit vector `normal`, by `points`-point Gauss–Legendre quadrature (1..8 points).
+double hu_slab(Anatomy a, core::Vec3 p, core::Vec3 normal, double thickness_mm,
+               int points) noexcept;
+
+/// hu_at for many points at once (bit-identical results), faster for nearby points such as an
+/// image row: shapes are culled once against the points' bounding box. out.size() == points.size().
+void hu_at(Anatomy a, std::span<const core::Vec3> points, std::span<double> out);
+
+/// hu_slab for many points at once (bit-identical results); out.size() == points.size().
+void hu_slab(Anatomy a, std::span<const core::Vec3> points, core::Vec3 normal, double thickness_mm,
+             int points_per_slab, std::span<double> out);
+
 /// The phantom sampled at every voxel centre of `g` (no noise, no partial volume): float32.
+/// Validates `g` before allocating; slices run in parallel (core::parallel_for).
 core::Volume sample(Anatomy a, const core::Geometry& g);
+
+/// As sample(), but each voxel is hu_slab() over `thickness_mm` along the third index axis.
+core::Volume sample_partial_volume(Anatomy a, const core::Geometry& g, double thickness_mm,
+                                   int points);
 
 }  // namespace planecast::phantom
