@@ -43,6 +43,12 @@ AtomicOutput::AtomicOutput(fs::path final_path)
     require_writable_dir(m_final.parent_path(), m_final);
 }
 
+AtomicOutput::AtomicOutput(fs::path final_path, const std::string& temp_extension)
+    : m_final(std::move(final_path)), m_temp(temp_sibling(m_final)) {
+    m_temp += temp_extension;
+    require_writable_dir(m_final.parent_path(), m_final);
+}
+
 AtomicOutput::~AtomicOutput() {
     if (!m_committed) {
         std::error_code ec;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 
 namespace planecast::core {
 
@@ -12,6 +13,9 @@ namespace planecast::core {
 class AtomicOutput {
 public:
     explicit AtomicOutput(std::filesystem::path final_path);
+    /// As above, with `temp_extension` (e.g. ".nii.gz") appended to the temporary name, for
+    /// writers that pick the format by extension: `.NAME.tmp-PID-N.nii.gz`.
+    AtomicOutput(std::filesystem::path final_path, const std::string& temp_extension);
     ~AtomicOutput();
     AtomicOutput(const AtomicOutput&) = delete;
     AtomicOutput& operator=(const AtomicOutput&) = delete;

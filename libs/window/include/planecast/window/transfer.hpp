@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0 — planecast/window/transfer.hpp: volume-rendering transfer
-// functions (piecewise-linear colour and opacity over HU, presets.md §3) and their 1-D lookup table.
+// functions (piecewise-linear colour and opacity over HU, presets.md §3) and their 1-D lookup
+// table.
 #pragma once
 
 #include <algorithm>
@@ -38,7 +39,7 @@ struct TransferFunction {
     double unit_distance_mm = 1.0;
     Shading shading;
 
-    double opacity_at(double hu) const noexcept;              ///< piecewise-linear
+    double opacity_at(double hu) const noexcept;               ///< piecewise-linear
     std::array<double, 3> color_at(double hu) const noexcept;  ///< piecewise-linear per channel
     double gradient_opacity_at(double gradient) const noexcept;
     /// True when gradient opacity is absent or constant 1 over its whole range.

@@ -1,0 +1,183 @@
+// SPDX-License-Identifier: Apache-2.0 — testing/window/peer_dcm2pnm_test.cpp: issue 5 acceptance 1.
+// For every CT series in shared/dicom, planecast-window's axial middle slice equals DCMTK's
+// dcm2pnm on the same slice file: pixel for pixel for LINEAR (file window, 80/40, 1500/-600),
+// within one grey level for SIGMOID.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <planecast/dicom/series.hpp>
+#include <planecast/imageio/image.hpp>
+
+namespace fs = std::filesystem;
+namespace dicom = planecast::dicom;
+namespace pio = planecast::imageio;
+
+namespace {
+
+const fs::path kShared = fs::path(PLANECAST_SHARED_DIR) / "dicom";
+const fs::path kApp = fs::path(PLANECAST_BINARY_DIR) / "bin" / "planecast-window";
+
+std::string quote(const fs::path& p) {
+    std::string s(1, '\'');
+    s.append(p.string()).append(1, '\'');
+    return s;
+}
+
+fs::path work_dir() {
+    const fs::path d = fs::temp_directory_path() /
+                       (std::string("planecast_window_peer_") + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+}
+
+// Stored (column, row) of dcm2pnm's image for planecast's axial pixel (c, r): the axial view
+// puts +x (patient left) to the right and +y (posterior) down; the stored image has i along
+// the row cosine and j along the column cosine.
+struct AxialMap {
+    bool ok = false, transpose = false, flip_c = false, flip_r = false;
+};
+AxialMap axial_map(const planecast::core::Geometry& g) {
+    AxialMap m;
+    const auto i = g.direction.column(0), j = g.direction.column(1);
+    const auto unit = [](double v) { return std::abs(std::abs(v) - 1.0) < 1e-5; };
+    if (unit(i.x) && unit(j.y)) {
+        m.ok = true;
+        m.flip_c = i.x < 0;
+        m.flip_r = j.y < 0;
+    } else if (unit(i.y) && unit(j.x)) {
+        m.ok = true;
+        m.transpose = true;
+        m.flip_c = j.x < 0;  // image column follows x = stored row
+        m.flip_r = i.y < 0;
+    }
+    return m;
+}
+
+// Compares planecast's image `a` against dcm2pnm's stored-order image `b`; returns max diff.
+int max_difference(const pio::Image& a, const pio::Image& b, const AxialMap& m, int& mismatches) {
+    mismatches = 0;
+    int worst = 0;
+    for (int r = 0; r < a.height; ++r)
+        for (int c = 0; c < a.width; ++c) {
+            int sc = m.transpose ? r : c, sr = m.transpose ? c : r;
+            if (m.transpose) {
+                sc = m.flip_r ? b.width - 1 - r : r;
+                sr = m.flip_c ? b.height - 1 - c : c;
+            } else {
+                sc = m.flip_c ? b.width - 1 - c : c;
+                sr = m.flip_r ? b.height - 1 - r : r;
+            }
+            const int va = a.u8[static_cast<std::size_t>(r) * a.width + c];
+            const int vb = b.u8[static_cast<std::size_t>(sr) * b.width + sc];
+            const int d = std::abs(va - vb);
+            worst = std::max(worst, d);
+            mismatches += d != 0 ? 1 : 0;
+        }
+    return worst;
+}
+
+int run(const std::string& cmd) {
+    const int rc = std::system(cmd.c_str());
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+}  // namespace
+
+TEST(PeerDcm2pnm, AxialMiddleSliceEqualsDcm2pnmForEveryCtSeries) {
+    if (!fs::is_directory(kShared)) GTEST_SKIP() << "no shared DICOM data at " << kShared;
+    if (run("command -v dcm2pnm > /dev/null 2>&1") != 0) GTEST_SKIP() << "dcm2pnm not installed";
+    ASSERT_TRUE(fs::exists(kApp)) << kApp;
+    const fs::path tmp = work_dir();
+    int compared = 0;
+    for (const auto& entry : fs::directory_iterator(kShared)) {
+        if (!entry.is_directory()) continue;
+        dicom::ScanReport report;
+        std::vector<dicom::SeriesInfo> all;
+        try {
+            all = dicom::scan(entry.path(), report);
+        } catch (const std::exception& e) {
+            ADD_FAILURE() << entry.path() << ": scan failed: " << e.what();
+            continue;
+        }
+        for (const auto& s : all) {
+            if (s.meta.modality != "CT" || s.slices.empty()) continue;
+            const std::string name =
+                entry.path().filename().string() + " series " + std::to_string(s.index);
+            SCOPED_TRACE(name);
+            const auto map = axial_map(s.geometry);
+            if (!s.geometry.is_orthonormal(1e-4)) {
+                // Sheared stacks (gantry tilt) are refused by design (issue 5): resample first
+                const int rc = run(quote(kApp) + " " + quote(entry.path()) + " --series " +
+                                   std::to_string(s.index) + " --file-window --out " +
+                                   quote(tmp / "x.png") + " 2> /dev/null");
+                EXPECT_EQ(rc, 5) << name << ": a sheared stack was not refused as Unsupported";
+                std::printf(
+                    "[ note ] %s: sheared %s stack refused as expected (exit %d); "
+                    "not compared\n",
+                    name.c_str(), s.orientation.c_str(), rc);
+                continue;
+            }
+            if (!map.ok) {
+                // dcm2pnm shows the stored plane; planecast's axial view of a non-axial stack
+                // is a different plane, so there is nothing to compare
+                std::printf(
+                    "[ note ] %s: %s acquisition (%lld slice(s)), not an axial stack; "
+                    "not compared\n",
+                    name.c_str(), s.orientation.c_str(), static_cast<long long>(s.slices.size()));
+                continue;
+            }
+            const std::size_t mid = s.slices.size() / 2;
+            const auto& ref = s.slices[mid];
+            const std::string frame = " +F " + std::to_string(ref.frame + 1);
+            struct Case {
+                std::string ours, theirs;
+                int tolerance;
+            };
+            std::vector<Case> cases;
+            if (!s.meta.window_centers.empty() && !s.meta.window_widths.empty())
+                cases.push_back({"--file-window", "+Wi 1", 0});
+            cases.push_back({"--window 80,40", "+Ww 40 80", 0});
+            cases.push_back({"--window 1500,-600", "+Ww -600 1500", 0});
+            cases.push_back({"--window 80,40 --function sigmoid", "+Ww 40 80 +Wfs", 1});
+            cases.push_back({"--window 1500,-600 --function sigmoid", "+Ww -600 1500 +Wfs", 1});
+            for (const auto& c : cases) {
+                const fs::path ours = tmp / "ours.png", theirs = tmp / "theirs.png";
+                fs::remove(ours);
+                fs::remove(theirs);
+                ASSERT_EQ(run(quote(kApp) + " " + quote(entry.path()) + " --series " +
+                              std::to_string(s.index) + " " + c.ours + " --view axial --slice " +
+                              std::to_string(mid) + " --out " + quote(ours)),
+                          0)
+                    << c.ours;
+                ASSERT_EQ(run("dcm2pnm " + c.theirs + frame + " +on " + quote(ref.file) + " " +
+                              quote(theirs) + " > /dev/null 2>&1"),
+                          0)
+                    << c.theirs;
+                const auto a = pio::read_image(ours), b = pio::read_image(theirs);
+                ASSERT_EQ(a.channels, 1);
+                ASSERT_EQ(b.channels, 1);
+                ASSERT_EQ(a.type, pio::PixelType::U8);
+                ASSERT_EQ(b.type, pio::PixelType::U8);
+                ASSERT_EQ(static_cast<std::int64_t>(a.width) * a.height,
+                          static_cast<std::int64_t>(b.width) * b.height);
+                int mismatches = 0;
+                const int worst = max_difference(a, b, map, mismatches);
+                EXPECT_LE(worst, c.tolerance) << c.ours << " vs dcm2pnm " << c.theirs << ": "
+                                              << mismatches << " pixels differ";
+                std::printf(
+                    "[ peer ] %s slice %zu (%s frame %d): %s vs dcm2pnm %s: max diff %d, "
+                    "%d of %d pixels differ\n",
+                    name.c_str(), mid, ref.file.filename().c_str(), ref.frame + 1, c.ours.c_str(),
+                    c.theirs.c_str(), worst, mismatches, a.width * a.height);
+                ++compared;
+            }
+        }
+    }
+    fs::remove_all(tmp);
+    EXPECT_GT(compared, 0) << "no CT series compared";
+}
