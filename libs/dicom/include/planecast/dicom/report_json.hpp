@@ -1,0 +1,19 @@
+// SPDX-License-Identifier: Apache-2.0 — planecast/dicom/report_json.hpp: the scan table and the
+// import sidecar as JSON text (de-identified: only SeriesMetadata fields, never patient tags).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <planecast/dicom/series.hpp>
+
+namespace planecast::dicom {
+
+/// {"series":[...], "skipped":[{"file","reason"}], "notes":[...]} for planecast-scan --json.
+std::string scan_json(const std::vector<SeriesInfo>& series, const ScanReport& report);
+/// The sidecar written beside an imported volume: geometry, metadata and warnings.
+std::string sidecar_json(const ImportedSeries& imported);
+/// One human-readable table row per series (planecast-scan without --json).
+std::string scan_table(const std::vector<SeriesInfo>& series, const ScanReport& report);
+
+}  // namespace planecast::dicom

@@ -1,0 +1,140 @@
+// SPDX-License-Identifier: Apache-2.0 — planecast/dicom/series.hpp: scan a folder of DICOM files
+// into series, and import one series as an oriented stack with its true geometry (SPEC §2, §3).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <planecast/core/error.hpp>
+#include <planecast/core/geometry.hpp>
+#include <planecast/core/volume.hpp>
+
+namespace planecast::dicom {
+
+/// What is odd about a series or a file. Warnings are data carried with the series, never
+/// crashes; the numbers in Warning say how odd (units per kind below).
+enum class WarningKind {
+    GantryTilt,         ///< value = tilt angle in degrees between slice offset and normal
+    IrregularSpacing,   ///< a step deviates > 1 % from the median; value = step mm, position
+    MissingSlice,       ///< a gap of ≈ n median steps; value = gap mm, count = slices missing
+    DuplicatePosition,  ///< two slices at one position; position = where (the later is dropped)
+    LocalizerSkipped,   ///< a localizer/scout (ImageType or inconsistent orientation) left out
+    NonImageSkipped,    ///< SR, RT, presentation state, DICOMDIR or no PixelData left out
+    MixedAcquisition,   ///< one SeriesInstanceUID split by orientation/size/spacing/frame type
+    BadSlice,           ///< a file of the series could not be used; message names it
+    InvalidRescale,     ///< RescaleSlope 0 or non-finite; slope 1 used
+    NoGeometry,         ///< no IPP/IOP/PixelSpacing: unit spacing, identity orientation used
+    PixelPadding,       ///< PixelPaddingValue present; padded voxels mapped to value (HU)
+    Mosaic,             ///< Siemens mosaic de-mosaiced (count = tiles) or not supported
+    SingleSlice,        ///< one slice: slice spacing from SliceThickness (or 1 mm)
+    JunkHighBits,       ///< bits set outside BitsStored were masked off; count = samples
+};
+const char* to_string(WarningKind k) noexcept;
+
+/// One structured warning. `value`, `count` and `position` are set where the kind says so.
+struct Warning {
+    Warning(WarningKind k, std::string msg, double v = 0.0, std::int64_t n = 0,
+            std::optional<core::Vec3> where = std::nullopt)
+        : kind(k), message(std::move(msg)), value(v), count(n), position(where) {}
+    WarningKind kind;
+    std::string message;                 ///< one line, no PHI
+    double value = 0.0;                  ///< degrees, mm or HU depending on kind
+    std::int64_t count = 0;              ///< slices missing, tiles, files
+    std::optional<core::Vec3> position;  ///< LPS mm where it happens (gap start, duplicate)
+};
+
+/// A file the scan did not use, and why (one line naming the file).
+struct SkippedFile {
+    SkippedFile(std::filesystem::path f, std::string why, Errc c = Errc::BadDicom,
+                std::string uid = {})
+        : file(std::move(f)), reason(std::move(why)), code(c), series_uid(std::move(uid)) {}
+    std::filesystem::path file;
+    std::string reason;
+    Errc code = Errc::BadDicom;  ///< the error an import of this file alone would raise
+    std::string series_uid;      ///< when known: the series it belonged to (gets a BadSlice)
+};
+
+/// Files skipped and study-level notes (localizers, non-image objects).
+struct ScanReport {
+    std::vector<SkippedFile> skipped;
+    std::vector<Warning> notes;
+    std::int64_t files_seen = 0;
+};
+
+/// De-identified acquisition metadata (no patient name/ID/birth date/accession/institution/
+/// dates). Strings are empty and numbers nullopt when the file does not carry them.
+struct SeriesMetadata {
+    std::string modality, description, manufacturer, model, convolution_kernel, body_part;
+    std::string sop_class_uid, image_type, frame_type, photometric;
+    std::optional<double> kvp, slice_thickness_mm;
+    std::optional<int> series_number;
+    std::vector<double> window_centers, window_widths;
+    double rescale_slope = 1.0, rescale_intercept = 0.0;  ///< first slice's (per-frame may vary)
+    std::vector<std::string> transfer_syntaxes;           ///< UIDs seen in the series
+    int bits_allocated = 16, bits_stored = 16, pixel_representation = 0;
+    std::optional<double> pixel_padding_value;
+};
+
+/// One 2-D image of a series: a frame of a file, or a tile of a Siemens mosaic.
+struct SliceRef {
+    std::filesystem::path file;
+    std::int32_t frame = 0;               ///< 0-based frame number within the file
+    std::int32_t tile = -1;               ///< mosaic tile index, -1 when not a mosaic
+    core::Vec3 position;                  ///< LPS mm of its first pixel
+    double slope = 1.0, intercept = 0.0;  ///< rescale to HU / real-world value
+};
+
+/// A series as found by scan(): slices sorted along the slice normal, geometry from positions.
+struct SeriesInfo {
+    int index = 0;           ///< 0-based position in scan()'s result
+    std::string series_uid;  ///< SeriesInstanceUID, plus "#n" when split
+    std::int64_t rows = 0, columns = 0;
+    std::vector<SliceRef> slices;  ///< sorted by position on the slice normal
+    core::Geometry geometry;       ///< i = along a row, j = down the columns, k = slice offset
+    std::string orientation;       ///< "axial", "coronal", "sagittal" or "oblique"
+    std::int64_t files = 0;        ///< distinct files contributing
+    SeriesMetadata meta;
+    std::vector<Warning> warnings;
+    std::string unsupported;  ///< non-empty: import refuses (Errc::Unsupported) with this
+};
+
+/// Options for scan(); 0 threads = core::default_thread_count().
+struct ScanOptions {
+    int threads = 0;
+};
+
+/// Walks `dir` (recursively; a single file is accepted too), groups files by SeriesInstanceUID,
+/// splits by orientation/size/spacing/frame type, skips localizers and non-image objects with a
+/// note, sorts and checks each series. Unreadable/bad files go to `report.skipped`.
+/// Throws Error{InputMissing} when `dir` does not exist or cannot be listed.
+std::vector<SeriesInfo> scan(const std::filesystem::path& dir, ScanReport& report,
+                             const ScanOptions& options = {});
+
+/// A decoded series: HU (CT) or real-world values (MR) as int16 where they fit, float32
+/// otherwise, with the series' geometry, metadata and warnings (including decode warnings).
+struct ImportedSeries {
+    core::Volume volume;
+    SeriesMetadata meta;
+    std::vector<Warning> warnings;
+    std::string series_uid;
+    std::string orientation;
+};
+
+struct ImportOptions {
+    int threads = 0;              ///< 0 = default
+    double padding_hu = -1024.0;  ///< value for PixelPaddingValue voxels
+};
+
+/// Decodes every slice of `series` in parallel. Throws Error{BadDicom} naming the file for
+/// corrupt/short pixel data, Error{Unsupported} naming the transfer syntax, Error{LimitExceeded}
+/// before allocating an absurd extent.
+ImportedSeries import_series(const SeriesInfo& series, const ImportOptions& options = {});
+
+/// Orientation label of a slice normal: axial/coronal/sagittal when within 10° of an axis.
+std::string orientation_label(const core::Vec3& row_cosine, const core::Vec3& column_cosine);
+
+}  // namespace planecast::dicom

@@ -1,0 +1,151 @@
+// SPDX-License-Identifier: Apache-2.0 — libs/dicom/src/read_series.cpp: decode a scanned series
+// into an oriented stack (HU as int16 where it fits, float32 otherwise), files decoded in parallel.
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "read_internal.hpp"
+
+#include <planecast/core/parallel.hpp>
+
+namespace planecast::dicom {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool is_integer(double v) { return std::abs(v - std::round(v)) < 1e-9; }
+
+// Where each slice of a file lands: output slice k, frame, mosaic tile.
+struct Target {
+    std::int64_t k;
+    std::int32_t frame;
+    std::int32_t tile;
+    double slope, intercept;
+};
+
+// Decodes every file into `vol`. Returns false (int16 only) when a value did not fit; `junk`
+// counts stored words with bits outside BitsStored (masked off).
+bool decode_into(const SeriesInfo& s, core::Volume& vol, const ImportOptions& opt,
+                 std::int64_t& junk) {
+    std::map<fs::path, std::vector<Target>> by_file;
+    for (std::size_t k = 0; k < s.slices.size(); ++k) {
+        const SliceRef& sl = s.slices[k];
+        by_file[sl.file].push_back(
+            {static_cast<std::int64_t>(k), sl.frame, sl.tile, sl.slope, sl.intercept});
+    }
+    std::vector<std::pair<fs::path, std::vector<Target>>> jobs(by_file.begin(), by_file.end());
+    const bool as_int = vol.type() == core::VoxelType::Int16;
+    const std::int64_t nx = s.columns, ny = s.rows;
+    const std::size_t slice_px = static_cast<std::size_t>(nx * ny);
+    const auto padding = s.meta.pixel_padding_value;
+    std::atomic<bool> fits{true};
+    std::atomic<std::int64_t> junk_words{0};
+    const double float_max = static_cast<double>(std::numeric_limits<float>::max());
+    std::int16_t* out16 = as_int ? vol.int16().data() : nullptr;
+    float* out32 = as_int ? nullptr : vol.float32().data();
+
+    core::parallel_for(static_cast<std::int64_t>(jobs.size()), opt.threads, [&](std::int64_t j) {
+        // (no structured binding: clang 14 cannot capture one in the lambda below)
+        const fs::path& file = jobs[static_cast<std::size_t>(j)].first;
+        const std::vector<Target>& targets = jobs[static_cast<std::size_t>(j)].second;
+        std::vector<std::int32_t> frames;
+        for (const auto& t : targets)
+            if (std::find(frames.begin(), frames.end(), t.frame) == frames.end())
+                frames.push_back(t.frame);
+        junk_words += detail::decode_frames(
+            file, frames,
+            [&](std::int32_t f, const std::int32_t* v, std::int64_t rows, std::int64_t cols) {
+                for (const auto& t : targets) {
+                    if (t.frame != f) continue;
+                    // Source block: the whole frame, or one tile of a mosaic (row-major tiles)
+                    std::int64_t x0 = 0, y0 = 0;
+                    if (t.tile >= 0) {
+                        const std::int64_t across = cols / nx;
+                        if (across < 1 || cols % nx || rows % ny || t.tile >= across * (rows / ny))
+                            throw Error(Errc::BadDicom,
+                                        file.string() + ": mosaic size does not match its tiles");
+                        x0 = (t.tile % across) * nx;
+                        y0 = (t.tile / across) * ny;
+                    } else if (rows != ny || cols != nx) {
+                        throw Error(Errc::BadDicom,
+                                    file.string() + ": Rows x Columns " + std::to_string(rows) +
+                                        " x " + std::to_string(cols) + " differ from the series");
+                    }
+                    const std::size_t base = static_cast<std::size_t>(t.k) * slice_px;
+                    const auto islope = static_cast<std::int64_t>(std::llround(t.slope));
+                    const auto iinter = static_cast<std::int64_t>(std::llround(t.intercept));
+                    bool ok = true;
+                    for (std::int64_t y = 0; y < ny; ++y) {
+                        const std::int32_t* src = v + (y0 + y) * cols + x0;
+                        const std::size_t dst = base + static_cast<std::size_t>(y * nx);
+                        for (std::int64_t x = 0; x < nx; ++x) {
+                            const std::int32_t raw = src[x];
+                            const bool pad = padding && raw == static_cast<std::int32_t>(*padding);
+                            if (as_int) {
+                                const std::int64_t hu =
+                                    pad ? std::llround(opt.padding_hu) : islope * raw + iinter;
+                                ok = ok && hu >= std::numeric_limits<std::int16_t>::min() &&
+                                     hu <= std::numeric_limits<std::int16_t>::max();
+                                out16[dst + static_cast<std::size_t>(x)] =
+                                    static_cast<std::int16_t>(hu);
+                            } else {
+                                // Clamped: a double beyond float's range is UB to convert
+                                const double val =
+                                    pad ? opt.padding_hu : t.slope * raw + t.intercept;
+                                out32[dst + static_cast<std::size_t>(x)] =
+                                    static_cast<float>(std::clamp(val, -float_max, float_max));
+                            }
+                        }
+                    }
+                    if (!ok) fits = false;
+                }
+            });
+    });
+    junk = junk_words;
+    return fits;
+}
+
+}  // namespace
+
+ImportedSeries import_series(const SeriesInfo& s, const ImportOptions& opt) {
+    if (s.slices.empty()) throw Error(Errc::BadDicom, s.series_uid + ": series has no slices");
+    const std::string first = s.slices.front().file.string();
+    if (!s.unsupported.empty()) throw Error(Errc::Unsupported, first + ": " + s.unsupported);
+    try {
+        core::validate(s.geometry, first);
+    } catch (const Error& e) {
+        if (e.code() == Errc::LimitExceeded) throw;
+        throw Error(Errc::BadDicom, e.what());
+    }
+
+    // int16 when every rescale is integral (values are checked while decoding), else float32
+    // (bounded so that slope · stored + intercept cannot overflow int64)
+    bool integral = is_integer(opt.padding_hu) && std::abs(opt.padding_hu) <= 32768.0;
+    for (const auto& sl : s.slices)
+        integral = integral && is_integer(sl.slope) && is_integer(sl.intercept) &&
+                   std::abs(sl.slope) <= 65536.0 && std::abs(sl.intercept) <= 1e9;
+    ImportedSeries out;
+    out.volume =
+        integral ? core::Volume::make_int16(s.geometry) : core::Volume::make_float(s.geometry);
+    std::int64_t junk = 0;
+    if (!decode_into(s, out.volume, opt, junk)) {
+        out.volume = core::Volume();  // release before the float copy is allocated
+        out.volume = core::Volume::make_float(s.geometry);
+        decode_into(s, out.volume, opt, junk);
+    }
+    out.meta = s.meta;
+    out.warnings = s.warnings;
+    if (junk > 0)
+        out.warnings.push_back({WarningKind::JunkHighBits,
+                                std::to_string(junk) +
+                                    " stored samples had bits set outside BitsStored " +
+                                    std::to_string(s.meta.bits_stored) + "; masked off",
+                                0.0, junk, std::nullopt});
+    out.series_uid = s.series_uid;
+    out.orientation = s.orientation;
+    return out;
+}
+
+}  // namespace planecast::dicom

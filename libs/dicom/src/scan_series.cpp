@@ -1,0 +1,497 @@
+// SPDX-License-Identifier: Apache-2.0 — libs/dicom/src/scan_series.cpp: walk a folder, read headers
+// in parallel, group by SeriesInstanceUID, split, sort along the normal, check spacing (SPEC §3).
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <numeric>
+#include <set>
+#include <sstream>
+
+#include "read_internal.hpp"
+
+#include <planecast/core/parallel.hpp>
+
+namespace planecast::dicom {
+namespace {
+
+namespace fs = std::filesystem;
+using core::Vec3;
+using detail::FileHeader;
+using detail::FrameHeader;
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string fmt(double v, int precision = 4) {
+    std::ostringstream s;
+    s.precision(precision);
+    s << v;
+    return s.str();
+}
+std::string fmt(const Vec3& v) {
+    return "(" + fmt(v.x, 6) + ", " + fmt(v.y, 6) + ", " + fmt(v.z, 6) + ")";
+}
+
+// Collect regular files below `dir`; unreadable sub-folders become skipped entries.
+void list_files(const fs::path& dir, std::vector<fs::path>& out, ScanReport& report, int depth) {
+    std::error_code ec;
+    fs::directory_iterator it(dir, ec);
+    if (ec) {
+        if (depth == 0)
+            throw Error(Errc::InputMissing,
+                        dir.string() + ": cannot list folder (" + ec.message() + ")");
+        report.skipped.push_back(
+            {dir, "cannot list folder (" + ec.message() + ")", Errc::InputMissing});
+        return;
+    }
+    std::vector<fs::path> entries;
+    for (; it != fs::directory_iterator(); it.increment(ec)) {
+        if (ec) break;
+        entries.push_back(it->path());
+    }
+    std::sort(entries.begin(), entries.end());
+    for (const auto& p : entries) {
+        std::error_code sec;
+        const auto st = fs::status(p, sec);
+        if (fs::is_directory(st)) {
+            if (depth < 32) list_files(p, out, report, depth + 1);
+        } else if (fs::is_regular_file(st)) {
+            out.push_back(p);
+        }
+    }
+}
+
+// One usable 2-D image before series assembly.
+struct Item {
+    const FileHeader* header;
+    std::int32_t frame;
+    FrameHeader fh;
+};
+
+bool near(double a, double b, double tol) { return std::abs(a - b) <= tol; }
+
+bool same_stack(const Item& a, const Item& b) {
+    if (a.header->rows != b.header->rows || a.header->columns != b.header->columns) return false;
+    const auto& oa = *a.fh.orientation;
+    const auto& ob = *b.fh.orientation;
+    for (int i = 0; i < 6; ++i)
+        if (!near(oa[i], ob[i], 1e-3)) return false;
+    const auto& sa = *a.fh.pixel_spacing;
+    const auto& sb = *b.fh.pixel_spacing;
+    return near(sa[0], sb[0], 1e-4 * sa[0]) && near(sa[1], sb[1], 1e-4 * sa[1]);
+}
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+void merge_meta(SeriesMetadata& into, const SeriesMetadata& m) {
+    for (const auto& ts : m.transfer_syntaxes)
+        if (std::find(into.transfer_syntaxes.begin(), into.transfer_syntaxes.end(), ts) ==
+            into.transfer_syntaxes.end())
+            into.transfer_syntaxes.push_back(ts);
+}
+
+// Slices of a Siemens mosaic: tile k sits at the corrected corner + k·spacing·normal
+// (dcm2niix nii_dicom.cpp mosaic correction: shift by half the unused mosaic width/height).
+bool expand_mosaic(const Item& it, SeriesInfo& s, Vec3 r, Vec3 c, Vec3& n, double& dz) {
+    const FileHeader& h = *it.header;
+    const int count = h.mosaic_images;
+    if (count <= 1) {
+        s.unsupported = "Siemens mosaic not supported: NumberOfImagesInMosaic missing";
+        s.warnings.push_back({WarningKind::Mosaic, h.file.string() + ": " + s.unsupported});
+        return false;
+    }
+    const int across = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(count))));
+    if (h.rows % across || h.columns % across) {
+        s.unsupported = "Siemens mosaic not supported: " + std::to_string(h.rows) + " x " +
+                        std::to_string(h.columns) + " is not a grid of " + std::to_string(across) +
+                        " x " + std::to_string(across) + " tiles";
+        s.warnings.push_back({WarningKind::Mosaic, h.file.string() + ": " + s.unsupported});
+        return false;
+    }
+    const std::int64_t tr = h.rows / across, tc = h.columns / across;
+    const auto& ps = *it.fh.pixel_spacing;
+    const Vec3 corner =
+        *it.fh.position + r * (ps[1] * (h.columns - tc) / 2.0) + c * (ps[0] * (h.rows - tr) / 2.0);
+    if (h.csa_slice_normal && core::dot(*h.csa_slice_normal, n) < 0) n = -n;
+    dz = h.spacing_between_slices.value_or(h.meta.slice_thickness_mm.value_or(1.0));
+    if (!(dz > 0)) dz = 1.0;
+    s.rows = tr;
+    s.columns = tc;
+    for (int k = 0; k < count; ++k)
+        s.slices.push_back(
+            {h.file, it.frame, k, corner + n * (k * dz), it.fh.slope, it.fh.intercept});
+    s.warnings.push_back({WarningKind::Mosaic,
+                          "Siemens mosaic de-mosaiced into " + std::to_string(count) +
+                              " slices of " + std::to_string(tr) + " x " + std::to_string(tc),
+                          0.0, count, std::nullopt});
+    return true;
+}
+
+// Sort, de-duplicate and check one stack; fills geometry and warnings.
+SeriesInfo build_series(const std::vector<Item>& items) {
+    SeriesInfo s;
+    const FileHeader& h0 = *items.front().header;
+    const auto& o = *items.front().fh.orientation;
+    const auto& ps = *items.front().fh.pixel_spacing;
+    const Vec3 r = core::normalized({o[0], o[1], o[2]});
+    const Vec3 c = core::normalized({o[3], o[4], o[5]});
+    Vec3 n = core::normalized(core::cross(r, c));
+    s.meta = h0.meta;
+    s.meta.frame_type = items.front().fh.frame_type;
+    s.meta.rescale_slope = items.front().fh.slope;
+    s.meta.rescale_intercept = items.front().fh.intercept;
+    s.series_uid = h0.series_uid;
+    s.rows = h0.rows;
+    s.columns = h0.columns;
+    std::set<fs::path> files;
+    bool invalid_slope = false;
+    for (const auto& it : items) {
+        files.insert(it.header->file);
+        merge_meta(s.meta, it.header->meta);
+        invalid_slope = invalid_slope || it.fh.slope_invalid;
+    }
+    s.files = static_cast<std::int64_t>(files.size());
+    if (invalid_slope)
+        s.warnings.push_back({WarningKind::InvalidRescale,
+                              "RescaleSlope 0 or invalid in at least one slice; slope 1 used"});
+
+    // Slices: tiles of a mosaic, or one per item
+    double mosaic_dz = 0.0;
+    const bool mosaic = h0.mosaic && items.size() == 1;
+    if (mosaic) {
+        if (!expand_mosaic(items.front(), s, r, c, n, mosaic_dz)) {
+            s.slices.push_back({h0.file, 0, -1, *items.front().fh.position, 1.0, 0.0});
+        }
+    } else {
+        if (h0.mosaic)
+            s.warnings.push_back({WarningKind::Mosaic, "Siemens mosaic files stacked as 2-D"});
+        for (const auto& it : items)
+            s.slices.push_back(
+                {it.header->file, it.frame, -1, *it.fh.position, it.fh.slope, it.fh.intercept});
+    }
+
+    // Sort by position on the slice normal (never by InstanceNumber or file name)
+    std::stable_sort(s.slices.begin(), s.slices.end(), [&](const SliceRef& a, const SliceRef& b) {
+        return core::dot(a.position, n) < core::dot(b.position, n);
+    });
+
+    // Duplicate positions: keep the first, report the others
+    std::vector<SliceRef> unique;
+    for (const auto& sl : s.slices) {
+        if (!unique.empty() && core::norm(sl.position - unique.back().position) < 1e-3) {
+            s.warnings.push_back({WarningKind::DuplicatePosition,
+                                  "duplicate slice position " + fmt(sl.position) + " (" +
+                                      sl.file.filename().string() + " dropped)",
+                                  core::dot(sl.position, n), 1, sl.position});
+            continue;
+        }
+        unique.push_back(sl);
+    }
+    s.slices = std::move(unique);
+    const std::size_t count = s.slices.size();
+
+    // Spacing from positions along the normal (SPEC §2), irregular/missing/tilt checks
+    Vec3 step = n * (mosaic ? mosaic_dz : h0.meta.slice_thickness_mm.value_or(1.0));
+    if (count == 1 && !mosaic) {
+        if (!(core::norm(step) > 0)) step = n;
+        s.warnings.push_back({WarningKind::SingleSlice, "single slice: slice spacing " +
+                                                            fmt(core::norm(step)) +
+                                                            " mm from SliceThickness (or 1 mm)"});
+    } else if (count >= 2) {
+        std::vector<double> along, length;
+        for (std::size_t k = 0; k + 1 < count; ++k) {
+            const Vec3 d = s.slices[k + 1].position - s.slices[k].position;
+            along.push_back(core::dot(d, n));
+            length.push_back(core::norm(d));
+        }
+        const double med = median(along);
+        bool irregular = false;
+        for (std::size_t k = 0; k < along.size(); ++k) {
+            if (std::abs(along[k] - med) <= 0.01 * med) continue;
+            irregular = true;
+            const double ratio = along[k] / med;
+            const auto m = static_cast<std::int64_t>(std::llround(ratio));
+            if (m >= 2 && std::abs(ratio - static_cast<double>(m)) < 0.1) {
+                s.warnings.push_back({WarningKind::MissingSlice,
+                                      std::to_string(m - 1) + " slice(s) missing: gap of " +
+                                          fmt(along[k]) + " mm after " + fmt(s.slices[k].position) +
+                                          " (median step " + fmt(med) + " mm)",
+                                      along[k], m - 1, s.slices[k].position});
+            } else {
+                s.warnings.push_back({WarningKind::IrregularSpacing,
+                                      "irregular spacing: step of " + fmt(along[k]) + " mm after " +
+                                          fmt(s.slices[k].position) + " (median " + fmt(med) +
+                                          " mm)",
+                                      along[k], 0, s.slices[k].position});
+            }
+        }
+        const Vec3 span = s.slices.back().position - s.slices.front().position;
+        step = irregular ? core::normalized(span) * median(length)
+                         : span / static_cast<double>(count - 1);
+        const double cosang = std::min(1.0, std::abs(core::dot(core::normalized(step), n)));
+        const double tilt = std::acos(cosang) * 180.0 / kPi;
+        if (tilt > 0.01) {
+            std::string msg = "gantry tilt / sheared stack: slice offset is " + fmt(tilt) +
+                              " deg from the slice normal";
+            if (h0.gantry_tilt_deg) msg += " (GantryDetectorTilt " + fmt(*h0.gantry_tilt_deg) + ")";
+            s.warnings.push_back({WarningKind::GantryTilt, msg, tilt, 0, std::nullopt});
+        }
+    }
+    if (h0.pixel_padding)
+        s.warnings.push_back({WarningKind::PixelPadding,
+                              "PixelPaddingValue " + std::to_string(*h0.pixel_padding) +
+                                  " present: padded voxels are mapped to the padding HU",
+                              static_cast<double>(*h0.pixel_padding), 0, std::nullopt});
+
+    // Geometry: i along a row (row cosine), j down a column, k the slice offset
+    core::Geometry& g = s.geometry;
+    g.extent = {s.columns, s.rows, static_cast<std::int64_t>(s.slices.size())};
+    g.spacing = {ps[1], ps[0], core::norm(step)};
+    g.origin = s.slices.front().position;
+    g.direction = core::Mat3::from_columns(r, c, core::normalized(step));
+    s.orientation = orientation_label(r, c);
+    return s;
+}
+
+std::string bucket_key(const Item& it) {
+    const FileHeader& h = *it.header;
+    std::string key = h.series_uid + "|" +
+                      (h.meta.series_number ? std::to_string(*h.meta.series_number) : "") + "|" +
+                      it.fh.frame_type;
+    // A mosaic file is a whole 3-D volume; so is a file without any geometry.
+    if (h.mosaic || !it.fh.position) key += "|" + h.file.string();
+    return key;
+}
+
+}  // namespace
+
+const char* to_string(WarningKind k) noexcept {
+    switch (k) {
+        case WarningKind::GantryTilt:
+            return "gantry_tilt";
+        case WarningKind::IrregularSpacing:
+            return "irregular_spacing";
+        case WarningKind::MissingSlice:
+            return "missing_slice";
+        case WarningKind::DuplicatePosition:
+            return "duplicate_position";
+        case WarningKind::LocalizerSkipped:
+            return "localizer_skipped";
+        case WarningKind::NonImageSkipped:
+            return "non_image_skipped";
+        case WarningKind::MixedAcquisition:
+            return "mixed_acquisition";
+        case WarningKind::BadSlice:
+            return "bad_slice";
+        case WarningKind::InvalidRescale:
+            return "invalid_rescale";
+        case WarningKind::NoGeometry:
+            return "no_geometry";
+        case WarningKind::PixelPadding:
+            return "pixel_padding";
+        case WarningKind::Mosaic:
+            return "mosaic";
+        case WarningKind::SingleSlice:
+            return "single_slice";
+        case WarningKind::JunkHighBits:
+            return "junk_high_bits";
+    }
+    return "unknown";
+}
+
+std::string orientation_label(const Vec3& row_cosine, const Vec3& column_cosine) {
+    const Vec3 n = core::normalized(core::cross(row_cosine, column_cosine));
+    const double ax = std::abs(n.x), ay = std::abs(n.y), az = std::abs(n.z);
+    const double limit = std::cos(10.0 * kPi / 180.0);
+    if (az >= limit) return "axial";
+    if (ay >= limit) return "coronal";
+    if (ax >= limit) return "sagittal";
+    return "oblique";
+}
+
+namespace detail {
+
+std::vector<SeriesInfo> assemble_series(std::vector<FileHeader> headers, ScanReport& report) {
+    // Usable images by bucket (UID + series number + frame type); skipped files noted
+    std::map<std::string, std::vector<Item>> buckets;
+    std::vector<std::string> order;
+    auto bad = [&](const FileHeader& h, const std::string& why) {
+        report.skipped.push_back(
+            {h.file, h.file.string() + ": " + why, Errc::BadDicom, h.series_uid});
+    };
+    for (const auto& h : headers) {
+        if (h.skip != SkipKind::None) {
+            const bool loc = h.skip == SkipKind::Localizer;
+            report.skipped.push_back(
+                {h.file, h.skip_reason,
+                 loc || h.skip == SkipKind::Colour ? Errc::Unsupported : Errc::BadDicom});
+            if (h.skip != SkipKind::Colour)
+                report.notes.push_back(
+                    {loc ? WarningKind::LocalizerSkipped : WarningKind::NonImageSkipped,
+                     h.file.filename().string() + ": skipped, " + h.skip_reason});
+            continue;
+        }
+        for (std::int32_t f = 0; f < static_cast<std::int32_t>(h.frame_headers.size()); ++f) {
+            Item it{&h, f, h.frame_headers[static_cast<std::size_t>(f)]};
+            const bool any = it.fh.position || it.fh.orientation || it.fh.pixel_spacing;
+            const bool all = it.fh.position && it.fh.orientation && it.fh.pixel_spacing;
+            if (any && !all) {
+                std::string missing;
+                if (!it.fh.position) missing += " ImagePositionPatient";
+                if (!it.fh.orientation) missing += " ImageOrientationPatient";
+                if (!it.fh.pixel_spacing) missing += " PixelSpacing";
+                bad(h, "missing" + missing);
+                break;
+            }
+            if (all) {
+                const auto& o = *it.fh.orientation;
+                const Vec3 nrm = core::cross({o[0], o[1], o[2]}, {o[3], o[4], o[5]});
+                const auto& ps = *it.fh.pixel_spacing;
+                if (core::norm(nrm) < 1e-3 || !(ps[0] > 0) || !(ps[1] > 0)) {
+                    bad(h, "degenerate ImageOrientationPatient or PixelSpacing");
+                    break;
+                }
+            }
+            const std::string key = bucket_key(it);
+            if (!buckets.count(key)) order.push_back(key);
+            buckets[key].push_back(std::move(it));
+        }
+    }
+
+    // Split each bucket into compatible stacks; stray small stacks of another orientation are
+    // localizers (SPEC §3); other splits are mixed acquisitions.
+    std::vector<SeriesInfo> out;
+    std::map<std::string, int> per_uid;
+    std::vector<std::pair<std::string, std::size_t>> made;  // (uid, index in out)
+    for (const auto& key : order) {
+        auto& items = buckets[key];
+        if (!items.front().fh.position) {
+            // No geometry at all: unit spacing, identity orientation, explicitly warned
+            SeriesInfo s;
+            const FileHeader& h = *items.front().header;
+            s.meta = h.meta;
+            s.series_uid = h.series_uid;
+            s.rows = h.rows;
+            s.columns = h.columns;
+            s.files = 1;
+            for (const auto& it : items)
+                s.slices.push_back({h.file, it.frame, -1, Vec3{0, 0, static_cast<double>(it.frame)},
+                                    it.fh.slope, it.fh.intercept});
+            s.geometry.extent = {h.columns, h.rows, static_cast<std::int64_t>(items.size())};
+            s.orientation = "unknown";
+            s.warnings.push_back({WarningKind::NoGeometry,
+                                  "no ImagePositionPatient/ImageOrientationPatient/PixelSpacing: "
+                                  "unit spacing, identity orientation, origin 0 assumed"});
+            made.emplace_back(s.series_uid, out.size());
+            out.push_back(std::move(s));
+            continue;
+        }
+        std::vector<std::vector<Item>> stacks;
+        for (auto& it : items) {
+            auto found = std::find_if(stacks.begin(), stacks.end(),
+                                      [&](const auto& st) { return same_stack(st.front(), it); });
+            if (found == stacks.end())
+                stacks.push_back({it});
+            else
+                found->push_back(it);
+        }
+        std::size_t largest = 0;
+        for (const auto& st : stacks) largest = std::max(largest, st.size());
+        for (auto& st : stacks) {
+            if (stacks.size() > 1 && st.size() <= 2 && largest >= 3) {
+                for (const auto& it : st) {
+                    report.skipped.push_back({it.header->file,
+                                              "localizer (orientation inconsistent with the stack)",
+                                              Errc::Unsupported});
+                    report.notes.push_back({WarningKind::LocalizerSkipped,
+                                            it.header->file.filename().string() +
+                                                ": skipped, orientation inconsistent with "
+                                                "the stack"});
+                }
+                continue;
+            }
+            made.emplace_back(st.front().header->series_uid, out.size());
+            out.push_back(build_series(st));
+        }
+    }
+
+    // Mixed acquisitions: one SeriesInstanceUID became several series
+    for (const auto& [uid, idx] : made) ++per_uid[uid];
+    for (const auto& [uid, idx] : made) {
+        const int n = per_uid[uid];
+        if (n > 1) {
+            out[idx].warnings.push_back(
+                {WarningKind::MixedAcquisition,
+                 "SeriesInstanceUID holds " + std::to_string(n) +
+                     " acquisitions (split by series number, frame type, orientation or size)",
+                 0.0, n, std::nullopt});
+        }
+    }
+    // Deterministic order and unique ids
+    std::stable_sort(out.begin(), out.end(), [](const SeriesInfo& a, const SeriesInfo& b) {
+        const int na = a.meta.series_number.value_or(0), nb = b.meta.series_number.value_or(0);
+        if (na != nb) return na < nb;
+        if (a.series_uid != b.series_uid) return a.series_uid < b.series_uid;
+        return a.meta.frame_type < b.meta.frame_type;
+    });
+    std::map<std::string, int> seen;
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        out[i].index = static_cast<int>(i);
+        const int k = seen[out[i].series_uid]++;
+        if (per_uid[out[i].series_uid] > 1) out[i].series_uid += "#" + std::to_string(k + 1);
+    }
+    return out;
+}
+
+}  // namespace detail
+
+std::vector<SeriesInfo> scan(const fs::path& dir, ScanReport& report, const ScanOptions& options) {
+    std::error_code ec;
+    if (!fs::exists(dir, ec))
+        throw Error(Errc::InputMissing, dir.string() + ": no such file or folder");
+    std::vector<fs::path> files;
+    if (fs::is_directory(dir, ec))
+        list_files(dir, files, report, 0);
+    else
+        files.push_back(dir);
+    report.files_seen += static_cast<std::int64_t>(files.size());
+
+    // Read headers in parallel; a bad file becomes one skipped line naming it
+    std::vector<std::optional<FileHeader>> headers(files.size());
+    std::vector<std::optional<SkippedFile>> failures(files.size());
+    core::parallel_for(
+        static_cast<std::int64_t>(files.size()), options.threads, [&](std::int64_t i) {
+            const auto k = static_cast<std::size_t>(i);
+            try {
+                headers[k] = detail::read_file_header(files[k]);
+            } catch (const detail::HeaderError& e) {
+                failures[k] = SkippedFile{files[k], e.what(), e.code(), e.series_uid};
+            } catch (const Error& e) {
+                failures[k] = SkippedFile{files[k], e.what(), e.code()};
+            } catch (const std::exception& e) {
+                failures[k] =
+                    SkippedFile{files[k], files[k].string() + ": " + e.what(), Errc::BadDicom};
+            }
+        });
+    std::vector<FileHeader> ok;
+    for (std::size_t k = 0; k < files.size(); ++k) {
+        if (headers[k]) ok.push_back(std::move(*headers[k]));
+        if (failures[k]) report.skipped.push_back(std::move(*failures[k]));
+    }
+    auto series = detail::assemble_series(std::move(ok), report);
+
+    // A series with a bad slice still lists the others and names the bad one
+    for (const auto& sk : report.skipped) {
+        if (sk.series_uid.empty()) continue;
+        for (auto& s : series)
+            if (s.series_uid.compare(0, sk.series_uid.size(), sk.series_uid) == 0)
+                s.warnings.push_back({WarningKind::BadSlice, sk.reason});
+    }
+    return series;
+}
+
+}  // namespace planecast::dicom

@@ -1,0 +1,139 @@
+// SPDX-License-Identifier: Apache-2.0 — libs/dicom/src/sidecar_json.cpp: scan table, scan JSON and
+// the import sidecar. Only SeriesMetadata fields are written, so no patient tag can leak (no PHI).
+#include <cstdio>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include <planecast/dicom/report_json.hpp>
+
+namespace planecast::dicom {
+namespace {
+
+using nlohmann::json;
+
+json vec(const core::Vec3& v) { return json::array({v.x, v.y, v.z}); }
+
+json warning_json(const Warning& w) {
+    json j{{"kind", to_string(w.kind)}, {"message", w.message}};
+    if (w.value != 0.0) j["value"] = w.value;
+    if (w.count != 0) j["count"] = w.count;
+    if (w.position) j["position_lps_mm"] = vec(*w.position);
+    return j;
+}
+
+json warnings_json(const std::vector<Warning>& ws) {
+    json a = json::array();
+    for (const auto& w : ws) a.push_back(warning_json(w));
+    return a;
+}
+
+template <class T>
+void put(json& j, const char* key, const std::optional<T>& v) {
+    if (v) j[key] = *v;
+}
+
+json meta_json(const SeriesMetadata& m) {
+    json j{{"modality", m.modality},
+           {"series_description", m.description},
+           {"manufacturer", m.manufacturer},
+           {"model", m.model},
+           {"convolution_kernel", m.convolution_kernel},
+           {"body_part", m.body_part},
+           {"sop_class_uid", m.sop_class_uid},
+           {"image_type", m.image_type},
+           {"photometric", m.photometric},
+           {"window_centers", m.window_centers},
+           {"window_widths", m.window_widths},
+           {"rescale_slope", m.rescale_slope},
+           {"rescale_intercept", m.rescale_intercept},
+           {"transfer_syntaxes", m.transfer_syntaxes},
+           {"bits_allocated", m.bits_allocated},
+           {"bits_stored", m.bits_stored},
+           {"pixel_representation", m.pixel_representation}};
+    if (!m.frame_type.empty()) j["frame_type"] = m.frame_type;
+    put(j, "kvp", m.kvp);
+    put(j, "slice_thickness_mm", m.slice_thickness_mm);
+    put(j, "series_number", m.series_number);
+    put(j, "pixel_padding_value", m.pixel_padding_value);
+    return j;
+}
+
+json geometry_json(const core::Geometry& g) {
+    json dir = json::array();
+    for (int c = 0; c < 3; ++c) dir.push_back(vec(g.direction.column(c)));
+    return {{"extent", g.extent},
+            {"spacing_mm", vec(g.spacing)},
+            {"origin_lps_mm", vec(g.origin)},
+            {"direction_columns_lps", dir}};
+}
+
+std::string num(double v, int prec = 4) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.*g", prec, v);
+    return b;
+}
+
+}  // namespace
+
+std::string scan_json(const std::vector<SeriesInfo>& series, const ScanReport& report) {
+    json j{{"series", json::array()}, {"skipped", json::array()}, {"notes", json::array()}};
+    for (const auto& s : series) {
+        j["series"].push_back({{"index", s.index},
+                               {"series_uid", s.series_uid},
+                               {"files", s.files},
+                               {"rows", s.rows},
+                               {"columns", s.columns},
+                               {"slices", s.slices.size()},
+                               {"orientation", s.orientation},
+                               {"geometry", geometry_json(s.geometry)},
+                               {"metadata", meta_json(s.meta)},
+                               {"importable", s.unsupported.empty()},
+                               {"warnings", warnings_json(s.warnings)}});
+    }
+    for (const auto& k : report.skipped)
+        j["skipped"].push_back({{"file", k.file.string()}, {"reason", k.reason}});
+    j["notes"] = warnings_json(report.notes);
+    j["files_seen"] = report.files_seen;
+    return j.dump(2) + "\n";
+}
+
+std::string sidecar_json(const ImportedSeries& im) {
+    json j{{"series_uid", im.series_uid},
+           {"orientation", im.orientation},
+           {"voxel_type", core::to_string(im.volume.type())},
+           {"units", im.meta.modality == "CT" ? "HU" : "rescaled stored value"},
+           {"geometry", geometry_json(im.volume.geometry())},
+           {"metadata", meta_json(im.meta)},
+           {"warnings", warnings_json(im.warnings)},
+           {"generator", "planecast-import"}};
+    return j.dump(2) + "\n";
+}
+
+std::string scan_table(const std::vector<SeriesInfo>& series, const ScanReport& report) {
+    std::ostringstream o;
+    o << "index  modality  files  size(cols x rows x slices)  spacing(mm)  orientation  "
+         "description | transfer syntaxes | warnings\n";
+    for (const auto& s : series) {
+        const auto& g = s.geometry;
+        o << s.index << "  " << (s.meta.modality.empty() ? "?" : s.meta.modality) << "  " << s.files
+          << "  " << s.columns << "x" << s.rows << "x" << s.slices.size() << "  "
+          << num(g.spacing.x) << "x" << num(g.spacing.y) << "x" << num(g.spacing.z) << "  "
+          << s.orientation << "  \"" << s.meta.description << "\" |";
+        for (const auto& ts : s.meta.transfer_syntaxes) o << " " << ts;
+        o << " |";
+        if (s.warnings.empty()) o << " none";
+        for (std::size_t i = 0; i < s.warnings.size(); ++i)
+            o << (i ? "; " : " ") << to_string(s.warnings[i].kind) << ": " << s.warnings[i].message;
+        o << "\n";
+    }
+    for (const auto& k : report.skipped) {
+        const std::string f = k.file.string();
+        // Reasons already naming the file are printed as they are
+        o << "skipped " << (k.reason.compare(0, f.size(), f) == 0 ? k.reason : f + ": " + k.reason)
+          << "\n";
+    }
+    return o.str();
+}
+
+}  // namespace planecast::dicom

@@ -1,0 +1,15 @@
+# libFuzzer target for the single-file DICOM parse + decode path (docs/dicom.md). Clang only:
+# configure with CXX=clang++-14 -DPLANECAST_FUZZ=ON and build target planecast_fuzz_dicom.
+option(PLANECAST_FUZZ "Build the libFuzzer targets (requires clang)" OFF)
+if(PLANECAST_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PLANECAST_FUZZ needs clang (-fsanitize=fuzzer); got ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  # Coverage instrumentation for our DICOM code (DCMTK itself is the uninstrumented system lib)
+  target_compile_options(planecast_dicom PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+  target_compile_options(planecast_core PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+  add_executable(planecast_fuzz_dicom dicom_fuzz.cpp)
+  target_compile_options(planecast_fuzz_dicom PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(planecast_fuzz_dicom PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(planecast_fuzz_dicom PRIVATE planecast::dicom planecast_warnings)
+endif()
