@@ -12,3 +12,10 @@ planecast_add_module(volume
   SLOW_TEST_SOURCES ${_volume_slow_tests}
   TEST_DEPS planecast::phantom)
 target_include_directories(planecast_volume SYSTEM PRIVATE ${ITK_INCLUDE_DIRS})
+# ITK translation units: -O2 (not -O3) keeps their compile time down; ITK code is not the hot path.
+file(GLOB _volume_itk_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*_itk.cpp)
+set_source_files_properties(${_volume_itk_sources} PROPERTIES COMPILE_OPTIONS "-O2")
+target_link_libraries(planecast_volume PRIVATE nlohmann_json::nlohmann_json)
+if(PLANECAST_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

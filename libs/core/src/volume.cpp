@@ -4,9 +4,24 @@
 
 #include <planecast/core/check.hpp>
 #include <planecast/core/error.hpp>
+#include <planecast/core/parallel.hpp>
 #include <planecast/core/volume.hpp>
 
 namespace planecast::core {
+namespace {
+
+// Fills slice by slice on all cores: the first touch of each page happens here, in parallel.
+template <class Vector, class T>
+void parallel_fill(Vector& voxels, const Geometry& g, T fill) {
+    voxels.resize(static_cast<std::size_t>(g.voxel_count()));
+    const auto slice = static_cast<std::size_t>(g.extent[0] * g.extent[1]);
+    T* data = voxels.data();
+    parallel_for(g.extent[2], 0, [&](std::int64_t k) {
+        std::fill_n(data + static_cast<std::size_t>(k) * slice, slice, fill);
+    });
+}
+
+}  // namespace
 
 Affine Geometry::index_to_patient() const noexcept {
     return {direction * Mat3::diagonal(spacing), origin};
@@ -60,7 +75,7 @@ Volume Volume::make_int16(const Geometry& g, std::int16_t fill) {
     Volume v;
     v.m_geometry = g;
     v.m_type = VoxelType::Int16;
-    v.m_i16.assign(static_cast<std::size_t>(g.voxel_count()), fill);
+    parallel_fill(v.m_i16, g, fill);
     return v;
 }
 
@@ -69,7 +84,7 @@ Volume Volume::make_float(const Geometry& g, float fill) {
     Volume v;
     v.m_geometry = g;
     v.m_type = VoxelType::Float32;
-    v.m_f32.assign(static_cast<std::size_t>(g.voxel_count()), fill);
+    parallel_fill(v.m_f32, g, fill);
     return v;
 }
 

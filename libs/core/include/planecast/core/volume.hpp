@@ -6,8 +6,11 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <planecast/core/geometry.hpp>
@@ -40,6 +43,29 @@ struct Geometry {
 /// geometry, and Error{LimitExceeded} beyond kMaxVoxels. `what` names the source in messages.
 void validate(const Geometry& g, const std::string& what);
 
+namespace detail {
+/// Leaves elements default-initialised (uninitialised for scalars) on resize, so a large volume
+/// is first touched by the parallel fill in make_int16/make_float rather than by one thread.
+template <class T>
+struct DefaultInitAllocator : std::allocator<T> {
+    template <class U>
+    struct rebind {
+        using other = DefaultInitAllocator<U>;
+    };
+    DefaultInitAllocator() = default;
+    template <class U>
+    DefaultInitAllocator(const DefaultInitAllocator<U>&) noexcept {}
+    template <class U>
+    void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
+        ::new (static_cast<void*>(p)) U;
+    }
+    template <class U, class... Args>
+    void construct(U* p, Args&&... args) {
+        ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
+};
+}  // namespace detail
+
 enum class VoxelType { Int16, Float32 };
 const char* to_string(VoxelType t) noexcept;
 
@@ -47,7 +73,7 @@ const char* to_string(VoxelType t) noexcept;
 class Volume {
 public:
     Volume() = default;
-    /// Allocates after validate(); voxels start at `fill`.
+    /// Allocates after validate(); voxels start at `fill` (filled in parallel, slice by slice).
     static Volume make_int16(const Geometry& g, std::int16_t fill = 0);
     static Volume make_float(const Geometry& g, float fill = 0.0f);
 
@@ -75,8 +101,8 @@ public:
 private:
     Geometry m_geometry;
     VoxelType m_type = VoxelType::Int16;
-    std::vector<std::int16_t> m_i16;
-    std::vector<float> m_f32;
+    std::vector<std::int16_t, detail::DefaultInitAllocator<std::int16_t>> m_i16;
+    std::vector<float, detail::DefaultInitAllocator<float>> m_f32;
 };
 
 }  // namespace planecast::core

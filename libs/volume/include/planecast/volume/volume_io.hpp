@@ -12,8 +12,10 @@ namespace planecast::volume {
 /// geometry. Throws Error{InputMissing} if absent/unreadable, Error{BadInput} if not a 3-D
 /// scalar volume, naming the file.
 core::Volume read_volume(const std::filesystem::path& path);
-/// Writes by extension (.nrrd, .nii, .nii.gz, .mha) atomically. NIfTI follows NIfTI's RAS sform
-/// convention (ITK converts); a non-orthogonal (sheared) direction is written as-is in NRRD/MHA.
+/// Writes by extension (.nrrd, .nii, .nii.gz, .mha) atomically (temporary `.NAME.tmp-PID-N.EXT`
+/// renamed on success). NIfTI follows NIfTI's RAS sform convention (ITK converts); a
+/// non-orthogonal (sheared) direction is written as-is in NRRD/MHA and refused for NIfTI
+/// (Error{Unsupported}: ITK would read it back as a rotation). Other extensions: Unsupported.
 void write_volume(const std::filesystem::path& path, const core::Volume& volume);
 
 }  // namespace planecast::volume

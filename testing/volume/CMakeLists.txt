@@ -1,0 +1,19 @@
+# Resampling against the acquired slices' own geometry (issue 4): in-process sheared stacks (fast);
+# DICOM chains (phantom scenes written and imported, real series in shared/; slow: DICOM IO and
+# the phantom per voxel take a minute under ASan) when planecast::dicom exists.
+planecast_add_test(planecast_volume_truth_tests LABEL fast
+  SOURCES resample_truth_test.cpp
+  DEPS planecast::volume planecast::phantom)
+target_include_directories(planecast_volume_truth_tests PRIVATE ${PROJECT_SOURCE_DIR}/libs/volume/test)
+if(TARGET planecast_dicom)
+  planecast_add_test(planecast_volume_dicom_tests LABEL slow
+    SOURCES import_resample_test.cpp
+    DEPS planecast::volume planecast::phantom planecast::dicom)
+endif()
+# planecast-resample's bad-input contract (issue 4, acceptance 4), run as a process.
+if(TARGET planecast-resample)
+  planecast_add_test(planecast_volume_app_tests LABEL fast
+    SOURCES resample_app_test.cpp
+    DEPS planecast::volume nlohmann_json::nlohmann_json)
+  add_dependencies(planecast_volume_app_tests planecast-resample)
+endif()
