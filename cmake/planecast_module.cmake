@@ -4,6 +4,11 @@
 add_library(planecast_warnings INTERFACE)
 target_compile_options(planecast_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                                                     $<$<BOOL:${PLANECAST_WERROR}>:-Werror>)
+# GCC 12 reports false -Wmaybe-uninitialized inside libstdc++ (<regex>, std::function) once
+# sanitizer instrumentation is on; the Release build keeps the warning.
+if(PLANECAST_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(planecast_warnings INTERFACE -Wno-maybe-uninitialized)
+endif()
 
 # Sanitizers apply to every target that links planecast_options (all of ours).
 add_library(planecast_options INTERFACE)

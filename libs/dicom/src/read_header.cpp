@@ -149,6 +149,13 @@ void read_functional_group(DcmItem& group, FrameHeader& f) {
         }
 }
 
+// The Frame VOI LUT item of a functional group, or nullptr.
+DcmItem* frame_voi_lut(DcmItem* group) {
+    DcmItem* voi = nullptr;
+    if (group && group->findAndGetSequenceItem(DCM_FrameVOILUTSequence, voi, 0).good()) return voi;
+    return nullptr;
+}
+
 void fix_slope(FrameHeader& f) {
     if (f.slope == 0.0 || !std::isfinite(f.slope)) {
         f.slope = 1.0;
@@ -339,6 +346,17 @@ FileHeader read_file_header(const fs::path& file) {
                 read_functional_group(*item, h.frame_headers[i]);
     }
     for (auto& f : h.frame_headers) fix_slope(f);
+    // Enhanced objects carry their windows in the Frame VOI LUT functional group (PS3.3
+    // C.7.6.16.2.10): shared first, else the first frame's.
+    if (m.window_centers.empty()) {
+        DcmItem* group = shared;
+        if (!frame_voi_lut(group) && per_frame && per_frame->card() > 0)
+            group = per_frame->getItem(0);
+        if (DcmItem* voi = frame_voi_lut(group)) {
+            m.window_centers = get_doubles(*voi, DCM_WindowCenter);
+            m.window_widths = get_doubles(*voi, DCM_WindowWidth);
+        }
+    }
     m.rescale_slope = h.frame_headers.front().slope;
     m.rescale_intercept = h.frame_headers.front().intercept;
     m.frame_type = h.frame_headers.front().frame_type;

@@ -1,0 +1,1 @@
+planecast_add_app(planecast-report SOURCES main.cpp DEPS planecast::report)

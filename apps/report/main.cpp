@@ -1,0 +1,91 @@
+// SPDX-License-Identifier: Apache-2.0 — apps/report/main.cpp: planecast-report, one command from
+// a DICOM folder to a de-identified study report (docs/report.md).
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+
+#include <planecast/app/app.hpp>
+#include <planecast/core/error.hpp>
+#include <planecast/report/report.hpp>
+
+namespace {
+
+using planecast::Errc;
+using planecast::Error;
+namespace report = planecast::report;
+
+std::vector<double> parse_steps(const std::string& text) {
+    std::vector<double> out;
+    std::stringstream ss(text);
+    for (std::string item; std::getline(ss, item, ',');) {
+        char* end = nullptr;
+        const double v = std::strtod(item.c_str(), &end);
+        if (item.empty() || *end != '\0' || !std::isfinite(v) || !(v > 0.0))
+            throw Error(Errc::Usage, "--bench-steps: \"" + item + "\" is not a positive number");
+        out.push_back(v);
+    }
+    return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App cli{
+        "Write a self-contained, de-identified study report (HTML, optional PDF and DICOM) for a "
+        "DICOM folder: scan, import, resample, window montages, volume renders with both "
+        "samplers, accuracy against time. Research use only.",
+        "planecast-report"};
+    report::ReportOptions o;
+    std::string dicom_dir, out, dicom_out, region = "auto", steps = "1,0.5,0.25";
+    int series = -1;
+    bool no_bench = false;
+    cli.add_option("DICOM_DIR", dicom_dir, "folder of DICOM files (searched recursively)")
+        ->required();
+    cli.add_option("--out", out, "output folder (written atomically)")->required();
+    cli.add_option("--region", region, "head, heart or auto (from the series' tags)")
+        ->capture_default_str();
+    cli.add_flag("--pdf", o.pdf, "also write report.pdf (headless Chromium)");
+    cli.add_option("--dicom-out", dicom_out,
+                   "folder for the renders as Secondary Capture and the PDF as Encapsulated PDF "
+                   "(implies --pdf)");
+    cli.add_flag("--show-phi", o.show_phi,
+                 "show the patient identity in the report and copy it into the DICOM outputs");
+    cli.add_option("--series", series, "scan index of the series to report (default: largest CT)");
+    cli.add_option("--size", o.render_size, "volume render size in pixels")->capture_default_str();
+    cli.add_option("--planes", o.montage_planes, "planes per window montage")
+        ->capture_default_str();
+    cli.add_option("--bench-size", o.bench_size, "bench image size in pixels")
+        ->capture_default_str();
+    cli.add_option("--bench-steps", steps, "bench steps in mm, comma separated")
+        ->capture_default_str();
+    cli.add_option("--bench-repeat", o.bench_repeat, "timed renders per bench point")
+        ->capture_default_str();
+    cli.add_flag("--no-bench", no_bench, "leave out the accuracy/time sweep");
+    cli.add_option("--chromium", o.chromium, "Chromium executable for the PDF")
+        ->capture_default_str();
+    cli.add_option("--threads", o.threads, "threads (0 = all cores)")->capture_default_str();
+    return planecast::app::run(cli, argc, argv, [&] {
+        const auto r = report::parse_region(region);
+        if (!r) throw Error(Errc::Usage, "--region: \"" + region + "\" (head, heart or auto)");
+        o.region = *r;
+        o.dicom_dir = dicom_dir;
+        o.out_dir = out;
+        if (!dicom_out.empty()) o.dicom_out = dicom_out;
+        if (series >= 0) o.series = series;
+        o.bench = !no_bench;
+        o.bench_steps = parse_steps(steps);
+        const report::ReportResult res = report::make_report(o);
+        // Summary on stdout: the key, never a patient attribute
+        std::printf("study %s: region %s (%s)\n", res.key.c_str(), report::to_string(res.region),
+                    res.region_explanation.c_str());
+        std::printf("%s: %zu files", out.c_str(), res.outputs.size());
+        if (!res.dicom_outputs.empty())
+            std::printf("; %s: %zu DICOM files", dicom_out.c_str(), res.dicom_outputs.size());
+        std::printf("\n");
+        for (const auto& [stage, s] : res.timings)
+            std::printf("  %-20s %8.3f s\n", stage.c_str(), s);
+        return 0;
+    });
+}

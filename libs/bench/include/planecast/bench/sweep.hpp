@@ -1,0 +1,128 @@
+// SPDX-License-Identifier: Apache-2.0 — planecast/bench/sweep.hpp: the benchmark sweep of
+// planecast-bench (docs/bench.md): samplers × plane families × steps × classification × threads,
+// timed and compared against the SPEC §7 reference, cached per point so a sweep resumes.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <planecast/bench/speedup.hpp>
+#include <planecast/metrics/metrics.hpp>
+#include <planecast/phantom/phantom.hpp>
+#include <planecast/render/render.hpp>
+
+namespace planecast::bench {
+
+/// A sampler configuration of the sweep (docs/bench.md).
+enum class Variant {
+    Trilinear,       ///< "trilinear"
+    Plane,           ///< "plane": plane sampler, bilinear in-plane interpolation
+    PlanePaper,      ///< "plane-paper": plane sampler, eq. 10's 3-vertex formula
+    PlaneCrossings,  ///< "plane-crossings": one bilinear sample per plane crossing (no step)
+};
+std::optional<Variant> parse_variant(std::string_view name) noexcept;
+const char* to_string(Variant v) noexcept;
+inline bool is_plane(Variant v) noexcept { return v != Variant::Trilinear; }
+
+/// 8-bit output cannot show an error whose max is below half a code value.
+inline constexpr double kEightBitMaxError = 0.5 / 255.0;
+
+/// Exit code of planecast-bench when --max-points stopped the sweep early (resumable).
+inline constexpr int kExitIncomplete = 75;
+
+struct SweepConfig {
+    std::filesystem::path scene;  ///< render scene JSON (docs/scene.md)
+    std::filesystem::path out;    ///< output folder
+    std::filesystem::path cache;  ///< cache folder; empty = out/cache (may be shared by runs)
+    std::vector<Variant> variants{Variant::Trilinear, Variant::Plane};
+    std::vector<render::PlaneFamily> families{render::PlaneFamily::Most};
+    std::vector<double> steps{1.0, 0.5, 0.3, 0.15, 0.075};  ///< mm, each > 0
+    std::vector<render::Classification> classifications{render::Classification::Post};
+    std::vector<int> threads{1, 0};         ///< 0 = all cores
+    int repeat = 5;                         ///< timed renders after one warm-up
+    int reference_divisor = 16;             ///< reference step = smallest step / divisor (SPEC §7)
+    std::optional<phantom::Anatomy> truth;  ///< analytic phantom the volume was made from
+    int truth_refine = 0;                   ///< truth grid spacing / N; 0 = 2 if it fits, else 1
+    double heatmap_step = 0.3;              ///< difference maps at the listed step nearest this
+    std::int64_t max_points = -1;           ///< stop after computing N points (>= 0); testing
+    bool plots = true;                      ///< run gnuplot when it is installed
+};
+
+/// Throws Error{Usage} naming the flag: empty lists, steps <= 0 or not finite, repeat < 1, ...
+void validate(const SweepConfig& c);
+
+struct Timing {
+    double median = 0.0, min = 0.0, max = 0.0;  ///< seconds of ray casting (RenderResult)
+};
+
+/// One measured configuration.
+struct Point {
+    Variant variant = Variant::Trilinear;
+    render::PlaneFamily family = render::PlaneFamily::Most;  ///< plane variants only
+    std::optional<double> step_mm;                           ///< nullopt: crossings
+    render::Classification classification = render::Classification::Post;
+    int threads = 0;       ///< as requested (0 = all)
+    int threads_used = 1;  ///< as reported by the renderer
+    Timing seconds;
+    double prepare_seconds = 0.0;  ///< per-call setup of the warm-up (macro cells, pre-class)
+    std::int64_t samples = 0;
+    double samples_per_second = 0.0;
+    metrics::ErrorStats error;        ///< against the reference (step / divisor)
+    metrics::ErrorStats error_check;  ///< against the check reference (step / 2·divisor)
+    std::optional<metrics::ErrorStats> truth_error;  ///< against the analytic-truth render
+    bool cached = false;  ///< loaded from the cache, not computed in this run
+    std::string key;      ///< cache key (hex)
+
+    /// "trilinear/post", "plane/most/post", "plane-crossings/fewest/pre", ...
+    std::string curve_label() const;
+    std::string step_label() const;  ///< "0.3" or "crossings"
+};
+
+/// The reference renders and their convergence check (acceptance 3).
+struct ReferenceInfo {
+    double step_mm = 0.0;
+    double check_step_mm = 0.0;
+    double seconds = 0.0, check_seconds = 0.0;
+    metrics::ErrorStats check;         ///< reference against the check reference
+    bool double_accumulation = false;  ///< the renderer accumulates in float (docs/bench.md)
+    /// Analytic truth: the phantom sampled on a grid `truth_refine` times finer, rendered
+    /// like the reference; `vs_truth` is the reference against it (voxelisation error alone).
+    std::optional<phantom::Anatomy> truth;
+    int truth_refine = 0;
+    std::array<std::int64_t, 3> truth_extent{0, 0, 0};
+    std::optional<metrics::ErrorStats> vs_truth;
+};
+
+/// Equal-error speed-up and the 8-bit level for one classification and thread count.
+struct SpeedupTable {
+    render::Classification classification = render::Classification::Post;
+    int threads = 0;
+    std::vector<SpeedupRow> rows;                                     ///< on RMSE
+    std::optional<TimeAtError> eight_bit_trilinear, eight_bit_plane;  ///< max error < 0.5/255
+};
+
+struct SweepResult {
+    std::string scene_name;  ///< the scene file's stem
+    std::string build_id;
+    std::int64_t width = 0, height = 0, volume_voxels = 0;
+    ReferenceInfo reference;
+    std::vector<Point> points;
+    std::vector<SpeedupTable> speedup;
+    bool complete = true;  ///< false when --max-points stopped the sweep
+    std::int64_t computed = 0, from_cache = 0;
+    std::vector<std::filesystem::path> outputs;  ///< files written, relative to out
+};
+
+/// Runs (or resumes) the sweep and writes results.csv, results.json, plots and heat maps under
+/// c.out. Progress on stderr (core::Progress). Throws Error (WriteFailed for an unwritable out).
+SweepResult run_sweep(const SweepConfig& c);
+
+/// The build identity cached points are keyed by (version, compiler, build type, git describe).
+std::string build_id();
+
+}  // namespace planecast::bench

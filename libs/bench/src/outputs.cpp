@@ -1,0 +1,391 @@
+// SPDX-License-Identifier: Apache-2.0 — libs/bench/src/outputs.cpp: results.csv, results.json and
+// the gnuplot plots (error against time, time against step, difference heat maps).
+#include "outputs.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <planecast/core/error.hpp>
+
+namespace planecast::bench::detail {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+std::string num(double v) { return format_number(v); }
+
+std::string threads_tag(int t) { return t == 0 ? "all" : std::to_string(t) + "t"; }
+std::string threads_text(int t) { return t == 0 ? "all cores" : std::to_string(t) + " thread(s)"; }
+
+void stats_csv(std::ostringstream& o, const metrics::ErrorStats& e) {
+    o << ',' << num(e.rmse) << ',' << num(e.psnr_db) << ',' << num(e.max_abs) << ','
+      << num(e.p99_abs) << ',' << num(e.ssim_luma);
+}
+
+json time_json(const std::optional<TimeAtError>& t) {
+    if (!t) return nullptr;
+    return {{"seconds", t->seconds}, {"curve", t->label}};
+}
+
+std::string quote_shell(const std::string& s) {
+    std::string q = "'";
+    for (const char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+    return q + "'";
+}
+
+// Runs one gnuplot script in `dir`; outputs go to temporary names and are renamed on success
+bool run_gnuplot(const fs::path& dir, const std::string& script,
+                 const std::vector<std::string>& outputs) {
+    const std::string cmd = "cd " + quote_shell(dir.string()) + " && gnuplot " +
+                            quote_shell(script) + " > " + quote_shell(script + ".log") + " 2>&1";
+    if (std::system(cmd.c_str()) != 0) return false;
+    std::error_code ec_log;
+    fs::remove(dir / (script + ".log"), ec_log);  // kept only when gnuplot failed
+    for (const std::string& o : outputs) {
+        std::error_code ec;
+        const fs::path tmp = dir / (".tmp-" + o);
+        if (!fs::exists(tmp, ec) || fs::file_size(tmp, ec) == 0) return false;
+        fs::rename(tmp, dir / o, ec);
+        if (ec) return false;
+    }
+    return true;
+}
+
+// Line style of a curve: colour by sampler and family, dashed with open points when pre-classified
+std::string style(const std::string& label) {
+    static const char* colours[] = {"#1b9e77", "#d95f02", "#7570b3", "#e7298a",
+                                    "#66a61e", "#e6ab02", "#a6761d", "#666666"};
+    const std::string key = label.substr(0, label.rfind('/'));
+    static const char* known[] = {
+        "trilinear",    "plane/most",         "plane-paper/most",      "plane-crossings/most",
+        "plane/fewest", "plane-paper/fewest", "plane-crossings/fewest"};
+    std::size_t idx = 7;
+    for (std::size_t i = 0; i < std::size(known); ++i)
+        if (key == known[i]) idx = i;
+    if (idx == 7) idx = 7 - (fnv1a(key) % 2);  // x, y, z families share the last colours
+    const bool pre = label.size() >= 4 && label.compare(label.size() - 4, 4, "/pre") == 0;
+    return std::string("lw 1.5 ps 0.9 lc rgb '") + colours[idx] + "' " +
+           (pre ? "dt 2 pt 6" : "dt 1 pt 7");
+}
+
+// Both terminals from one script: PNG first, then the same plot as SVG
+std::string terminals(const std::string& stem, int w, int h, const std::string& plot) {
+    std::ostringstream o;
+    o << "set terminal pngcairo size " << w << "," << h << " font 'DejaVu Sans,10'\n"
+      << "set output '.tmp-" << stem << ".png'\n"
+      << plot << "set output\n"
+      << "set terminal svg size " << w << "," << h << " dynamic font 'DejaVu Sans,10'\n"
+      << "set output '.tmp-" << stem << ".svg'\n"
+      << plot << "set output\n";
+    return o.str();
+}
+
+}  // namespace
+
+std::string results_csv(const SweepResult& r) {
+    std::ostringstream o;
+    o << "scene,sampler,plane_family,step_mm,classification,threads,threads_used,median_s,min_s,"
+         "max_s,prepare_s,samples,samples_per_s,rmse,psnr_db,max_abs,p99_abs,ssim_luma,"
+         "psnr_db_vs_check_reference,truth_rmse,truth_psnr_db,truth_max_abs,truth_p99_abs,"
+         "truth_ssim_luma,cached\n";
+    for (const Point& p : r.points) {
+        o << r.scene_name << ',' << to_string(p.variant) << ','
+          << (is_plane(p.variant) ? render::to_string(p.family) : "-") << ',' << p.step_label()
+          << ',' << render::to_string(p.classification) << ',' << p.threads << ',' << p.threads_used
+          << ',' << num(p.seconds.median) << ',' << num(p.seconds.min) << ',' << num(p.seconds.max)
+          << ',' << num(p.prepare_seconds) << ',' << p.samples << ',' << num(p.samples_per_second);
+        stats_csv(o, p.error);
+        o << ',' << num(p.error_check.psnr_db);
+        if (p.truth_error)
+            stats_csv(o, *p.truth_error);
+        else
+            o << ",,,,,";
+        o << ',' << (p.cached ? 1 : 0) << '\n';
+    }
+    return o.str();
+}
+
+std::string results_md(const SweepResult& r) {
+    std::ostringstream o;
+    auto fixed = [](double v, int prec) {
+        if (std::isinf(v)) return std::string(v > 0 ? "inf" : "-inf");
+        char b[64];
+        std::snprintf(b, sizeof b, "%.*f", prec, v);
+        return std::string(b);
+    };
+    auto sci = [](double v) {
+        char b[64];
+        std::snprintf(b, sizeof b, "%.3g", v);
+        return std::string(b);
+    };
+    const ReferenceInfo& ref = r.reference;
+    o << "### " << r.scene_name << " (" << r.width << "x" << r.height << ", " << r.volume_voxels
+      << " voxels)" << (r.complete ? "" : " — INCOMPLETE") << "\n\n"
+      << "Reference: trilinear, post-classified, step " << format_number(ref.step_mm)
+      << " mm (float accumulation). Against the check reference at "
+      << format_number(ref.check_step_mm) << " mm: PSNR " << fixed(ref.check.psnr_db, 2)
+      << " dB, max " << sci(ref.check.max_abs) << ".";
+    double shift = 0.0;
+    for (const Point& p : r.points)
+        if (std::isfinite(p.error.psnr_db) && std::isfinite(p.error_check.psnr_db))
+            shift = std::max(shift, std::abs(p.error.psnr_db - p.error_check.psnr_db));
+    o << " Largest change of any point's PSNR when the reference step is halved: "
+      << fixed(shift, 3) << " dB.";
+    if (ref.vs_truth)
+        o << " Reference against the analytic " << phantom::to_string(*ref.truth)
+          << " truth (grid refined " << ref.truth_refine << "x): RMSE " << sci(ref.vs_truth->rmse)
+          << ", PSNR " << fixed(ref.vs_truth->psnr_db, 2) << " dB.";
+    o << "\n\n| sampler | step mm | threads | median s (min–max) | Msamples/s | RMSE | PSNR dB | "
+         "max | p99 | SSIM | PSNR vs truth |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const Point& p : r.points)
+        o << "| " << p.curve_label() << " | " << p.step_label() << " | " << p.threads_used << " | "
+          << fixed(p.seconds.median, 3) << " (" << fixed(p.seconds.min, 3) << "–"
+          << fixed(p.seconds.max, 3) << ") | " << fixed(p.samples_per_second / 1e6, 1) << " | "
+          << sci(p.error.rmse) << " | " << fixed(p.error.psnr_db, 2) << " | "
+          << sci(p.error.max_abs) << " | " << sci(p.error.p99_abs) << " | "
+          << fixed(p.error.ssim_luma, 4) << " | "
+          << (p.truth_error ? fixed(p.truth_error->psnr_db, 2) : std::string("–")) << " |\n";
+    for (const SpeedupTable& t : r.speedup) {
+        o << "\nEqual-error speed-up (" << render::to_string(t.classification) << ", "
+          << threads_text(t.threads) << "), RMSE levels both samplers reach:\n\n";
+        if (t.rows.empty()) {
+            o << "no common RMSE level: the curves do not overlap\n";
+        } else {
+            o << "| RMSE | fastest trilinear s | fastest plane s (curve) | speed-up |\n"
+                 "|---|---|---|---|\n";
+            for (const SpeedupRow& row : t.rows)
+                o << "| " << sci(row.error) << " | " << fixed(row.trilinear.seconds, 3) << " | "
+                  << fixed(row.plane.seconds, 3) << " (" << row.plane.label << ") | "
+                  << fixed(row.speedup, 2) << "x |\n";
+        }
+        auto at = [&](const std::optional<TimeAtError>& x) {
+            return x ? fixed(x->seconds, 3) + " s (" + x->label + ")" : std::string("not reached");
+        };
+        o << "\n8-bit level (max error < 0.5/255): trilinear " << at(t.eight_bit_trilinear)
+          << "; plane " << at(t.eight_bit_plane) << ".\n";
+    }
+    return o.str();
+}
+
+std::string results_json(const SweepConfig& c, const SweepResult& r) {
+    json j;
+    j["scene"] = r.scene_name;
+    j["scene_file"] = c.scene.string();
+    j["build_id"] = r.build_id;
+    j["complete"] = r.complete;
+    j["points_computed"] = r.computed;
+    j["points_from_cache"] = r.from_cache;
+    j["image"] = {{"width", r.width}, {"height", r.height}};
+    j["volume_voxels"] = r.volume_voxels;
+    json cfg;
+    for (const auto v : c.variants) cfg["samplers"].push_back(to_string(v));
+    for (const auto f : c.families) cfg["plane_families"].push_back(render::to_string(f));
+    cfg["steps_mm"] = c.steps;
+    for (const auto cl : c.classifications) cfg["classification"].push_back(render::to_string(cl));
+    cfg["threads"] = c.threads;
+    cfg["repeat"] = c.repeat;
+    cfg["reference_divisor"] = c.reference_divisor;
+    j["config"] = cfg;
+    const ReferenceInfo& ref = r.reference;
+    json rj = {{"sampler", "trilinear"},
+               {"classification", "post"},
+               {"step_mm", ref.step_mm},
+               {"check_step_mm", ref.check_step_mm},
+               {"seconds", ref.seconds},
+               {"check_seconds", ref.check_seconds},
+               {"accumulation", "float (the renderer has no double-precision accumulation)"},
+               {"vs_check_reference", to_json(ref.check)}};
+    // Acceptance 3: how much any point's PSNR moves when the reference step is halved
+    double max_shift = 0.0;
+    for (const Point& p : r.points)
+        if (std::isfinite(p.error.psnr_db) && std::isfinite(p.error_check.psnr_db))
+            max_shift = std::max(max_shift, std::abs(p.error.psnr_db - p.error_check.psnr_db));
+    rj["max_point_psnr_shift_db"] = max_shift;
+    j["reference"] = rj;
+    if (ref.truth) {
+        j["truth"] = {{"phantom", phantom::to_string(*ref.truth)},
+                      {"refine", ref.truth_refine},
+                      {"extent", ref.truth_extent},
+                      {"reference_vs_truth", to_json(*ref.vs_truth)}};
+    }
+    j["points"] = json::array();
+    for (const Point& p : r.points) {
+        json pj = to_json(p);
+        pj["cached"] = p.cached;
+        j["points"].push_back(pj);
+    }
+    j["equal_error_speedup"] = json::array();
+    for (const SpeedupTable& t : r.speedup) {
+        json tj = {{"classification", render::to_string(t.classification)},
+                   {"threads", t.threads},
+                   {"metric", "rmse"},
+                   {"eight_bit_max_error", kEightBitMaxError},
+                   {"eight_bit_trilinear", time_json(t.eight_bit_trilinear)},
+                   {"eight_bit_plane", time_json(t.eight_bit_plane)}};
+        std::string fastest = "neither sampler reaches it";
+        if (t.eight_bit_trilinear && t.eight_bit_plane)
+            fastest = t.eight_bit_plane->seconds < t.eight_bit_trilinear->seconds
+                          ? t.eight_bit_plane->label
+                          : t.eight_bit_trilinear->label;
+        else if (t.eight_bit_trilinear)
+            fastest = t.eight_bit_trilinear->label;
+        else if (t.eight_bit_plane)
+            fastest = t.eight_bit_plane->label;
+        tj["eight_bit_fastest"] = fastest;
+        tj["rows"] = json::array();
+        for (const SpeedupRow& row : t.rows)
+            tj["rows"].push_back({{"rmse", row.error},
+                                  {"trilinear", time_json(row.trilinear)},
+                                  {"plane", time_json(row.plane)},
+                                  {"speedup", row.speedup}});
+        j["equal_error_speedup"].push_back(tj);
+    }
+    j["outputs"] = json::array();
+    for (const auto& o : r.outputs) j["outputs"].push_back(o.generic_string());
+    return j.dump(1) + "\n";
+}
+
+bool gnuplot_available() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
+
+std::vector<fs::path> write_plots(const SweepConfig& c, const SweepResult& r,
+                                  const std::vector<HeatMap>& heat_maps) {
+    std::vector<fs::path> written;
+    const fs::path dir = c.out / "plots";
+    fs::create_directories(dir);
+    const bool have = gnuplot_available();
+    auto record = [&](const std::string& stem, bool ok) {
+        written.push_back(fs::path("plots") / (stem + ".gp"));
+        if (ok) {
+            written.push_back(fs::path("plots") / (stem + ".png"));
+            written.push_back(fs::path("plots") / (stem + ".svg"));
+        }
+    };
+    std::vector<int> threads;
+    for (const int t : c.threads)
+        if (std::find(threads.begin(), threads.end(), t) == threads.end()) threads.push_back(t);
+
+    for (const int t : threads) {
+        // Data: one block per curve (gnuplot "index"), coarse step first
+        std::vector<std::string> labels;
+        std::map<std::string, std::vector<const Point*>> curves;
+        for (const Point& p : r.points) {
+            if (p.threads != t) continue;
+            if (!curves.count(p.curve_label())) labels.push_back(p.curve_label());
+            curves[p.curve_label()].push_back(&p);
+        }
+        if (labels.empty()) continue;
+        const std::string tag = threads_tag(t);
+        const std::string dat = "curves-" + tag + ".dat";
+        std::ostringstream d;
+        d << "# seconds rmse max_abs step_label step_mm psnr_db\n";
+        for (const std::string& l : labels) {
+            d << "# " << l << "\n";
+            for (const Point* p : curves[l])
+                d << num(p->seconds.median) << ' ' << num(p->error.rmse) << ' '
+                  << num(p->error.max_abs) << ' ' << '"' << p->step_label() << '"' << ' '
+                  << (p->step_mm ? num(*p->step_mm) : "NaN") << ' ' << num(p->error.psnr_db)
+                  << "\n";
+            d << "\n\n";
+        }
+        write_text(dir / dat, d.str());
+        written.push_back(fs::path("plots") / dat);
+        const std::string title = r.scene_name + ", " + std::to_string(r.width) + "x" +
+                                  std::to_string(r.height) + ", " + threads_text(t);
+
+        // Error against time (RMSE, and max error with the 8-bit visibility line)
+        for (const bool max_err : {false, true}) {
+            const std::string stem = (max_err ? "maxerr_vs_time-" : "error_vs_time-") + tag;
+            std::ostringstream p;
+            p << "set title '" << (max_err ? "max error" : "RMSE")
+              << " against render time: " << title
+              << "'\nset logscale xy\nset grid\nset key outside right top\n"
+              << "set xlabel 'median render time (s)'\nset ylabel '"
+              << (max_err ? "max |error| (linear RGB)" : "RMSE (linear RGB)")
+              << " vs reference'\nplot ";
+            const int col = max_err ? 3 : 2;
+            for (std::size_t i = 0; i < labels.size(); ++i)
+                p << "'" << dat << "' index " << i << " using 1:" << col << " with linespoints "
+                  << style(labels[i]) << " title '" << labels[i] << "', '' index " << i
+                  << " using 1:" << col
+                  << ":4 with labels offset char 0.6,0.6 font ',7' tc 'black' notitle, ";
+            if (max_err)
+                p << kEightBitMaxError << " with lines dt 2 lc 'black' title '8-bit: 0.5/255'";
+            std::string plot = p.str();
+            if (!max_err) plot.resize(plot.size() - 2);
+            plot += "\n";
+            write_text(dir / (stem + ".gp"), terminals(stem, 1000, 650, plot));
+            record(stem, have && run_gnuplot(dir, stem + ".gp", {stem + ".png", stem + ".svg"}));
+        }
+
+        // Time against step (regular-step configurations only)
+        {
+            const std::string stem = "time_vs_step-" + tag;
+            std::ostringstream p;
+            p << "set title 'render time against step: " << title
+              << "'\nset logscale xy\nset grid\nset key outside right top\n"
+              << "set xlabel 'step (mm)'\nset ylabel 'median render time (s)'\nplot ";
+            bool any = false;
+            for (std::size_t i = 0; i < labels.size(); ++i) {
+                if (!curves[labels[i]].front()->step_mm) continue;
+                p << (any ? ", " : "") << "'" << dat << "' index " << i
+                  << " using 5:1 with linespoints " << style(labels[i]) << " title '" << labels[i]
+                  << "'";
+                any = true;
+            }
+            p << "\n";
+            if (any) {
+                write_text(dir / (stem + ".gp"), terminals(stem, 1000, 650, p.str()));
+                record(stem,
+                       have && run_gnuplot(dir, stem + ".gp", {stem + ".png", stem + ".svg"}));
+            }
+        }
+    }
+
+    // Difference heat maps on one common colour scale: the largest 99.9th percentile of the
+    // maps (a few edge pixels would otherwise make every map black); larger errors saturate
+    double vmax = 0.0;
+    std::vector<std::pair<const HeatMap*, FloatImage>> maps;
+    for (const HeatMap& h : heat_maps)
+        if (auto im = read_float_image(h.data); im && im->channels == 1) {
+            std::vector<float> sorted = im->data;
+            const std::size_t k = std::min(sorted.size() - 1, sorted.size() * 999 / 1000);
+            std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(k),
+                             sorted.end());
+            vmax = std::max(vmax, static_cast<double>(sorted[k]));
+            maps.emplace_back(&h, std::move(*im));
+        }
+    if (!(vmax > 0.0)) vmax = 1e-6;
+    for (const auto& [h, im] : maps) {
+        const std::string stem = h->file_stem;
+        const std::string raw = stem + ".f32";
+        write_text(dir / raw, std::string_view(reinterpret_cast<const char*>(im.data.data()),
+                                               im.data.size() * sizeof(float)));
+        written.push_back(fs::path("plots") / raw);
+        std::ostringstream p;
+        p << "set title \"" << r.scene_name << ": |" << h->label
+          << " - reference|\\nmax over RGB; the scale saturates at the largest 99.9th "
+             "percentile of all maps\"\nunset key\nset size ratio -1\nset xrange [-0.5:"
+          << im.width - 0.5 << "]\nset yrange [-0.5:" << im.height - 0.5
+          << "]\nunset xtics\nunset ytics\n"
+          << "set palette defined (0 '#000004', 1 '#3b0f70', 2 '#8c2981', 3 '#de4968', "
+             "4 '#fe9f6d', 5 '#fcfdbf')\nset cbrange [0:"
+          << num(vmax) << "]\nset cblabel 'absolute error (linear RGB)'\n"
+          << "plot '" << raw << "' binary array=(" << im.width << "," << im.height
+          << ") format='%float' flipy with image\n";
+        const int w = std::max(760, im.width + 260), hh = std::max(620, im.height + 140);
+        write_text(dir / (stem + ".gp"), terminals(stem, w, hh, p.str()));
+        record(stem, have && run_gnuplot(dir, stem + ".gp", {stem + ".png", stem + ".svg"}));
+    }
+    return written;
+}
+
+}  // namespace planecast::bench::detail

@@ -1,0 +1,441 @@
+// SPDX-License-Identifier: Apache-2.0 — libs/bench/src/sweep.cpp: the benchmark sweep: reference
+// renders, the timed points (each cached atomically), equal-error tables and the outputs.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "cache.hpp"
+#include "outputs.hpp"
+#include <unistd.h>
+
+#include <planecast/bench/sweep.hpp>
+#include <planecast/core/error.hpp>
+#include <planecast/core/parallel.hpp>
+#include <planecast/core/progress.hpp>
+#include <planecast/imageio/image.hpp>
+#include <planecast/scene/scene.hpp>
+#include <planecast/volume/volume_io.hpp>
+
+#ifndef PLANECAST_BENCH_BUILD_ID
+#define PLANECAST_BENCH_BUILD_ID "unknown"
+#endif
+
+namespace planecast::bench {
+
+namespace fs = std::filesystem;
+using detail::FloatImage;
+
+std::optional<Variant> parse_variant(std::string_view name) noexcept {
+    if (name == "trilinear") return Variant::Trilinear;
+    if (name == "plane") return Variant::Plane;
+    if (name == "plane-paper") return Variant::PlanePaper;
+    if (name == "plane-crossings") return Variant::PlaneCrossings;
+    return std::nullopt;
+}
+
+const char* to_string(Variant v) noexcept {
+    switch (v) {
+        case Variant::Trilinear:
+            return "trilinear";
+        case Variant::Plane:
+            return "plane";
+        case Variant::PlanePaper:
+            return "plane-paper";
+        case Variant::PlaneCrossings:
+            return "plane-crossings";
+    }
+    return "?";
+}
+
+std::string build_id() { return PLANECAST_BENCH_BUILD_ID; }
+
+std::string Point::curve_label() const {
+    std::string s = to_string(variant);
+    if (is_plane(variant)) s += std::string("/") + render::to_string(family);
+    return s + "/" + render::to_string(classification);
+}
+
+std::string Point::step_label() const {
+    return step_mm ? detail::format_number(*step_mm) : "crossings";
+}
+
+void validate(const SweepConfig& c) {
+    auto bad = [](const std::string& m) { throw Error(Errc::Usage, m); };
+    if (c.variants.empty()) bad("--samplers: the sampler set is empty");
+    if (c.families.empty()) bad("--plane-families: the plane-family set is empty");
+    if (c.steps.empty()) bad("--steps: the step list is empty");
+    for (const double s : c.steps)
+        if (!(s > 0.0) || !std::isfinite(s))
+            bad("--steps: every step must be a positive number of mm, got " +
+                detail::format_number(s));
+    if (c.classifications.empty()) bad("--classification: the set is empty");
+    if (c.threads.empty()) bad("--threads: the thread list is empty");
+    for (const int t : c.threads)
+        if (t < 0 || t > 1024) bad("--threads: each count must be in [0, 1024] (0 = all cores)");
+    if (c.repeat < 1) bad("--repeat must be >= 1");
+    if (c.reference_divisor < 2) bad("--reference-divisor must be >= 2");
+    if (c.truth_refine < 0 || c.truth_refine > 4) bad("--truth-refine must be in [0, 4]");
+    if (!(c.heatmap_step > 0.0)) bad("--heatmap-step must be > 0");
+    if (c.scene.empty()) bad("--scene is required");
+    if (c.out.empty()) bad("--out is required");
+}
+
+namespace {
+
+std::string read_text(const fs::path& p) {
+    std::error_code ec;
+    if (!fs::is_regular_file(p, ec))
+        throw Error(Errc::InputMissing, p.string() + ": no such scene file");
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    if (!in && !in.eof()) throw Error(Errc::InputMissing, p.string() + ": cannot read");
+    return ss.str();
+}
+
+// The output folder must exist (created) and accept files before any work starts
+void prepare_out(const fs::path& out, const fs::path& cache) {
+    std::error_code ec;
+    fs::create_directories(out, ec);
+    if (ec)
+        throw Error(Errc::WriteFailed,
+                    out.string() + ": cannot create the output folder (" + ec.message() + ")");
+    fs::create_directories(cache / "points", ec);
+    if (!ec) fs::create_directories(cache / "diff", ec);
+    if (ec)
+        throw Error(Errc::WriteFailed,
+                    cache.string() + ": cannot create the cache folder (" + ec.message() + ")");
+    const fs::path probe = out / (".write-probe-" + std::to_string(::getpid()));
+    {
+        std::ofstream f(probe);
+        f << "probe";
+        if (!f) throw Error(Errc::WriteFailed, out.string() + ": output folder is not writable");
+    }
+    fs::remove(probe, ec);
+}
+
+FloatImage to_image(const render::RenderResult& r) { return {r.width, r.height, 4, r.rgba}; }
+
+metrics::ImageView view(const FloatImage& im) {
+    return {im.data, im.width, im.height, im.channels};
+}
+
+// Per-pixel max |RGB difference|: the data of one heat map
+FloatImage diff_map(const FloatImage& ref, const FloatImage& test) {
+    FloatImage d{ref.width, ref.height, 1, {}};
+    d.data.resize(static_cast<std::size_t>(ref.width) * ref.height);
+    for (std::size_t i = 0; i < d.data.size(); ++i) {
+        float m = 0.0f;
+        for (int ch = 0; ch < 3; ++ch)
+            m = std::max(m, std::abs(ref.data[4 * i + ch] - test.data[4 * i + ch]));
+        d.data[i] = m;
+    }
+    return d;
+}
+
+// Reference-style render (trilinear, post-classified) at `step`, cached under `key`
+FloatImage cached_render(render::Renderer& renderer, const render::Camera& camera,
+                         const scene::Scene& sc, double step, const fs::path& file,
+                         double& seconds) {
+    if (auto im = detail::read_float_image(file)) {
+        seconds = 0.0;
+        return std::move(*im);
+    }
+    render::RenderSettings s = sc.settings;
+    s.sampler = render::SamplerKind::Trilinear;
+    s.classification = render::Classification::Post;
+    s.step_mm = step;
+    s.step_crossings = false;
+    s.threads = 0;
+    const render::RenderResult r = renderer.render(camera, sc.tf, s);
+    seconds = r.seconds;
+    FloatImage im = to_image(r);
+    detail::write_float_image(file, im);
+    return im;
+}
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string stem_safe(std::string s) {
+    for (char& ch : s)
+        if (ch == '/' || ch == ' ') ch = '-';
+    return s;
+}
+
+// The point list in sweep order: classification, sampler, family, step (coarse first), threads
+std::vector<Point> enumerate(const SweepConfig& c) {
+    std::vector<double> steps = c.steps;
+    std::sort(steps.begin(), steps.end(), std::greater<>());
+    steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
+    std::vector<Point> pts;
+    for (const auto cls : c.classifications)
+        for (const auto v : c.variants) {
+            const std::vector<render::PlaneFamily> fams =
+                is_plane(v) ? c.families
+                            : std::vector<render::PlaneFamily>{render::PlaneFamily::Most};
+            for (const auto fam : fams) {
+                std::vector<std::optional<double>> ss;
+                if (v == Variant::PlaneCrossings)
+                    ss.push_back(std::nullopt);
+                else
+                    for (const double s : steps) ss.push_back(s);
+                for (const auto& s : ss)
+                    for (const int t : c.threads) {
+                        Point p;
+                        p.variant = v;
+                        p.family = fam;
+                        p.step_mm = s;
+                        p.classification = cls;
+                        p.threads = t;
+                        pts.push_back(p);
+                    }
+            }
+        }
+    // Duplicated list entries collapse to one point
+    std::vector<Point> unique;
+    for (const Point& p : pts) {
+        const bool dup = std::any_of(unique.begin(), unique.end(), [&](const Point& q) {
+            return q.curve_label() == p.curve_label() && q.step_label() == p.step_label() &&
+                   q.threads == p.threads;
+        });
+        if (!dup) unique.push_back(p);
+    }
+    return unique;
+}
+
+render::RenderSettings settings_for(const scene::Scene& sc, const Point& p) {
+    render::RenderSettings s = sc.settings;
+    s.sampler = is_plane(p.variant) ? render::SamplerKind::Plane : render::SamplerKind::Trilinear;
+    s.plane_interp = p.variant == Variant::PlanePaper ? render::PlaneInterp::Paper
+                                                      : render::PlaneInterp::Bilinear;
+    s.plane_family = p.family;
+    s.step_crossings = p.variant == Variant::PlaneCrossings;
+    if (p.step_mm) s.step_mm = *p.step_mm;
+    s.classification = p.classification;
+    s.threads = p.threads;
+    return s;
+}
+
+std::vector<SpeedupTable> speedup_tables(const SweepConfig& c, const std::vector<Point>& pts) {
+    std::vector<SpeedupTable> tables;
+    for (const auto cls : c.classifications)
+        for (const int t : c.threads) {
+            // One curve per configuration, in sweep order (coarse step first)
+            std::map<std::string, Curve> rmse_curves, max_curves;
+            std::vector<std::string> order;
+            for (const Point& p : pts) {
+                if (p.classification != cls || p.threads != t) continue;
+                const std::string l = p.curve_label();
+                if (!rmse_curves.count(l)) order.push_back(l);
+                rmse_curves[l].label = l;
+                rmse_curves[l].points.push_back({p.seconds.median, p.error.rmse});
+                max_curves[l].label = l;
+                max_curves[l].points.push_back({p.seconds.median, p.error.max_abs});
+            }
+            std::vector<Curve> tri, plane, tri_max, plane_max;
+            for (const std::string& l : order) {
+                const bool is_tri = l.rfind("trilinear", 0) == 0;
+                (is_tri ? tri : plane).push_back(rmse_curves[l]);
+                (is_tri ? tri_max : plane_max).push_back(max_curves[l]);
+            }
+            if (tri.empty() || plane.empty()) continue;
+            SpeedupTable tab;
+            tab.classification = cls;
+            tab.threads = t;
+            tab.rows = equal_error_speedup(tri, plane, common_error_levels(tri, plane, 6));
+            tab.eight_bit_trilinear = time_at_error(tri_max, kEightBitMaxError);
+            tab.eight_bit_plane = time_at_error(plane_max, kEightBitMaxError);
+            tables.push_back(std::move(tab));
+        }
+    return tables;
+}
+
+void write_png(const fs::path& p, const FloatImage& im) {
+    imageio::Image out = imageio::Image::make(im.width, im.height, 4, imageio::PixelType::U8);
+    auto srgb = [](float v) {
+        const float x = std::clamp(v, 0.0f, 1.0f);
+        return x <= 0.0031308f ? 12.92f * x : 1.055f * std::pow(x, 1.0f / 2.4f) - 0.055f;
+    };
+    const std::size_t n = static_cast<std::size_t>(im.width) * im.height;
+    for (std::size_t i = 0; i < n; ++i) {
+        const float a = im.data[4 * i + 3], inv = a > 0.0f ? 1.0f / a : 0.0f;
+        for (int ch = 0; ch < 3; ++ch)
+            out.u8[4 * i + ch] =
+                static_cast<std::uint8_t>(std::lround(255.0f * srgb(im.data[4 * i + ch] * inv)));
+        out.u8[4 * i + 3] =
+            static_cast<std::uint8_t>(std::lround(255.0f * std::clamp(a, 0.f, 1.f)));
+    }
+    imageio::write_image(p, out);
+}
+
+}  // namespace
+
+SweepResult run_sweep(const SweepConfig& c) {
+    validate(c);
+    const fs::path cache = c.cache.empty() ? c.out / "cache" : c.cache;
+    prepare_out(c.out, cache);
+    SweepResult res;
+    res.build_id = build_id();
+    res.scene_name = c.scene.stem().string();
+
+    // Scene, volume and camera; the cache key starts from their content and the build
+    const std::string text = read_text(c.scene);
+    const scene::Scene sc = scene::parse_scene(text, c.scene.string(), c.scene.parent_path());
+    const core::Volume vol = volume::read_volume(sc.volume);
+    const render::Camera camera = scene::resolve_camera(sc.camera, vol.geometry());
+    res.width = sc.settings.width;
+    res.height = sc.settings.height;
+    res.volume_voxels = vol.geometry().voxel_count();
+    const std::string base = "planecast-bench cache v1\nbuild " + res.build_id + "\nscene\n" +
+                             text + "\nvolume " + detail::volume_hash(vol) + "\n";
+    render::Renderer renderer(vol);
+
+    // Reference (SPEC §7) and its convergence check at half its step (acceptance 3)
+    const double min_step = *std::min_element(c.steps.begin(), c.steps.end());
+    ReferenceInfo& ref = res.reference;
+    ref.step_mm = min_step / c.reference_divisor;
+    ref.check_step_mm = ref.step_mm / 2.0;
+    const std::string ref_key =
+        detail::key_of(base + "reference " + detail::format_number(ref.step_mm));
+    const std::string check_key =
+        detail::key_of(base + "reference " + detail::format_number(ref.check_step_mm));
+    std::fprintf(stderr, "planecast-bench: %s: reference (trilinear, post) at %s mm\n",
+                 res.scene_name.c_str(), detail::format_number(ref.step_mm).c_str());
+    const FloatImage ref_img =
+        cached_render(renderer, camera, sc, ref.step_mm, cache / (ref_key + ".ref"), ref.seconds);
+    const FloatImage check_img = cached_render(renderer, camera, sc, ref.check_step_mm,
+                                               cache / (check_key + ".ref"), ref.check_seconds);
+    ref.check = metrics::compare(view(check_img), view(ref_img));
+
+    // Analytic truth: the phantom sampled on a finer grid over the same domain, rendered alike
+    std::optional<FloatImage> truth_img;
+    std::string truth_tag = "no truth";
+    if (c.truth) {
+        core::Geometry g = vol.geometry();
+        int refine = c.truth_refine;
+        if (refine == 0) refine = g.voxel_count() * 8 <= (std::int64_t{1} << 27) ? 2 : 1;
+        for (int a = 0; a < 3; ++a)
+            if (g.extent[a] > 1) g.extent[a] = (g.extent[a] - 1) * refine + 1;
+        g.spacing = {g.spacing.x / refine, g.spacing.y / refine, g.spacing.z / refine};
+        ref.truth = c.truth;
+        ref.truth_refine = refine;
+        ref.truth_extent = g.extent;
+        truth_tag = std::string("truth ") + phantom::to_string(*c.truth) + " refine " +
+                    std::to_string(refine);
+        const fs::path file =
+            cache /
+            (detail::key_of(base + truth_tag + " " + detail::format_number(ref.step_mm)) + ".ref");
+        truth_img = detail::read_float_image(file);
+        if (!truth_img) {
+            std::fprintf(stderr, "planecast-bench: %s: analytic %s truth on %lldx%lldx%lld\n",
+                         res.scene_name.c_str(), phantom::to_string(*c.truth),
+                         static_cast<long long>(g.extent[0]), static_cast<long long>(g.extent[1]),
+                         static_cast<long long>(g.extent[2]));
+            const core::Volume tv = phantom::sample(*c.truth, g);
+            render::Renderer truth_renderer(tv);
+            double secs = 0.0;
+            truth_img = cached_render(truth_renderer, camera, sc, ref.step_mm, file, secs);
+        }
+        ref.vs_truth = metrics::compare(view(*truth_img), view(ref_img));
+    }
+
+    // The sweep: each point is timed, compared and cached on its own
+    const std::string point_base = base + "reference " + detail::format_number(ref.step_mm) + "\n" +
+                                   truth_tag + "\nrepeat " + std::to_string(c.repeat) + "\n";
+    std::vector<double> steps_desc = c.steps;
+    const double heat_step =
+        *std::min_element(steps_desc.begin(), steps_desc.end(), [&](double a, double b) {
+            return std::abs(std::log(a / c.heatmap_step)) < std::abs(std::log(b / c.heatmap_step));
+        });
+    std::vector<Point> todo = enumerate(c);
+    std::vector<detail::HeatMap> heat_maps;
+    core::Progress progress("planecast-bench " + res.scene_name,
+                            static_cast<std::int64_t>(todo.size()));
+    for (Point& p : todo) {
+        const std::string id =
+            p.curve_label() + " step " + p.step_label() + " threads " + std::to_string(p.threads);
+        p.key = detail::key_of(point_base + id);
+        const fs::path pfile = cache / "points" / (p.key + ".json");
+        const fs::path dfile = cache / "diff" / (p.key + ".bin");
+        const bool want_heat =
+            p.threads == c.threads.front() && (!p.step_mm || *p.step_mm == heat_step);
+        if (want_heat)
+            heat_maps.push_back(
+                {p.curve_label() + " @ " +
+                     (p.step_mm ? p.step_label() + " mm" : std::string("crossings")),
+                 "heat-" + stem_safe(p.curve_label()) + "-" + p.step_label(), dfile});
+        // Cached: a complete point file was renamed into place after its diff map
+        if (std::ifstream in(pfile); in) {
+            try {
+                Point q = detail::point_from_json(nlohmann::json::parse(in));
+                q.cached = true;
+                res.points.push_back(q);
+                ++res.from_cache;
+                progress.advance();
+                continue;
+            } catch (const std::exception&) {
+                // unreadable cache entry: recompute it
+            }
+        }
+        if (c.max_points >= 0 && res.computed >= c.max_points) {
+            res.complete = false;
+            break;
+        }
+        // Warm-up, then the timed renders
+        const render::RenderSettings s = settings_for(sc, p);
+        render::RenderResult r = renderer.render(camera, sc.tf, s);
+        p.prepare_seconds = r.prepare_seconds;
+        std::vector<double> times;
+        for (int i = 0; i < c.repeat; ++i) {
+            r = renderer.render(camera, sc.tf, s);
+            times.push_back(r.seconds);
+        }
+        p.seconds = {median(times), *std::min_element(times.begin(), times.end()),
+                     *std::max_element(times.begin(), times.end())};
+        p.samples = r.samples;
+        p.threads_used = r.threads;
+        p.samples_per_second = p.seconds.median > 0 ? r.samples / p.seconds.median : 0.0;
+        const FloatImage img = to_image(r);
+        p.error = metrics::compare(view(ref_img), view(img));
+        p.error_check = metrics::compare(view(check_img), view(img));
+        if (truth_img) p.truth_error = metrics::compare(view(*truth_img), view(img));
+        if (want_heat) detail::write_float_image(dfile, diff_map(ref_img, img));
+        detail::write_text(pfile, detail::to_json(p).dump(1));
+        res.points.push_back(p);
+        ++res.computed;
+        progress.advance();
+    }
+
+    // Tables and outputs (also for a partial sweep, marked incomplete)
+    res.speedup = speedup_tables(c, res.points);
+    std::vector<detail::HeatMap> ready;
+    for (const auto& h : heat_maps)
+        if (fs::exists(h.data)) ready.push_back(h);
+    fs::create_directories(c.out / "images");
+    write_png(c.out / "images" / "reference.png", ref_img);
+    res.outputs.push_back("images/reference.png");
+    if (truth_img) {
+        write_png(c.out / "images" / "truth.png", *truth_img);
+        res.outputs.push_back("images/truth.png");
+    }
+    if (c.plots) {
+        const auto plots = detail::write_plots(c, res, ready);
+        res.outputs.insert(res.outputs.end(), plots.begin(), plots.end());
+    }
+    res.outputs.push_back("results.csv");
+    res.outputs.push_back("results.json");
+    res.outputs.push_back("results.md");
+    detail::write_text(c.out / "results.md", detail::results_md(res));
+    detail::write_text(c.out / "results.csv", detail::results_csv(res));
+    detail::write_text(c.out / "results.json", detail::results_json(c, res));
+    return res;
+}
+
+}  // namespace planecast::bench

@@ -1,0 +1,196 @@
+// SPDX-License-Identifier: Apache-2.0 — libs/dicom/src/write_derived_objects.cpp: Secondary
+// Capture (PS3.3 A.8.1) of RGB renders and Encapsulated PDF (A.45.1), joined to the source study.
+#include <algorithm>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <string_view>
+
+#include <dcmtk/config/osconfig.h>
+#include <dcmtk/dcmdata/dcdeftag.h>
+#include <dcmtk/dcmdata/dcfilefo.h>
+#include <dcmtk/dcmdata/dcuid.h>
+
+#include <planecast/core/error.hpp>
+#include <planecast/dicom/derived.hpp>
+
+namespace planecast::dicom {
+namespace {
+
+namespace fs = std::filesystem;
+__extension__ using u128 = unsigned __int128;
+
+// FNV-1a over 128 bits (as derive_uid in write_common.cpp): UIDs from content, no clock/host
+std::string hash_uid(std::string_view key) {
+    const u128 prime = (u128{1} << 88) | 0x13b;
+    u128 h = (u128{0x6c62272e07bb0142ULL} << 64) | 0x62b821756295c58dULL;
+    for (unsigned char c : key) {
+        h ^= c;
+        h *= prime;
+    }
+    std::string digits;
+    do {
+        digits.push_back(static_cast<char>('0' + static_cast<int>(h % 10)));
+        h /= 10;
+    } while (h != 0);
+    std::reverse(digits.begin(), digits.end());
+    return "2.25." + digits;  // PS3.5 B.2
+}
+
+void put(DcmItem& ds, const DcmTagKey& tag, const std::string& value, const fs::path& file) {
+    const OFCondition c = ds.putAndInsertString(tag, value.c_str());
+    if (c.bad())
+        throw Error(Errc::WriteFailed,
+                    file.string() + ": cannot set " + DcmTag(tag).getTagName() + ": " + c.text());
+}
+
+void put_u16(DcmItem& ds, const DcmTagKey& tag, Uint16 value, const fs::path& file) {
+    const OFCondition c = ds.putAndInsertUint16(tag, value);
+    if (c.bad())
+        throw Error(Errc::WriteFailed,
+                    file.string() + ": cannot set " + DcmTag(tag).getTagName() + ": " + c.text());
+}
+
+// Patient, General Study, SOP Common and both equipment modules, shared by SC and PDF
+void put_common(DcmItem& ds, const SourceStudy& src, const DerivedOptions& o, const char* sop_class,
+                const std::string& sop_uid, const fs::path& file) {
+    // SOP Common (C.12.1): the character set only when copied names may need it
+    if (o.copy_patient && !src.character_set.empty())
+        put(ds, DCM_SpecificCharacterSet, src.character_set, file);
+    put(ds, DCM_SOPClassUID, sop_class, file);
+    put(ds, DCM_SOPInstanceUID, sop_uid, file);
+    // Patient (C.7.1.1) and General Study (C.7.2.1): copied only on request (docs/report.md);
+    // otherwise the pseudonym, and the type 2 attributes present but empty
+    const bool copy = o.copy_patient;
+    put(ds, DCM_PatientName, copy ? src.phi_patient_name : "PSEUDONYM^" + o.pseudonym, file);
+    put(ds, DCM_PatientID, copy ? src.phi_patient_id : o.pseudonym, file);
+    put(ds, DCM_PatientBirthDate, copy ? src.phi_birth_date : "", file);
+    put(ds, DCM_PatientSex, copy ? src.phi_sex : "", file);
+    put(ds, DCM_StudyInstanceUID, src.study_uid, file);
+    put(ds, DCM_StudyDate, copy ? src.phi_study_date : "", file);
+    put(ds, DCM_StudyTime, copy ? src.phi_study_time : "", file);
+    put(ds, DCM_ReferringPhysicianName, copy ? src.phi_referring : "", file);
+    put(ds, DCM_StudyID, copy ? src.phi_study_id : o.pseudonym.substr(0, 16), file);
+    put(ds, DCM_AccessionNumber, copy ? src.phi_accession : "", file);
+    // General Equipment (C.7.5.1) and SC Equipment (C.8.6.1): workstation-made (WSD)
+    put(ds, DCM_Manufacturer, "planecast", file);
+    put(ds, DCM_SoftwareVersions, o.software_version, file);
+    put(ds, DCM_ConversionType, "WSD", file);
+}
+
+void save(DcmFileFormat& ff, const fs::path& file) {
+    const OFCondition c = ff.saveFile(file.c_str(), EXS_LittleEndianExplicit, EET_ExplicitLength,
+                                      EGL_recalcGL, EPD_withoutPadding, 0, 0, EWM_createNewMeta);
+    if (c.bad()) throw Error(Errc::WriteFailed, file.string() + ": " + c.text());
+}
+
+std::string number_name(const char* prefix, int n) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%s_%04d.dcm", prefix, n);
+    return buf;
+}
+
+}  // namespace
+
+DerivedSummary write_derived_series(const SourceStudy& src, std::span<const RgbImage> images,
+                                    const fs::path& pdf, const DerivedOptions& o,
+                                    const fs::path& dir) {
+    DerivedSummary out;
+    const std::string base =
+        src.study_uid + "\n" + src.series_description + "\n" + o.series_description + "\n";
+    out.sc_series_uid = hash_uid(base + "sc-series");
+
+    // Secondary Capture Image (A.8.1): one file per render
+    for (std::size_t i = 0; i < images.size(); ++i) {
+        const RgbImage& im = images[i];
+        const std::string name = number_name("SC", static_cast<int>(i + 1));
+        const fs::path file = dir / name;
+        if (im.width <= 0 || im.height <= 0 || im.width > 65535 || im.height > 65535 ||
+            im.rgb.size() != static_cast<std::size_t>(im.width) * im.height * 3)
+            throw Error(Errc::Internal, file.string() + ": image size does not match its pixels");
+        std::string content(im.rgb.begin(), im.rgb.end());
+        const std::string sop_uid =
+            hash_uid(base + "sc " + std::to_string(i) + "\n" + im.comment + "\n" + content);
+        DcmFileFormat ff;
+        DcmDataset& ds = *ff.getDataset();
+        put_common(ds, src, o, UID_SecondaryCaptureImageStorage, sop_uid, file);
+        // General Series (C.7.3.1): OT, the modality of a workstation-made image
+        put(ds, DCM_Modality, "OT", file);
+        put(ds, DCM_SeriesInstanceUID, out.sc_series_uid, file);
+        put(ds, DCM_SeriesNumber, std::to_string(o.series_number), file);
+        put(ds, DCM_SeriesDescription, o.series_description, file);
+        // Laterality is type 2C for paired parts; BodyPartExamined (not PHI) says which part
+        if (src.body_part.empty())
+            put(ds, DCM_Laterality, "", file);
+        else
+            put(ds, DCM_BodyPartExamined, src.body_part, file);
+        // General Image (C.7.6.1): no patient orientation for a 3-D render (type 2C, empty)
+        put(ds, DCM_InstanceNumber, std::to_string(i + 1), file);
+        put(ds, DCM_PatientOrientation, "", file);
+        put(ds, DCM_ImageType, "DERIVED\\SECONDARY", file);
+        put(ds, DCM_BurnedInAnnotation, "NO", file);
+        if (!im.comment.empty()) put(ds, DCM_ImageComments, im.comment, file);
+        // Image Pixel (C.7.6.3): 8-bit RGB, colour-by-pixel
+        put_u16(ds, DCM_SamplesPerPixel, 3, file);
+        put(ds, DCM_PhotometricInterpretation, "RGB", file);
+        put_u16(ds, DCM_PlanarConfiguration, 0, file);
+        put_u16(ds, DCM_Rows, static_cast<Uint16>(im.height), file);
+        put_u16(ds, DCM_Columns, static_cast<Uint16>(im.width), file);
+        put_u16(ds, DCM_BitsAllocated, 8, file);
+        put_u16(ds, DCM_BitsStored, 8, file);
+        put_u16(ds, DCM_HighBit, 7, file);
+        put_u16(ds, DCM_PixelRepresentation, 0, file);
+        const OFCondition c = ds.putAndInsertUint8Array(DCM_PixelData, im.rgb.data(),
+                                                        static_cast<unsigned long>(im.rgb.size()));
+        if (c.bad()) throw Error(Errc::WriteFailed, file.string() + ": PixelData: " + c.text());
+        save(ff, file);
+        out.files.push_back(name);
+    }
+
+    // Encapsulated PDF (A.45.1): its own series, modality DOC
+    if (!pdf.empty()) {
+        std::ifstream in(pdf, std::ios::binary);
+        const std::string bytes((std::istreambuf_iterator<char>(in)),
+                                std::istreambuf_iterator<char>());
+        if (!in && !in.eof()) throw Error(Errc::InputMissing, pdf.string() + ": cannot read");
+        if (bytes.empty()) throw Error(Errc::WriteFailed, pdf.string() + ": the PDF is empty");
+        const std::string name = number_name("DOC", 1);
+        const fs::path file = dir / name;
+        out.pdf_series_uid = hash_uid(base + "pdf-series");
+        DcmFileFormat ff;
+        DcmDataset& ds = *ff.getDataset();
+        put_common(ds, src, o, UID_EncapsulatedPDFStorage, hash_uid(base + "pdf\n" + bytes), file);
+        // Encapsulated Document Series (C.24.1)
+        put(ds, DCM_Modality, "DOC", file);
+        put(ds, DCM_SeriesInstanceUID, out.pdf_series_uid, file);
+        put(ds, DCM_SeriesNumber, std::to_string(o.series_number + 1), file);
+        put(ds, DCM_SeriesDescription, o.series_description, file);
+        // Encapsulated Document (C.24.2)
+        put(ds, DCM_InstanceNumber, "1", file);
+        put(ds, DCM_ContentDate, "", file);
+        put(ds, DCM_ContentTime, "", file);
+        put(ds, DCM_AcquisitionDateTime, "", file);
+        put(ds, DCM_BurnedInAnnotation, "NO", file);
+        put(ds, DCM_DocumentTitle, o.document_title, file);
+        {
+            const OFCondition c = ds.insertEmptyElement(DCM_ConceptNameCodeSequence);
+            if (c.bad()) throw Error(Errc::WriteFailed, file.string() + ": " + c.text());
+        }
+        put(ds, DCM_MIMETypeOfEncapsulatedDocument, "application/pdf", file);
+        const OFCondition c1 = ds.putAndInsertUint32(DCM_EncapsulatedDocumentLength,
+                                                     static_cast<Uint32>(bytes.size()));
+        if (c1.bad()) throw Error(Errc::WriteFailed, file.string() + ": " + c1.text());
+        // OB of even length: a trailing NUL pads an odd-length PDF (PS3.3 C.24.2.1)
+        std::string padded = bytes;
+        if (padded.size() % 2 != 0) padded.push_back('\0');
+        const OFCondition c2 = ds.putAndInsertUint8Array(
+            DCM_EncapsulatedDocument, reinterpret_cast<const Uint8*>(padded.data()),
+            static_cast<unsigned long>(padded.size()));
+        if (c2.bad()) throw Error(Errc::WriteFailed, file.string() + ": " + c2.text());
+        save(ff, file);
+        out.files.push_back(name);
+    }
+    return out;
+}
+
+}  // namespace planecast::dicom

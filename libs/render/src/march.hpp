@@ -1,0 +1,501 @@
+// SPDX-License-Identifier: Apache-2.0 — libs/render/src/march.hpp: the ray loop. Fields, the
+// trilinear, plane and crossings cursors, per-ray clipping and the compositors, all inline
+// templates so that each image gets one fully specialised loop (STYLE §3.6).
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include <planecast/core/geometry.hpp>
+#include <planecast/render/camera.hpp>
+#include <planecast/render/render.hpp>
+
+namespace planecast::render::detail {
+
+// ---- values -------------------------------------------------------------------------------
+
+/// Opacity-weighted RGBA of the pre-classified field (raw 0..255 units until the compositor).
+struct Vec4 {
+    float r, g, b, a;
+};
+inline Vec4 operator+(Vec4 x, Vec4 y) noexcept {
+    return {x.r + y.r, x.g + y.g, x.b + y.b, x.a + y.a};
+}
+inline Vec4 operator-(Vec4 x, Vec4 y) noexcept {
+    return {x.r - y.r, x.g - y.g, x.b - y.b, x.a - y.a};
+}
+inline Vec4 operator*(float w, Vec4 x) noexcept { return {w * x.r, w * x.g, w * x.b, w * x.a}; }
+inline float lerp(float a, float b, float w) noexcept { return a + w * (b - a); }
+inline Vec4 lerp(Vec4 a, Vec4 b, float w) noexcept { return a + w * (b - a); }
+
+/// Index-space layout: x fastest. `off` is the neighbour offset along an axis (0 when the
+/// extent is 1, so every tap reads a valid voxel); `cmax` the largest cell index.
+struct Grid {
+    int ext[3];
+    std::int64_t stride[3];
+    std::int64_t off[3];
+    int cmax[3];
+    float lo[3], hi[3];  ///< domain [0, E-1], or [-0.5, 0.5] for an extent of 1
+};
+
+template <class T>
+struct ScalarField {
+    using Value = float;
+    const T* p;
+    float load(std::int64_t i) const noexcept { return static_cast<float>(p[i]); }
+    void prefetch(std::int64_t i) const noexcept { __builtin_prefetch(p + i); }
+};
+struct RgbaField {
+    using Value = Vec4;
+    const std::array<std::uint8_t, 4>* p;
+    Vec4 load(std::int64_t i) const noexcept {
+        const auto& q = p[i];
+        return {static_cast<float>(q[0]), static_cast<float>(q[1]), static_cast<float>(q[2]),
+                static_cast<float>(q[3])};
+    }
+    void prefetch(std::int64_t i) const noexcept { __builtin_prefetch(p + i); }
+};
+
+inline int cell_of(float x, int cmax) noexcept {
+    return std::clamp(static_cast<int>(x), 0, cmax);  // x >= -0.5 here: truncation = floor
+}
+
+/// 8-tap trilinear interpolation at a continuous index (clamped to the grid's cells).
+template <class F>
+inline typename F::Value trilinear(const F& f, const Grid& g, float x, float y, float z) noexcept {
+    const int i = cell_of(x, g.cmax[0]), j = cell_of(y, g.cmax[1]), k = cell_of(z, g.cmax[2]);
+    const float fx = x - static_cast<float>(i), fy = y - static_cast<float>(j),
+                fz = z - static_cast<float>(k);
+    const std::int64_t b = i + j * g.stride[1] + k * g.stride[2];
+    const std::int64_t ox = g.off[0], oy = g.off[1], oz = g.off[2];
+    const auto c00 = lerp(f.load(b), f.load(b + ox), fx);
+    const auto c10 = lerp(f.load(b + oy), f.load(b + oy + ox), fx);
+    const auto c01 = lerp(f.load(b + oz), f.load(b + oz + ox), fx);
+    const auto c11 = lerp(f.load(b + oz + oy), f.load(b + oz + oy + ox), fx);
+    return lerp(lerp(c00, c10, fy), lerp(c01, c11, fy), fz);
+}
+
+/// One plane family: `a` the normal axis, (u, v) the in-plane axes in cyclic order.
+struct PlaneAxes {
+    int a, u, v;
+    std::int64_t st_a, st_u, st_v, off_u, off_v;
+    int cmax_u, cmax_v;
+};
+inline PlaneAxes plane_axes(const Grid& g, int a) noexcept {
+    const int u = (a + 1) % 3, v = (a + 2) % 3;
+    return {a,           u,        v,        g.stride[a], g.stride[u],
+            g.stride[v], g.off[u], g.off[v], g.cmax[u],   g.cmax[v]};
+}
+
+/// Value at in-plane position (u, v) on plane `j` of the family: bilinear (4 taps) or the
+/// paper's eq. 10, I0 + (I1 - I0)·fu + (I3 - I0)·fv (3 taps, exact on linear fields only).
+template <bool kPaper, class F>
+inline typename F::Value in_plane(const F& f, const PlaneAxes& pa, int j, float u,
+                                  float v) noexcept {
+    const int iu = cell_of(u, pa.cmax_u), iv = cell_of(v, pa.cmax_v);
+    const float fu = u - static_cast<float>(iu), fv = v - static_cast<float>(iv);
+    const std::int64_t b = j * pa.st_a + iu * pa.st_u + iv * pa.st_v;
+    const auto i0 = f.load(b);
+    const auto i1 = f.load(b + pa.off_u);
+    const auto i3 = f.load(b + pa.off_v);
+    if constexpr (kPaper) {
+        return i0 + fu * (i1 - i0) + fv * (i3 - i0);
+    } else {
+        const auto i2 = f.load(b + pa.off_u + pa.off_v);
+        return lerp(lerp(i0, i1, fu), lerp(i3, i2, fu), fv);
+    }
+}
+
+// ---- per-ray setup ------------------------------------------------------------------------
+
+/// A ray clipped to the domain (the reconstruction's support) and to near plane and clips (the
+/// sampled segment), in index space; t in LPS mm from the ray origin.
+struct RaySetup {
+    bool hit = false;
+    double t_in = 0, t_out = 0;          ///< sampled segment
+    double t_dom_in = 0, t_dom_out = 0;  ///< the whole line inside the domain
+    int face_in = -1, face_out = -1;     ///< axis of the face at the domain entry/exit
+    core::Vec3 o, d;                     ///< index-space origin, direction per mm
+};
+
+inline void clip_half_space(const core::Ray& r, core::Vec3 point, core::Vec3 normal, double& t0,
+                            double& t1) noexcept {
+    const double nd = core::dot(normal, r.direction);
+    const double c = core::dot(normal, point - r.origin);
+    if (nd == 0.0) {
+        if (c > 0.0) t1 = -1.0, t0 = 1.0;  // origin outside, parallel: nothing kept
+        return;
+    }
+    const double t = c / nd;
+    if (nd > 0.0)
+        t0 = std::max(t0, t);
+    else
+        t1 = std::min(t1, t);
+}
+
+inline RaySetup setup_ray(const Grid& g, const core::Affine& p2i, const core::Ray& r,
+                          const Effects& fx) noexcept {
+    RaySetup rs;
+    rs.o = p2i.apply(r.origin);
+    rs.d = p2i.apply_vector(r.direction);
+    double t0 = -std::numeric_limits<double>::infinity(), t1 = -t0;
+    bool moving = false;
+    for (int a = 0; a < 3; ++a) {
+        const double lo = g.lo[a], hi = g.hi[a], o = rs.o[a], d = rs.d[a];
+        if (std::abs(d) < 1e-12) {  // parallel to this slab (also -0.0): inside or miss
+            if (!(o >= lo && o <= hi)) return rs;
+            continue;
+        }
+        moving = true;
+        double ta = (lo - o) / d, tb = (hi - o) / d;
+        if (ta > tb) std::swap(ta, tb);
+        if (ta > t0) t0 = ta, rs.face_in = a;
+        if (tb < t1) t1 = tb, rs.face_out = a;
+    }
+    if (!moving || !(t0 <= t1)) return rs;
+    rs.t_dom_in = t0;
+    rs.t_dom_out = t1;
+    // Near plane (t >= 0) and the scene's clips narrow the sampled segment only
+    double s0 = std::max(t0, 0.0), s1 = t1;
+    if (fx.clip_box) {
+        for (int a = 0; a < 3; ++a) {
+            core::Vec3 n{};
+            n[a] = 1.0;
+            clip_half_space(r, fx.clip_box->min, n, s0, s1);
+            clip_half_space(r, fx.clip_box->max, -n, s0, s1);
+        }
+    }
+    for (const ClipPlane& p : fx.clip_planes) clip_half_space(r, p.point, p.normal, s0, s1);
+    if (!(s0 <= s1)) return rs;
+    rs.t_in = s0;
+    rs.t_out = s1;
+    rs.hit = true;
+    return rs;
+}
+
+/// The float frame of the sampled segment: p(tau) = p0 + tau·d, tau in [0, tau_end].
+struct RayFrame {
+    float p0[3], d[3];
+    float tau_end;
+    float offset;  ///< first regular sample at tau = offset (jitter), in [0, step)
+};
+inline RayFrame make_frame(const Grid& g, const RaySetup& rs, float offset) noexcept {
+    RayFrame f;
+    const core::Vec3 p = rs.o + rs.t_in * rs.d;
+    for (int a = 0; a < 3; ++a) {
+        f.p0[a] = std::clamp(static_cast<float>(p[a]), g.lo[a], g.hi[a]);
+        f.d[a] = static_cast<float>(rs.d[a]);
+    }
+    // A segment starting on a domain face starts exactly on it (no crossing is lost)
+    if (rs.t_in == rs.t_dom_in && rs.face_in >= 0) {
+        const int a = rs.face_in;
+        f.p0[a] = rs.d[a] > 0 ? g.lo[a] : g.hi[a];
+    }
+    f.tau_end = static_cast<float>(rs.t_out - rs.t_in);
+    f.offset = offset;
+    return f;
+}
+
+// ---- cursors ------------------------------------------------------------------------------
+// A cursor reconstructs the samples of one ray. run(ta, tb, c) emits every sample whose tau is
+// in [ta, tb] and not yet emitted, in order, calling c(tau, dt, value); it returns false when
+// the consumer asked to stop. margin() is how far (mm) a sample's value reaches along the ray.
+
+/// Samples at tau = offset + s·step, computed from s (never accumulated).
+class RegularSteps {
+public:
+    RegularSteps(float step, float offset, float tau_end) noexcept
+        : m_step(step), m_inv(1.0f / step), m_off(offset), m_end(tau_end) {}
+    int first(float ta) const noexcept {
+        const float s = std::ceil((ta - m_off) * m_inv);
+        return std::max(m_next, s > 0.0f ? static_cast<int>(s) : 0);
+    }
+    float tau(int s) const noexcept { return m_off + static_cast<float>(s) * m_step; }
+    float end(float tb) const noexcept { return std::min(tb, m_end); }
+    float step() const noexcept { return m_step; }
+    int m_next = 0;
+
+private:
+    float m_step, m_inv, m_off, m_end;
+};
+
+template <class F>
+class TrilinearCursor {
+public:
+    using Value = typename F::Value;
+    static constexpr bool kVariableStep = false;
+    TrilinearCursor(const F& f, const Grid& g, const RaySetup&, const RayFrame& fr, float step,
+                    PlaneFamily)
+        : m_f(f), m_g(g), m_fr(fr), m_steps(step, fr.offset, fr.tau_end) {}
+    float margin() const noexcept { return 0.0f; }
+
+    template <class C>
+    bool run(float ta, float tb, C& consume) noexcept {
+        const float end = m_steps.end(tb);
+        int s = m_steps.first(ta);
+        bool go = true;
+        for (float tau = m_steps.tau(s); tau <= end; tau = m_steps.tau(++s)) {
+            const float x = m_fr.p0[0] + tau * m_fr.d[0];
+            const float y = m_fr.p0[1] + tau * m_fr.d[1];
+            const float z = m_fr.p0[2] + tau * m_fr.d[2];
+            if (!consume(tau, m_steps.step(), trilinear(m_f, m_g, x, y, z))) {
+                go = false;
+                ++s;
+                break;
+            }
+        }
+        m_steps.m_next = s;
+        return go;
+    }
+
+private:
+    F m_f;
+    const Grid& m_g;
+    RayFrame m_fr;
+    RegularSteps m_steps;
+};
+
+/// Chooses the plane family for a ray (SPEC §6): `most` = largest |d_index|, `fewest` =
+/// smallest non-zero, x/y/z fixed with fallback to `most` when the ray is parallel to it.
+inline int choose_family(const Grid& g, const float d[3], PlaneFamily policy) noexcept {
+    const float dmax = std::max({std::abs(d[0]), std::abs(d[1]), std::abs(d[2])});
+    auto usable = [&](int a) { return g.ext[a] >= 2 && std::abs(d[a]) > 1e-6f * dmax; };
+    int most = -1;
+    for (int a = 0; a < 3; ++a)
+        if (usable(a) && (most < 0 || std::abs(d[a]) > std::abs(d[most]))) most = a;
+    if (most < 0) {  // every moving axis has extent 1: the field is constant along the ray
+        most = 0;
+        for (int a = 1; a < 3; ++a)
+            if (std::abs(d[a]) > std::abs(d[most])) most = a;
+        return most;
+    }
+    switch (policy) {
+        case PlaneFamily::Most:
+            return most;
+        case PlaneFamily::Fewest: {
+            int few = most;
+            for (int a = 0; a < 3; ++a)
+                if (usable(a) && std::abs(d[a]) < std::abs(d[few])) few = a;
+            return few;
+        }
+        case PlaneFamily::X:
+            return usable(0) ? 0 : most;
+        case PlaneFamily::Y:
+            return usable(1) ? 1 : most;
+        case PlaneFamily::Z:
+            return usable(2) ? 2 : most;
+    }
+    return most;
+}
+
+/// The plane reconstruction along one ray: knots at the domain entry and exit (values
+/// interpolated in their face's plane) and at every crossing of the family's planes (t_j from
+/// j directly); the value between two knots is the linear blend of theirs.
+template <class F, bool kPaper>
+class PlaneLine {
+public:
+    using Value = typename F::Value;
+    PlaneLine(const F& f, const Grid& g, const RaySetup& rs, const RayFrame& fr,
+              PlaneFamily policy) noexcept
+        : m_f(f), m_fr(fr) {
+        const int a = choose_family(g, fr.d, policy);
+        m_pa = plane_axes(g, a);
+        m_da = fr.d[a];
+        m_inv_da = 1.0f / m_da;
+        // Domain ends of the full line, interpolated in their own face's plane
+        const Value v_in = face_value(g, rs, rs.t_dom_in, rs.face_in, true);
+        const Value v_out = face_value(g, rs, rs.t_dom_out, rs.face_out, false);
+        const float a_in = axis_at(rs, rs.t_dom_in, g, a);
+        const float a_out = axis_at(rs, rs.t_dom_out, g, a);
+        if (a_in <= a_out)
+            m_alo = a_in, m_ahi = a_out, m_vlo = v_in, m_vhi = v_out;
+        else
+            m_alo = a_out, m_ahi = a_in, m_vlo = v_out, m_vhi = v_in;
+        m_dir_j = m_da > 0 ? 1 : -1;
+        m_jlo = static_cast<int>(std::floor(m_alo)) + 1;  // integers strictly inside
+        m_jhi = static_cast<int>(std::ceil(m_ahi)) - 1;
+        m_cur_lo = 1.0f, m_cur_hi = 0.0f;  // empty: the first sample locates its interval
+    }
+    int axis() const noexcept { return m_pa.a; }
+    float da() const noexcept { return m_da; }
+    /// Crossing spacing along the ray (mm).
+    float spacing() const noexcept { return std::abs(m_inv_da); }
+
+    /// Reconstructed value at a-coordinate xa (on the ray).
+    Value at(float xa) noexcept {
+        if (!(xa >= m_cur_lo && xa <= m_cur_hi)) locate(xa);
+        return lerp(m_il, m_ir, (xa - m_cur_lo) * m_cur_inv);
+    }
+    /// Value at crossing j (in-plane interpolation), cached for the neighbouring interval.
+    Value crossing(int j) noexcept {
+        if (j == m_cj[0]) return m_cv[0];
+        if (j == m_cj[1]) return m_cv[1];
+        const float tau = (static_cast<float>(j) - m_fr.p0[m_pa.a]) * m_inv_da;
+        const Value v = in_plane<kPaper>(m_f, m_pa, j, m_fr.p0[m_pa.u] + tau * m_fr.d[m_pa.u],
+                                         m_fr.p0[m_pa.v] + tau * m_fr.d[m_pa.v]);
+        prefetch(j + kAhead * m_dir_j);
+        m_cj[m_slot] = j;
+        m_cv[m_slot] = v;
+        m_slot ^= 1;
+        return v;
+    }
+    /// Starts loading the voxels of crossing j (a few crossings ahead): the crossings are
+    /// independent of each other, so their memory latency need not be paid one at a time.
+    void prefetch(int j) const noexcept {
+        if (j < m_jlo || j > m_jhi) return;
+        const float tau = (static_cast<float>(j) - m_fr.p0[m_pa.a]) * m_inv_da;
+        const int iu = cell_of(m_fr.p0[m_pa.u] + tau * m_fr.d[m_pa.u], m_pa.cmax_u);
+        const int iv = cell_of(m_fr.p0[m_pa.v] + tau * m_fr.d[m_pa.v], m_pa.cmax_v);
+        const std::int64_t b = j * m_pa.st_a + iu * m_pa.st_u + iv * m_pa.st_v;
+        m_f.prefetch(b);
+        m_f.prefetch(b + m_pa.off_u + m_pa.off_v);
+    }
+    float tau_of(int j) const noexcept {
+        return (static_cast<float>(j) - m_fr.p0[m_pa.a]) * m_inv_da;
+    }
+
+private:
+    static float axis_at(const RaySetup& rs, double t, const Grid& g, int a) noexcept {
+        return std::clamp(static_cast<float>(rs.o[a] + t * rs.d[a]), g.lo[a], g.hi[a]);
+    }
+    Value face_value(const Grid& g, const RaySetup& rs, double t, int face, bool entry) noexcept {
+        const PlaneAxes fa = plane_axes(g, face);
+        const bool low = (rs.d[face] > 0) == entry;
+        const int j = low ? 0 : g.ext[face] - 1;
+        const core::Vec3 p = rs.o + t * rs.d;
+        const float u = std::clamp(static_cast<float>(p[fa.u]), g.lo[fa.u], g.hi[fa.u]);
+        const float v = std::clamp(static_cast<float>(p[fa.v]), g.lo[fa.v], g.hi[fa.v]);
+        return in_plane<kPaper>(m_f, fa, j, u, v);
+    }
+    void locate(float xa) noexcept {
+        const float xc = std::clamp(xa, m_alo, m_ahi);
+        const int k = static_cast<int>(xc);  // xc >= -0.5: truncation is floor where it matters
+        if (k >= m_jlo && k < m_jhi) {       // between two crossings (the common case)
+            m_cur_lo = static_cast<float>(k), m_cur_hi = static_cast<float>(k + 1);
+            m_il = crossing(k), m_ir = crossing(k + 1), m_cur_inv = 1.0f;
+        } else if (m_jlo > m_jhi) {  // no plane strictly inside the domain segment
+            set(m_alo, m_ahi, m_vlo, m_vhi);
+        } else if (xc <= static_cast<float>(m_jlo)) {
+            set(m_alo, static_cast<float>(m_jlo), m_vlo, crossing(m_jlo));
+        } else {
+            set(static_cast<float>(m_jhi), m_ahi, crossing(m_jhi), m_vhi);
+        }
+    }
+    void set(float lo, float hi, Value il, Value ir) noexcept {
+        m_cur_lo = lo, m_cur_hi = hi, m_il = il, m_ir = ir;
+        m_cur_inv = hi > lo ? 1.0f / (hi - lo) : 0.0f;
+    }
+
+    F m_f;
+    RayFrame m_fr;
+    PlaneAxes m_pa{};
+    float m_da = 1, m_inv_da = 1;
+    float m_alo = 0, m_ahi = 0;
+    Value m_vlo{}, m_vhi{};
+    int m_jlo = 0, m_jhi = -1;
+    float m_cur_lo, m_cur_hi, m_cur_inv = 0;
+    Value m_il{}, m_ir{};
+    int m_cj[2] = {std::numeric_limits<int>::min(), std::numeric_limits<int>::min()};
+    Value m_cv[2]{};
+    int m_slot = 0;
+    int m_dir_j = 1;
+    static constexpr int kAhead = 4;
+};
+
+/// Plane sampler at the regular step: every sample is the blend of its two knots.
+template <class F, bool kPaper>
+class PlaneCursor {
+public:
+    using Value = typename F::Value;
+    static constexpr bool kVariableStep = false;
+    PlaneCursor(const F& f, const Grid& g, const RaySetup& rs, const RayFrame& fr, float step,
+                PlaneFamily policy)
+        : m_line(f, g, rs, fr, policy),
+          m_pa0(fr.p0[m_line.axis()]),
+          m_da(m_line.da()),
+          m_steps(step, fr.offset, fr.tau_end) {}
+    float margin() const noexcept { return m_line.spacing(); }
+
+    template <class C>
+    bool run(float ta, float tb, C& consume) noexcept {
+        const float end = m_steps.end(tb);
+        int s = m_steps.first(ta);
+        bool go = true;
+        for (float tau = m_steps.tau(s); tau <= end; tau = m_steps.tau(++s)) {
+            if (!consume(tau, m_steps.step(), m_line.at(m_pa0 + tau * m_da))) {
+                go = false;
+                ++s;
+                break;
+            }
+        }
+        m_steps.m_next = s;
+        return go;
+    }
+
+private:
+    PlaneLine<F, kPaper> m_line;
+    float m_pa0, m_da;
+    RegularSteps m_steps;
+};
+
+/// `crossings` step mode: one sample exactly at each plane crossing (4 taps, or 3 for the
+/// paper's formula), standing for the crossing spacing (midpoint rule, clipped to the segment).
+template <class F, bool kPaper>
+class CrossingCursor {
+public:
+    using Value = typename F::Value;
+    static constexpr bool kVariableStep = true;
+    CrossingCursor(const F& f, const Grid& g, const RaySetup& rs, const RayFrame& fr, float,
+                   PlaneFamily policy)
+        : m_line(f, g, rs, fr, policy), m_end(fr.tau_end) {
+        const int a = m_line.axis();
+        m_p0a = fr.p0[a];
+        const float x0 = fr.p0[a], x1 = fr.p0[a] + fr.tau_end * fr.d[a];
+        const float lo = std::min(x0, x1), hi = std::max(x0, x1);
+        int jlo = static_cast<int>(std::ceil(lo - 1e-4f));
+        int jhi = static_cast<int>(std::floor(hi + 1e-4f));
+        jlo = std::max(jlo, 0);
+        jhi = std::min(jhi, g.ext[a] - 1);
+        m_count = std::max(0, jhi - jlo + 1);
+        m_dir = m_line.da() > 0 ? 1 : -1;
+        m_first = m_dir > 0 ? jlo : jhi;
+        m_h = m_line.spacing();
+    }
+    float margin() const noexcept { return m_line.spacing(); }
+
+    template <class C>
+    bool run(float ta, float tb, C& consume) noexcept {
+        if (m_count == 0) {  // a segment between two planes: one blended sample in its middle
+            if (m_next > 0 || !(0.5f * m_end >= ta && 0.5f * m_end <= tb)) return true;
+            m_next = 1;
+            const float tau = 0.5f * m_end;
+            return m_end > 0.0f ? consume(tau, m_end, m_line.at(m_p0a + tau * m_line.da())) : true;
+        }
+        for (int n = m_next; n < m_count; ++n) {
+            const int j = m_first + m_dir * n;
+            const float tau = std::clamp(m_line.tau_of(j), 0.0f, m_end);
+            if (tau < ta) continue;
+            if (tau > tb) {
+                m_next = n;
+                return true;
+            }
+            const float dt = std::min(tau + 0.5f * m_h, m_end) - std::max(tau - 0.5f * m_h, 0.0f);
+            m_next = n + 1;
+            if (dt > 0.0f && !consume(tau, dt, m_line.crossing(j))) return false;
+        }
+        m_next = m_count;
+        return true;
+    }
+
+private:
+    PlaneLine<F, kPaper> m_line;
+    float m_end, m_p0a = 0;
+    int m_count = 0, m_dir = 1, m_first = 0, m_next = 0;
+    float m_h = 0;
+};
+
+}  // namespace planecast::render::detail

@@ -1,0 +1,397 @@
+// SPDX-License-Identifier: Apache-2.0 — libs/render/src/render_impl.hpp: per-image job, the
+// compositors, empty-space skipping, the tiled image loop and the one-per-image dispatch.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <type_traits>
+#include <vector>
+
+#include "march.hpp"
+
+#include <planecast/core/parallel.hpp>
+
+namespace planecast::render::detail {
+
+/// The TF on a regular HU grid, RGBA (opacity possibly corrected for the step), lerped.
+struct Lut {
+    std::vector<float> rgba;
+    float hu_min = 0, inv_step = 1;
+    int n = 1;
+    void at(float hu, float out[4]) const noexcept {
+        const float x = (hu - hu_min) * inv_step;
+        const float last = static_cast<float>(n - 1);
+        const float xc = x > 0.0f ? (x < last ? x : last) : 0.0f;
+        const int i = static_cast<int>(xc);
+        const int j = std::min(i + 1, n - 1);
+        const float f = xc - static_cast<float>(i);
+        const float* a = &rgba[4 * i];
+        const float* b = &rgba[4 * j];
+        for (int c = 0; c < 4; ++c) out[c] = a[c] + f * (b[c] - a[c]);
+    }
+};
+
+/// A 1-D table over [0, x_max] (opacity correction of pre-classified alpha, gradient opacity).
+struct Table {
+    std::vector<float> v;
+    float inv_step = 1;
+    float at(float x) const noexcept {
+        const float xs = x * inv_step;
+        const float last = static_cast<float>(v.size() - 1);
+        const float xc = xs > 0.0f ? (xs < last ? xs : last) : 0.0f;
+        const auto i = static_cast<std::size_t>(xc);
+        const std::size_t j = std::min(i + 1, v.size() - 1);
+        return v[i] + (xc - static_cast<float>(i)) * (v[j] - v[i]);
+    }
+};
+
+enum Flag : int { kFlagShade = 1, kFlagGop = 2, kFlagEt = 4 };
+
+struct Job {
+    Grid grid{};
+    core::Affine p2i;
+    const RayGenerator* rays = nullptr;
+    const RenderSettings* s = nullptr;
+    core::VoxelType type = core::VoxelType::Int16;
+    const void* voxels = nullptr;
+    const std::array<std::uint8_t, 4>* rgba = nullptr;  // pre-classified copy
+    Lut lut_corr, lut_raw;
+    Table alpha_corr, gop;
+    float step = 0.5f, unit_inv = 1.0f, et = 1.0f;
+    float grad_m[9]{};  // index-space gradient -> LPS (inverse transpose of index_to_patient)
+    float ka = 0.1f, kd = 0.9f, ks = 0.2f, power = 10.0f;
+    int flags = 0;
+    // Empty-space skipping: occupancy of B³ macro cells
+    bool ess = false;
+    const std::vector<std::uint8_t>* occ = nullptr;
+    int nc[3]{1, 1, 1};
+    int cell = 8;
+    // Output
+    float* out = nullptr;
+    int width = 0, height = 0, tile = 16, tiles_x = 1, tiles_y = 1;
+    std::vector<std::int64_t>* tile_samples = nullptr;
+    std::vector<std::int64_t>* tile_hits = nullptr;
+};
+
+/// Central-difference gradient of the trilinear field (one voxel each side, clamped to the
+/// domain), in HU/mm along LPS axes.
+template <class GF>
+inline void gradient(const GF& f, const Job& job, const float p[3], float out[3]) noexcept {
+    const Grid& g = job.grid;
+    float gi[3];
+    for (int a = 0; a < 3; ++a) {
+        float q[3] = {p[0], p[1], p[2]};
+        const float hi = std::min(p[a] + 1.0f, g.hi[a]), lo = std::max(p[a] - 1.0f, g.lo[a]);
+        if (!(hi > lo)) {
+            gi[a] = 0.0f;
+            continue;
+        }
+        q[a] = hi;
+        const float f1 = trilinear(f, g, q[0], q[1], q[2]);
+        q[a] = lo;
+        const float f0 = trilinear(f, g, q[0], q[1], q[2]);
+        gi[a] = (f1 - f0) / (hi - lo);
+    }
+    for (int r = 0; r < 3; ++r)
+        out[r] = job.grad_m[3 * r] * gi[0] + job.grad_m[3 * r + 1] * gi[1] +
+                 job.grad_m[3 * r + 2] * gi[2];
+}
+
+/// Front-to-back compositing, specialised for the declared effects (kFlags), the step mode
+/// (kVar: opacity corrected per sample for its own length) and the classification.
+template <class V, class GF, int kFlags, bool kVar, bool kPre>
+struct CompositeComp {
+    static constexpr bool kShade = (kFlags & kFlagShade) != 0;
+    static constexpr bool kGop = (kFlags & kFlagGop) != 0;
+    static constexpr bool kEt = (kFlags & kFlagEt) != 0;
+    static constexpr bool kGrad = kShade || kGop;
+    static constexpr bool kPerSample = kVar || kGop;
+
+    const Job& job;
+    const GF& gf;
+    RayFrame fr;
+    float light[3];
+    float c[3] = {0, 0, 0};
+    float acc = 0;
+    std::int64_t count = 0;
+
+    CompositeComp(const Job& j, const GF& g, const RayFrame& f, const core::Ray& r) noexcept
+        : job(j), gf(g), fr(f) {
+        light[0] = static_cast<float>(-r.direction.x);
+        light[1] = static_cast<float>(-r.direction.y);
+        light[2] = static_cast<float>(-r.direction.z);
+    }
+
+    bool operator()(float tau, float dt, V v) noexcept {
+        ++count;
+        float rgb[3], a;
+        // Classify: per-vertex RGBA was interpolated (pre) or HU is looked up (post)
+        if constexpr (kPre) {
+            if (!(v.a > 0.0f)) return true;
+            const float inv = 1.0f / v.a;
+            rgb[0] = v.r * inv, rgb[1] = v.g * inv, rgb[2] = v.b * inv;
+            a = std::min(v.a * (1.0f / 255.0f), 1.0f);
+        } else {
+            float e[4];
+            (kPerSample ? job.lut_raw : job.lut_corr).at(v, e);
+            if (!(e[3] > 0.0f)) return true;
+            rgb[0] = e[0], rgb[1] = e[1], rgb[2] = e[2], a = e[3];
+        }
+        [[maybe_unused]] float g[3] = {0, 0, 0};
+        if constexpr (kGrad) {
+            const float p[3] = {fr.p0[0] + tau * fr.d[0], fr.p0[1] + tau * fr.d[1],
+                                fr.p0[2] + tau * fr.d[2]};
+            gradient(gf, job, p, g);
+        }
+        if constexpr (kGop) a *= job.gop.at(std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]));
+        // Opacity correction for the sample's length: 1 - (1 - a)^(dt / unit)
+        if constexpr (kPerSample) {
+            a = 1.0f - std::exp(std::log1p(-std::min(a, 1.0f)) * (dt * job.unit_inv));
+        } else if constexpr (kPre) {
+            a = job.alpha_corr.at(a);
+        }
+        if constexpr (kShade) shade(rgb, g);
+        const float w = (1.0f - acc) * a;
+        c[0] += w * rgb[0], c[1] += w * rgb[1], c[2] += w * rgb[2];
+        acc += w;
+        if constexpr (kEt) return acc < job.et;
+        return true;
+    }
+
+    // Blinn-Phong with a headlight (light = view, so the half vector is the light), two-sided
+    void shade(float rgb[3], const float g[3]) const noexcept {
+        const float n2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+        float ndl = 0.0f;
+        if (n2 > 1e-12f)
+            ndl = std::abs(g[0] * light[0] + g[1] * light[1] + g[2] * light[2]) / std::sqrt(n2);
+        const float diff = job.ka + job.kd * ndl;
+        const float spec = ndl > 0.0f ? job.ks * std::pow(ndl, job.power) : 0.0f;
+        for (int k = 0; k < 3; ++k) rgb[k] = std::min(rgb[k] * diff + spec, 1.0f);
+    }
+
+    void finish(float out[4]) const noexcept {
+        out[0] = c[0], out[1] = c[1], out[2] = c[2], out[3] = acc;
+    }
+};
+
+/// MIP (0), MinIP (1), average (2) of the HU along the ray; classified once at the end.
+template <int kKind>
+struct ScalarComp {
+    const Job& job;
+    float m = kKind == 1 ? std::numeric_limits<float>::infinity()
+                         : -std::numeric_limits<float>::infinity();
+    double sum = 0, wsum = 0;
+    std::int64_t count = 0;
+    template <class GF>
+    ScalarComp(const Job& j, const GF&, const RayFrame&, const core::Ray&) noexcept : job(j) {}
+    bool operator()(float, float dt, float v) noexcept {
+        ++count;
+        if constexpr (kKind == 0) m = v > m ? v : m;
+        if constexpr (kKind == 1) m = v < m ? v : m;
+        if constexpr (kKind == 2) sum += static_cast<double>(v) * dt, wsum += dt;
+        return true;
+    }
+    void finish(float out[4]) const noexcept {
+        out[0] = out[1] = out[2] = out[3] = 0.0f;
+        if (count == 0) return;
+        const float v = kKind == 2 ? (wsum > 0 ? static_cast<float>(sum / wsum) : 0.0f) : m;
+        float e[4];
+        job.lut_raw.at(v, e);
+        const float a = std::clamp(e[3], 0.0f, 1.0f);
+        out[0] = e[0] * a, out[1] = e[1] * a, out[2] = e[2] * a, out[3] = a;
+    }
+};
+
+/// Walks the macro cells along the sampled segment (3-D DDA) and calls run(ta, tb) for each
+/// stretch of occupied cells, widened by `margin` mm (how far a sample's value reaches) plus
+/// a little for float rounding. Returns false when run() stopped the ray.
+template <class Run>
+inline bool occupied_runs(const Job& job, const RaySetup& rs, const RayFrame& fr, float margin,
+                          Run&& run) noexcept {
+    const double b = job.cell;
+    const core::Vec3 p0 = rs.o + rs.t_in * rs.d;
+    int cell[3], stepc[3];
+    double tmax[3], tdelta[3];
+    for (int a = 0; a < 3; ++a) {
+        const double x = std::clamp(p0[a], 0.0, static_cast<double>(job.grid.hi[a]));
+        cell[a] = std::clamp(static_cast<int>(std::floor(x / b)), 0, job.nc[a] - 1);
+        const double d = rs.d[a];
+        if (d > 1e-12) {
+            stepc[a] = 1, tmax[a] = ((cell[a] + 1) * b - p0[a]) / d, tdelta[a] = b / d;
+        } else if (d < -1e-12) {
+            stepc[a] = -1, tmax[a] = (cell[a] * b - p0[a]) / d, tdelta[a] = -b / d;
+        } else {
+            stepc[a] = 0, tmax[a] = tdelta[a] = std::numeric_limits<double>::infinity();
+        }
+    }
+    const double end = fr.tau_end, pad = margin + 1e-3;
+    double t = 0.0, run_lo = 0.0, run_hi = -1.0;  // the pending run (none while run_hi < 0)
+    const auto& occ = *job.occ;
+    auto flush = [&] {
+        return run(static_cast<float>(std::max(run_lo - pad, 0.0)),
+                   static_cast<float>(std::min(run_hi + pad, end)));
+    };
+    while (t <= end) {
+        const int a = tmax[0] < tmax[1] ? (tmax[0] < tmax[2] ? 0 : 2) : (tmax[1] < tmax[2] ? 1 : 2);
+        const double t_exit = std::min(tmax[a], end);
+        const std::size_t ci =
+            (static_cast<std::size_t>(cell[2]) * job.nc[1] + cell[1]) * job.nc[0] + cell[0];
+        if (occ[ci] != 0) {
+            if (run_hi < 0.0) {
+                run_lo = t;
+            } else if (t - run_hi > 2.0 * pad) {  // a real gap: emit the pending run
+                if (!flush()) return false;
+                run_lo = t;
+            }
+            run_hi = t_exit;
+        }
+        if (stepc[a] == 0) break;
+        cell[a] += stepc[a];
+        if (cell[a] < 0 || cell[a] >= job.nc[a]) break;
+        t = tmax[a];
+        tmax[a] += tdelta[a];
+    }
+    return run_hi >= 0.0 ? flush() : true;
+}
+
+inline float jitter01(std::uint64_t seed, int x, int y) noexcept {
+    std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (static_cast<std::uint64_t>(y) * 65536u +
+                                                      static_cast<std::uint64_t>(x) + 1u);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return static_cast<float>(z >> 40) * (1.0f / 16777216.0f);
+}
+
+/// The image loop: tiles in parallel, each pixel independent of the others and of the thread
+/// that renders it (bit-identical for any thread count).
+template <class Cursor, class Comp, class F, class GF>
+void cast_image(const Job& job, const F& field, const GF& gfield) {
+    const RenderSettings& s = *job.s;
+    const auto& bg = s.background;
+    const std::int64_t tiles = static_cast<std::int64_t>(job.tiles_x) * job.tiles_y;
+    core::parallel_for(tiles, s.threads, [&](std::int64_t t) {
+        const int tx = static_cast<int>(t % job.tiles_x), ty = static_cast<int>(t / job.tiles_x);
+        const int x0 = tx * job.tile, y0 = ty * job.tile;
+        const int x1 = std::min(x0 + job.tile, job.width), y1 = std::min(y0 + job.tile, job.height);
+        std::int64_t samples = 0, hits = 0;
+        for (int y = y0; y < y1; ++y) {
+            for (int x = x0; x < x1; ++x) {
+                const core::Ray r = job.rays->ray(x, y);
+                const RaySetup rs = setup_ray(job.grid, job.p2i, r, s.effects);
+                float px[4] = {0, 0, 0, 0};
+                if (rs.hit) {
+                    ++hits;
+                    const float off = s.effects.jitter_seed
+                                          ? jitter01(*s.effects.jitter_seed, x, y) * job.step
+                                          : 0.0f;
+                    const RayFrame fr = make_frame(job.grid, rs, off);
+                    Cursor cur(field, job.grid, rs, fr, job.step, s.plane_family);
+                    Comp comp(job, gfield, fr, r);
+                    if (job.ess)
+                        occupied_runs(job, rs, fr, cur.margin(),
+                                      [&](float a, float b) { return cur.run(a, b, comp); });
+                    else
+                        cur.run(0.0f, fr.tau_end, comp);
+                    comp.finish(px);
+                    samples += comp.count;
+                }
+                // Background composited last
+                const float rest = (1.0f - px[3]) * static_cast<float>(bg[3]);
+                float* o = job.out + 4 * (static_cast<std::size_t>(y) * job.width + x);
+                o[0] = px[0] + rest * static_cast<float>(bg[0]);
+                o[1] = px[1] + rest * static_cast<float>(bg[1]);
+                o[2] = px[2] + rest * static_cast<float>(bg[2]);
+                o[3] = px[3] + rest;
+            }
+        }
+        (*job.tile_samples)[static_cast<std::size_t>(t)] = samples;
+        (*job.tile_hits)[static_cast<std::size_t>(t)] = hits;
+    });
+}
+
+template <class Fn>
+void with_flags(int flags, Fn&& fn) {
+    switch (flags & 7) {
+        case 0:
+            fn(std::integral_constant<int, 0>{});
+            break;
+        case 1:
+            fn(std::integral_constant<int, 1>{});
+            break;
+        case 2:
+            fn(std::integral_constant<int, 2>{});
+            break;
+        case 3:
+            fn(std::integral_constant<int, 3>{});
+            break;
+        case 4:
+            fn(std::integral_constant<int, 4>{});
+            break;
+        case 5:
+            fn(std::integral_constant<int, 5>{});
+            break;
+        case 6:
+            fn(std::integral_constant<int, 6>{});
+            break;
+        default:
+            fn(std::integral_constant<int, 7>{});
+            break;
+    }
+}
+
+/// One dispatch per image: voxel type × classification × mode × effect set.
+template <template <class> class CursorT>
+void dispatch(const Job& job) {
+    auto scalar = [&](auto tag) {
+        using T = decltype(tag);
+        const ScalarField<T> f{static_cast<const T*>(job.voxels)};
+        using Cur = CursorT<ScalarField<T>>;
+        if (job.s->mode == Mode::Composite && job.s->classification == Classification::Pre) {
+            const RgbaField rf{job.rgba};
+            using CurP = CursorT<RgbaField>;
+            with_flags(job.flags, [&](auto fl) {
+                cast_image<CurP, CompositeComp<Vec4, ScalarField<T>, decltype(fl)::value,
+                                               CurP::kVariableStep, true>>(job, rf, f);
+            });
+            return;
+        }
+        switch (job.s->mode) {
+            case Mode::Composite:
+                with_flags(job.flags, [&](auto fl) {
+                    cast_image<Cur, CompositeComp<float, ScalarField<T>, decltype(fl)::value,
+                                                  Cur::kVariableStep, false>>(job, f, f);
+                });
+                break;
+            case Mode::Mip:
+                cast_image<Cur, ScalarComp<0>>(job, f, f);
+                break;
+            case Mode::Minip:
+                cast_image<Cur, ScalarComp<1>>(job, f, f);
+                break;
+            case Mode::Average:
+                cast_image<Cur, ScalarComp<2>>(job, f, f);
+                break;
+        }
+    };
+    if (job.type == core::VoxelType::Int16)
+        scalar(std::int16_t{});
+    else
+        scalar(float{});
+}
+
+template <class F>
+using PlaneBilinear = PlaneCursor<F, false>;
+template <class F>
+using PlanePaper = PlaneCursor<F, true>;
+template <class F>
+using CrossingsBilinear = CrossingCursor<F, false>;
+template <class F>
+using CrossingsPaper = CrossingCursor<F, true>;
+
+void render_trilinear(const Job& job);
+void render_plane(const Job& job);
+void render_crossings(const Job& job);
+
+}  // namespace planecast::render::detail

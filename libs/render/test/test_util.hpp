@@ -1,0 +1,101 @@
+// SPDX-License-Identifier: Apache-2.0 — libs/render/test/test_util.hpp: small volumes, transfer
+// functions and sampler configurations shared by the render tests.
+#pragma once
+
+#include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <planecast/core/volume.hpp>
+#include <planecast/render/render.hpp>
+#include <planecast/window/transfer.hpp>
+
+namespace planecast::render::test {
+
+/// A float volume with value f(i, j, k) at every voxel.
+inline core::Volume make_field(std::array<std::int64_t, 3> ext, core::Vec3 spacing,
+                               const std::function<double(double, double, double)>& f) {
+    core::Geometry g;
+    g.extent = ext;
+    g.spacing = spacing;
+    core::Volume v = core::Volume::make_float(g);
+    for (std::int64_t k = 0; k < ext[2]; ++k)
+        for (std::int64_t j = 0; j < ext[1]; ++j)
+            for (std::int64_t i = 0; i < ext[0]; ++i)
+                v.set(i, j, k,
+                      f(static_cast<double>(i), static_cast<double>(j), static_cast<double>(k)));
+    return v;
+}
+
+/// Grey ramp from lo (transparent black) to hi (white, opacity `a_hi` per mm).
+inline window::TransferFunction ramp_tf(double lo, double hi, double a_hi = 0.5) {
+    window::TransferFunction tf;
+    tf.name = "ramp";
+    tf.opacity = {{lo, 0.0}, {hi, a_hi}};
+    tf.color = {{lo, 0.0, 0.0, 0.0}, {hi, 1.0, 1.0, 1.0}};
+    return tf;
+}
+
+/// One sampler configuration under test.
+struct SamplerConfig {
+    std::string name;
+    SamplerKind sampler;
+    PlaneInterp interp = PlaneInterp::Bilinear;
+    PlaneFamily family = PlaneFamily::Most;
+    bool crossings = false;
+    RenderSettings settings(double step) const {
+        RenderSettings s;
+        s.sampler = sampler;
+        s.plane_interp = interp;
+        s.plane_family = family;
+        s.step_mm = step;
+        s.step_crossings = crossings;
+        return s;
+    }
+};
+
+inline std::vector<SamplerConfig> all_configs() {
+    using K = SamplerKind;
+    using F = PlaneFamily;
+    return {{"trilinear", K::Trilinear},
+            {"plane_most", K::Plane, PlaneInterp::Bilinear, F::Most},
+            {"plane_fewest", K::Plane, PlaneInterp::Bilinear, F::Fewest},
+            {"plane_x", K::Plane, PlaneInterp::Bilinear, F::X},
+            {"plane_y", K::Plane, PlaneInterp::Bilinear, F::Y},
+            {"plane_z", K::Plane, PlaneInterp::Bilinear, F::Z},
+            {"plane_paper", K::Plane, PlaneInterp::Paper, F::Most},
+            {"crossings", K::Plane, PlaneInterp::Bilinear, F::Most, true},
+            {"crossings_paper", K::Plane, PlaneInterp::Paper, F::Most, true}};
+}
+
+/// Asserts every traced sample lies inside the domain (with float slack) and is finite.
+inline void expect_inside(const core::Geometry& g, const std::vector<TracedSample>& ss) {
+    for (const auto& s : ss) {
+        ASSERT_TRUE(std::isfinite(s.value));
+        for (int a = 0; a < 3; ++a) {
+            const double lo = g.extent[a] >= 2 ? 0.0 : -0.5;
+            const double hi = g.extent[a] >= 2 ? static_cast<double>(g.extent[a] - 1) : 0.5;
+            ASSERT_GE(s.index[a], lo - 1e-3) << "axis " << a;
+            ASSERT_LE(s.index[a], hi + 1e-3) << "axis " << a;
+        }
+    }
+}
+
+inline bool all_finite(const RenderResult& r) {
+    for (float v : r.rgba)
+        if (!std::isfinite(v)) return false;
+    return true;
+}
+
+/// Index position → LPS ray through it along `dir` (LPS), starting `back` mm before it.
+inline core::Ray ray_through(const core::Geometry& g, core::Vec3 index, core::Vec3 dir,
+                             double back = 100.0) {
+    const core::Vec3 p = g.index_to_patient().apply(index);
+    const core::Vec3 d = core::normalized(dir);
+    return {p - back * d, d};
+}
+
+}  // namespace planecast::render::test

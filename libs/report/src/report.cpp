@@ -1,0 +1,484 @@
+// SPDX-License-Identifier: Apache-2.0 — libs/report/src/report.cpp: the report pipeline: scan →
+// import → resample → window → render → bench, then HTML, PDF and DICOM outputs (issue 8).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "report_internal.hpp"
+#include <unistd.h>
+
+#include <planecast/bench/sweep.hpp>
+#include <planecast/core/atomic_file.hpp>
+#include <planecast/core/error.hpp>
+#include <planecast/dicom/derived.hpp>
+#include <planecast/dicom/series.hpp>
+#include <planecast/imageio/image.hpp>
+#include <planecast/metrics/metrics.hpp>
+#include <planecast/render/render.hpp>
+#include <planecast/report/html.hpp>
+#include <planecast/report/report.hpp>
+#include <planecast/scene/scene.hpp>
+#include <planecast/volume/resample.hpp>
+#include <planecast/volume/volume_io.hpp>
+#include <planecast/window/mpr.hpp>
+#include <planecast/window/presets.hpp>
+
+namespace planecast::report {
+namespace {
+
+namespace fs = std::filesystem;
+using detail::Figure;
+using detail::ReportData;
+
+// A scratch folder (volume, scenes, bench cache) removed on every exit path
+class ScratchDir {
+public:
+    ScratchDir() {
+        std::string tmpl = (fs::temp_directory_path() / "planecast-report-XXXXXX").string();
+        if (::mkdtemp(tmpl.data()) == nullptr)
+            throw Error(Errc::WriteFailed, tmpl + ": cannot create a scratch folder");
+        m_path = tmpl;
+    }
+    ~ScratchDir() {
+        std::error_code ec;
+        fs::remove_all(m_path, ec);
+    }
+    ScratchDir(const ScratchDir&) = delete;
+    ScratchDir& operator=(const ScratchDir&) = delete;
+    const fs::path& path() const noexcept { return m_path; }
+
+private:
+    fs::path m_path;
+};
+
+class Stopwatch {
+public:
+    double lap() {
+        const auto now = std::chrono::steady_clock::now();
+        const double s = std::chrono::duration<double>(now - m_last).count();
+        m_last = now;
+        return s;
+    }
+
+private:
+    std::chrono::steady_clock::time_point m_last = std::chrono::steady_clock::now();
+};
+
+// Writes `im` as images/NAME.png in the output folder and returns its data URI
+Figure make_figure(const fs::path& out, const std::string& name, const imageio::Image& im,
+                   std::string title, std::string caption) {
+    fs::create_directories(out / "images");
+    const fs::path file = out / "images" / (name + ".png");
+    imageio::write_image(file, im);
+    const auto bytes = read_bytes(file);
+    return {std::move(title), "images/" + name + ".png", data_uri("image/png", bytes), im.width,
+            im.height,        std::move(caption)};
+}
+
+// Grey montage → 8-bit image no larger than `max_side` (box average by an integer factor)
+imageio::Image grey_image(const window::GreyImage& g, int max_side) {
+    const int f = std::max(1, (std::max(g.width, g.height) + max_side - 1) / max_side);
+    const int w = std::max(1, g.width / f), h = std::max(1, g.height / f);
+    imageio::Image im = imageio::Image::make(w, h, 1, imageio::PixelType::U8);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            std::uint32_t sum = 0;
+            for (int dy = 0; dy < f; ++dy)
+                for (int dx = 0; dx < f; ++dx)
+                    sum += g.pixels[static_cast<std::size_t>(y * f + dy) * g.width + x * f + dx];
+            im.u8[static_cast<std::size_t>(y) * w + x] =
+                static_cast<std::uint8_t>(std::min<std::uint32_t>(255, sum / (f * f)));
+        }
+    return im;
+}
+
+float srgb(float v) {
+    const float x = std::clamp(v, 0.0f, 1.0f);
+    return x <= 0.0031308f ? 12.92f * x : 1.055f * std::pow(x, 1.0f / 2.4f) - 0.055f;
+}
+
+// Linear premultiplied RGBA (background composited, alpha 1) → 8-bit sRGB
+imageio::Image rgb_image(const render::RenderResult& r) {
+    imageio::Image im = imageio::Image::make(r.width, r.height, 3, imageio::PixelType::U8);
+    const std::size_t n = static_cast<std::size_t>(r.width) * r.height;
+    for (std::size_t i = 0; i < n; ++i)
+        for (int c = 0; c < 3; ++c)
+            im.u8[3 * i + c] =
+                static_cast<std::uint8_t>(std::lround(255.0f * srgb(r.rgba[4 * i + c])));
+    return im;
+}
+
+// Per-pixel max |RGB difference| in linear RGB, scaled so that `full` maps to white
+imageio::Image diff_image(const render::RenderResult& a, const render::RenderResult& b,
+                          double& max_abs) {
+    const std::size_t n = static_cast<std::size_t>(a.width) * a.height;
+    std::vector<float> d(n, 0.0f);
+    max_abs = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        for (int c = 0; c < 3; ++c)
+            d[i] = std::max(d[i], std::abs(a.rgba[4 * i + c] - b.rgba[4 * i + c]));
+        max_abs = std::max(max_abs, static_cast<double>(d[i]));
+    }
+    imageio::Image im = imageio::Image::make(a.width, a.height, 3, imageio::PixelType::U8);
+    const float scale = max_abs > 0.0 ? static_cast<float>(1.0 / max_abs) : 0.0f;
+    for (std::size_t i = 0; i < n; ++i) {
+        // Black → red → yellow → white ramp: small errors stay visible
+        const float t = d[i] * scale;
+        im.u8[3 * i + 0] =
+            static_cast<std::uint8_t>(std::lround(255.0f * std::min(1.0f, 3.0f * t)));
+        im.u8[3 * i + 1] = static_cast<std::uint8_t>(
+            std::lround(255.0f * std::clamp(3.0f * t - 1.0f, 0.0f, 1.0f)));
+        im.u8[3 * i + 2] = static_cast<std::uint8_t>(
+            std::lround(255.0f * std::clamp(3.0f * t - 2.0f, 0.0f, 1.0f)));
+    }
+    return im;
+}
+
+std::string scene_json(const std::string& tf, const std::string& sampler, int size, double step,
+                       bool shading) {
+    std::ostringstream o;
+    o << "{\n  \"volume\": \"volume.nrrd\",\n  \"transfer_function\": \"" << tf << "\",\n"
+      << "  \"camera\": {\"view\": \"anterior\", \"azimuth\": 30, \"elevation\": 20},\n"
+      << "  \"image\": {\"width\": " << size << ", \"height\": " << size << "},\n"
+      << "  \"sampler\": \"" << sampler << "\",\n  \"step\": " << step << ",\n"
+      << "  \"effects\": {" << (shading ? "\"shading\": true, " : "")
+      << "\"early_termination\": 0.99}\n}\n";
+    return o.str();
+}
+
+void write_text(const fs::path& file, const std::string& text) {
+    std::ofstream f(file, std::ios::binary);
+    f << text;
+    if (!f) throw Error(Errc::WriteFailed, file.string() + ": cannot write");
+}
+
+// Replaces the input folder prefix in a message by nothing: names stay relative to it
+std::string scrub(std::string text, const fs::path& dicom_dir) {
+    for (const std::string& prefix : {dicom_dir.string() + "/", dicom_dir.string()}) {
+        if (prefix.empty() || prefix == "/") continue;
+        for (std::size_t p = text.find(prefix); p != std::string::npos; p = text.find(prefix, p))
+            text.replace(p, prefix.size(), "");
+    }
+    return text;
+}
+
+// The CT series with the most slices (any image series when there is no CT)
+std::optional<std::size_t> pick_series(const std::vector<dicom::SeriesInfo>& series) {
+    std::optional<std::size_t> best;
+    auto score = [&](std::size_t i) {
+        const auto& s = series[i];
+        return std::pair{s.meta.modality == "CT" ? 1 : 0, static_cast<long long>(s.slices.size())};
+    };
+    for (std::size_t i = 0; i < series.size(); ++i) {
+        if (!series[i].unsupported.empty() || series[i].slices.empty()) continue;
+        if (!best || score(i) > score(*best)) best = i;
+    }
+    return best;
+}
+
+std::string chromium_version(const std::string& exe) {
+    const std::string cmd = exe + " --version 2>/dev/null";
+    std::string out;
+    if (FILE* p = ::popen(cmd.c_str(), "r")) {
+        char buf[256];
+        while (std::fgets(buf, sizeof buf, p)) out += buf;
+        ::pclose(p);
+    }
+    while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+    return out.empty() ? "not available" : out;
+}
+
+// The image stages for one imported series; fills `d` as it goes
+void run_pipeline(const ReportOptions& o, dicom::ImportedSeries imported,
+                  const dicom::SeriesInfo& info, const fs::path& out, const fs::path& scratch,
+                  ReportData& d, Stopwatch& clock) {
+    // Resample onto an orthogonal, patient-aligned grid (de-shear, regularise)
+    volume::Stack stack;
+    std::vector<core::Vec3> positions;
+    for (const auto& s : info.slices) positions.push_back(s.position);
+    const auto nz = static_cast<std::size_t>(imported.volume.geometry().extent[2]);
+    if (positions.size() == nz && nz > 1)
+        stack = volume::stack_from_positions(std::move(imported.volume), positions);
+    else
+        stack.volume = std::move(imported.volume);
+    volume::ResampleOptions ro;
+    ro.orientation = volume::Orientation::Lps;
+    ro.threads = o.threads;
+    volume::ResampleResult rs = volume::resample(std::move(stack), ro);
+    d.resample = rs.transform;
+    d.resample_warnings = rs.warnings;
+    d.resampled = true;
+    d.timings.emplace_back("resample", clock.lap());
+    const core::Volume& vol = rs.volume;
+
+    // Window montages: every preset of the region × axial, coronal, sagittal
+    const window::WindowPresets presets;
+    const std::vector<std::string> names =
+        d.region.region == Region::Head
+            ? std::vector<std::string>{"brain", "subdural", "stroke", "bone"}
+            : std::vector<std::string>{"cardiac", "coronary-cta", "mediastinum", "lung"};
+    for (const std::string& name : names) {
+        const window::WindowPreset& p = presets.get(name);
+        const window::VoiWindow w{p.level, p.width, window::VoiFunction::Linear};
+        for (const char* view : {"axial", "coronal", "sagittal"}) {
+            const window::Mpr mpr(vol, window::parse_view(view), "resampled volume");
+            const int n = static_cast<int>(std::min<std::int64_t>(
+                o.montage_planes, std::max<std::int64_t>(1, mpr.plane_count())));
+            const window::GreyImage g = window::render_montage(mpr, n, w, 255);
+            std::ostringstream cap;
+            cap << view << ", " << n << " planes, W " << p.width << " / L " << p.level << " HU, "
+                << mpr.pixel_mm() << " mm pixels (before reduction)";
+            d.montages.push_back(make_figure(out, "window-" + name + "-" + view, grey_image(g, 480),
+                                             name + " — " + view, cap.str()));
+        }
+        d.window_rows.push_back({name, p.width, p.level, p.source});
+    }
+    d.timings.emplace_back("window montages", clock.lap());
+
+    // Volume renders with both samplers, from scene files written beside the volume
+    volume::write_volume(scratch / "volume.nrrd", vol);
+    const std::string tf = d.region.region == Region::Head ? "CT-Bone" : "CT-Cardiac";
+    render::Renderer renderer(vol);
+    std::vector<render::RenderResult> results;
+    for (const char* sampler : {"trilinear", "plane"}) {
+        const std::string text = scene_json(tf, sampler, o.render_size, 0.5, true);
+        const std::string file = std::string("render-") + sampler + ".json";
+        write_text(out / "scenes" / file, text);
+        d.scenes.emplace_back("scenes/" + file, text);
+        scene::Scene sc = scene::parse_scene(text, file, scratch);
+        sc.settings.threads = o.threads;
+        const render::Camera cam = scene::resolve_camera(sc.camera, vol.geometry());
+        results.push_back(renderer.render(cam, sc.tf, sc.settings));
+        d.render_seconds.emplace_back(sampler, results.back().seconds);
+    }
+    const auto view = [](const render::RenderResult& r) {
+        return metrics::ImageView{r.rgba, r.width, r.height, 4};
+    };
+    d.render_error = metrics::compare(view(results[0]), view(results[1]));
+    d.renders.push_back(make_figure(out, "render-trilinear", rgb_image(results[0]),
+                                    "trilinear sampler", tf + ", step 0.5 mm"));
+    d.renders.push_back(make_figure(out, "render-plane", rgb_image(results[1]), "plane sampler",
+                                    tf + ", step 0.5 mm, plane family most, bilinear"));
+    double max_abs = 0.0;
+    const imageio::Image diff = diff_image(results[0], results[1], max_abs);
+    std::ostringstream cap;
+    cap << "max |Δ| over RGB, white = " << max_abs << " (linear RGB)";
+    d.renders.push_back(make_figure(out, "render-difference", diff, "difference", cap.str()));
+    for (const auto& r : results) d.render_images.push_back(rgb_image(r));
+    d.render_images.push_back(diff);
+    d.timings.emplace_back("volume renders", clock.lap());
+
+    // Accuracy against time: the planecast-bench sweep on a smaller image
+    if (!o.bench) return;
+    const std::string btext = scene_json(tf, "trilinear", o.bench_size, 0.5, false);
+    write_text(out / "scenes" / "bench.json", btext);
+    write_text(scratch / "bench.json", btext);
+    d.scenes.emplace_back("scenes/bench.json", btext);
+    bench::SweepConfig bc;
+    bc.scene = scratch / "bench.json";
+    bc.out = scratch / "bench";
+    bc.cache = scratch / "bench-cache";
+    bc.steps = o.bench_steps;
+    bc.threads = {o.threads};
+    bc.repeat = o.bench_repeat;
+    bc.reference_divisor = 4;
+    bc.heatmap_step = o.bench_steps.back();
+    d.bench_config = bc;
+    d.bench = bench::run_sweep(bc);
+    const fs::path plot = bc.out / "plots" /
+                          (o.threads == 0 ? "error_vs_time-all.png"
+                                          : "error_vs_time-" + std::to_string(o.threads) + "t.png");
+    if (fs::exists(plot)) {
+        const imageio::Image im = imageio::read_image(plot);
+        d.bench_plot = make_figure(out, "bench-error-vs-time", im, "RMSE against render time",
+                                   "planecast-bench sweep (gnuplot)");
+    }
+    d.timings.emplace_back("bench", clock.lap());
+}
+
+std::string run_pdf(const ReportOptions& o, const fs::path& out, const fs::path& scratch) {
+    // Headless Chromium prints the HTML; nothing may leave the machine (all hosts unresolvable)
+    const fs::path profile = scratch / "chromium-profile";
+    fs::create_directories(profile);
+    const fs::path html = fs::absolute(out / "report.html");
+    const fs::path pdf = out / "report.pdf";
+    const fs::path log = scratch / "chromium.log";
+    const std::string cmd =
+        "timeout 180 " + o.chromium +
+        " --headless --no-sandbox --disable-gpu --disable-background-networking"
+        " --disable-component-update --disable-sync --no-first-run --no-pdf-header-footer"
+        " '--host-resolver-rules=MAP * ~NOTFOUND' --user-data-dir='" +
+        profile.string() + "' '--print-to-pdf=" + fs::absolute(pdf).string() + "' 'file://" +
+        html.string() + "' > '" + log.string() + "' 2>&1 < /dev/null";
+    const int rc = std::system(cmd.c_str());
+    std::error_code ec;
+    if (rc != 0 || !fs::exists(pdf, ec) || fs::file_size(pdf, ec) == 0)
+        throw Error(Errc::WriteFailed,
+                    "report.pdf: headless Chromium failed (status " + std::to_string(rc) + ")");
+    return "report.pdf";
+}
+
+}  // namespace
+
+ReportResult make_report(const ReportOptions& o) {
+    // Options first: nothing is created for a usage error
+    if (o.render_size < 16 || o.render_size > 4096)
+        throw Error(Errc::Usage, "--size must lie in 16..4096");
+    if (o.bench_size < 8 || o.bench_size > 2048)
+        throw Error(Errc::Usage, "--bench-size must lie in 8..2048");
+    if (o.montage_planes < 1 || o.montage_planes > 64)
+        throw Error(Errc::Usage, "--planes must lie in 1..64");
+    if (o.bench_steps.empty()) throw Error(Errc::Usage, "--bench-steps: the list is empty");
+    for (const double s : o.bench_steps)
+        if (!(s > 0.0) || !std::isfinite(s))
+            throw Error(Errc::Usage, "--bench-steps: every step must be > 0 mm");
+    const bool want_pdf = o.pdf || o.dicom_out.has_value();
+    if (want_pdf && std::system(("command -v " + o.chromium + " > /dev/null 2>&1").c_str()) != 0)
+        throw Error(Errc::Unsupported,
+                    o.chromium +
+                        ": not found; --pdf and --dicom-out need headless Chromium "
+                        "(Debian package chromium)");
+    std::error_code ec;
+    if (!fs::is_directory(o.dicom_dir, ec))
+        throw Error(Errc::InputMissing, o.dicom_dir.string() + ": no such folder");
+
+    core::AtomicDirectory out_dir(o.out_dir);
+    const fs::path out = out_dir.temp_path();
+    fs::create_directories(out / "scenes");
+    ScratchDir scratch;
+    Stopwatch clock, total;
+    ReportData d;
+    d.show_phi = o.show_phi;
+    d.versions = {
+        {"planecast", detail::kPlanecastVersion},
+        {"planecast build", bench::build_id()},
+        {"DCMTK", dicom::dcmtk_version() + " (OFFIS_DCMTK_VERSION_STRING via libs/dicom)"},
+        {"ITK", detail::kItkVersion},
+        {"OpenImageIO", detail::kOiioVersion},
+        {"compiler", detail::kCompiler},
+    };
+    if (want_pdf) d.versions.emplace_back("Chromium (PDF)", chromium_version(o.chromium));
+
+    // Scan; a folder without a usable image series still gets a report that says so
+    std::optional<Error> failure;
+    std::vector<dicom::SeriesInfo> series;
+    try {
+        series = dicom::scan(o.dicom_dir, d.scan);
+    } catch (const Error& e) {
+        failure = e;
+    }
+    for (auto& s : d.scan.skipped) {
+        s.reason = scrub(s.reason, o.dicom_dir);
+        s.file = s.file.lexically_relative(o.dicom_dir);  // names relative to the input folder
+    }
+    for (auto& n : d.scan.notes) n.message = scrub(n.message, o.dicom_dir);
+    d.series = series;
+    d.timings.emplace_back("scan", clock.lap());
+
+    std::optional<std::size_t> chosen;
+    if (!failure) {
+        if (o.series) {
+            if (*o.series < 0 || *o.series >= static_cast<int>(series.size()))
+                throw Error(Errc::Usage, "--series " + std::to_string(*o.series) +
+                                             ": the scan found " + std::to_string(series.size()) +
+                                             " series (indices from 0)");
+            chosen = static_cast<std::size_t>(*o.series);
+        } else {
+            chosen = pick_series(series);
+        }
+        if (d.scan.files_seen == 0)
+            failure = Error(Errc::InputMissing, "the folder holds no files");
+        else if (!chosen)
+            failure = Error(Errc::BadDicom, "the folder holds no usable image series (" +
+                                                std::to_string(d.scan.files_seen) + " files seen)");
+    }
+
+    // Study identity and region, from the chosen series' first file
+    if (chosen) {
+        const dicom::SeriesInfo& info = series[*chosen];
+        d.chosen = *chosen;
+        try {
+            d.source = dicom::read_source_study(info.slices.front().file);
+            d.key = pseudonym_key(d.source.study_uid);
+        } catch (const Error& e) {
+            failure = Error(e.code(), scrub(e.what(), o.dicom_dir));
+        }
+        if (o.region == Region::Auto) {
+            d.region = decide_region(
+                {info.meta.body_part.empty() ? d.source.body_part : info.meta.body_part,
+                 info.meta.description.empty() ? d.source.series_description
+                                               : info.meta.description,
+                 d.source.study_description, d.source.protocol_name});
+        } else {
+            d.region.region = o.region;
+            d.region.explanation = std::string("--region ") + to_string(o.region) + " was given.";
+        }
+    }
+
+    // Import, resample, window, render, bench
+    if (!failure && chosen) {
+        try {
+            dicom::ImportOptions io;
+            io.threads = o.threads;
+            dicom::ImportedSeries imported = dicom::import_series(series[*chosen], io);
+            d.import_warnings = imported.warnings;
+            d.input_geometry = imported.volume.geometry();
+            d.timings.emplace_back("import", clock.lap());
+            run_pipeline(o, std::move(imported), series[*chosen], out, scratch.path(), d, clock);
+        } catch (const Error& e) {
+            if (e.code() == Errc::WriteFailed || e.code() == Errc::Internal) throw;
+            failure = Error(e.code(), scrub(e.what(), o.dicom_dir));
+        }
+    }
+    if (failure) d.failure = failure->what();
+
+    // The HTML, then the PDF printed from it
+    d.timings.emplace_back("total before HTML", total.lap());
+    write_text(out / "report.html", detail::build_html(d));
+    ReportResult res;
+    res.outputs.push_back("report.html");
+    if (want_pdf) res.outputs.push_back(run_pdf(o, out, scratch.path()));
+    for (const auto& f : d.montages) res.outputs.push_back(f.file);
+    for (const auto& f : d.renders) res.outputs.push_back(f.file);
+    if (d.bench_plot) res.outputs.push_back(d.bench_plot->file);
+    for (const auto& s : d.scenes) res.outputs.push_back(s.first);
+
+    // DICOM outputs into the source study (only for a complete report)
+    std::optional<core::AtomicDirectory> dicom_dir;
+    if (o.dicom_out && !failure) {
+        dicom_dir.emplace(*o.dicom_out);
+        dicom::DerivedOptions dopt;
+        dopt.copy_patient = o.show_phi;
+        dopt.pseudonym = d.key;
+        dopt.series_description = "planecast report " + d.key;
+        dopt.software_version = std::string("planecast ") + detail::kPlanecastVersion;
+        std::vector<dicom::RgbImage> images;
+        const char* comments[] = {"volume render, trilinear sampler",
+                                  "volume render, plane sampler",
+                                  "difference of the two samplers (normalised)"};
+        for (std::size_t i = 0; i < d.render_images.size(); ++i) {
+            const auto& im = d.render_images[i];
+            images.push_back({im.width, im.height, im.u8, comments[i % 3]});
+        }
+        const auto written = dicom::write_derived_series(d.source, images, out / "report.pdf", dopt,
+                                                         dicom_dir->temp_path());
+        res.dicom_outputs = written.files;
+    }
+
+    res.key = d.key;
+    res.region = d.region.region;
+    res.region_explanation = d.region.explanation;
+    res.timings = d.timings;
+    out_dir.commit();
+    if (dicom_dir) dicom_dir->commit();
+    if (failure) {
+        throw Error(failure->code(), o.dicom_dir.string() + ": " + failure->what() +
+                                         " (the report in " + o.out_dir.string() + " says so)");
+    }
+    return res;
+}
+
+}  // namespace planecast::report

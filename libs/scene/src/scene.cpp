@@ -1,0 +1,352 @@
+// SPDX-License-Identifier: Apache-2.0 — libs/scene/src/scene.cpp: strict render-scene parsing.
+#include <algorithm>
+#include <cmath>
+#include <initializer_list>
+
+#include <nlohmann/json.hpp>
+
+#include <planecast/core/error.hpp>
+#include <planecast/scene/scene.hpp>
+
+namespace planecast::scene {
+namespace {
+
+using nlohmann::json;
+
+// A JSON object being read, with its key path for messages ("effects.clip.box").
+class Node {
+public:
+    Node(const json& j, std::string path, std::string_view source)
+        : m_j(j), m_path(std::move(path)), m_source(source) {
+        if (!m_j.is_object()) fail(label("") + "must be an object");
+    }
+    [[noreturn]] void fail(const std::string& message) const {
+        throw Error(Errc::BadInput, std::string(m_source) + ": " + message);
+    }
+    std::string key_path(std::string_view key) const {
+        return m_path.empty() ? std::string(key) : m_path + "." + std::string(key);
+    }
+    std::string label(std::string_view key) const {
+        const std::string p = key.empty() ? m_path : key_path(key);
+        return p.empty() ? std::string("the scene ") : "\"" + p + "\" ";
+    }
+    void allow(std::initializer_list<std::string_view> keys) const {
+        for (const auto& item : m_j.items())
+            if (std::find(keys.begin(), keys.end(), item.key()) == keys.end())
+                fail("unknown key \"" + key_path(item.key()) + "\"");
+    }
+    bool has(std::string_view key) const { return m_j.contains(key); }
+    const json& raw(std::string_view key) const { return m_j.at(std::string(key)); }
+    Node child(std::string_view key) const { return Node(raw(key), key_path(key), m_source); }
+    /// Element i of this object's "planes" array (for clip planes).
+    Node child_at(const json& element, std::size_t i) const {
+        return Node(element, key_path("planes") + "[" + std::to_string(i) + "]", m_source);
+    }
+
+    double number(std::string_view key, double fallback) const {
+        if (!has(key)) return fallback;
+        const json& v = raw(key);
+        if (!v.is_number()) fail(label(key) + "must be a number");
+        const double d = v.get<double>();
+        if (!std::isfinite(d)) fail(label(key) + "must be finite");
+        return d;
+    }
+    std::int64_t integer(std::string_view key, std::int64_t fallback) const {
+        if (!has(key)) return fallback;
+        const json& v = raw(key);
+        if (!v.is_number_integer()) fail(label(key) + "must be an integer");
+        return v.get<std::int64_t>();
+    }
+    bool boolean(std::string_view key, bool fallback) const {
+        if (!has(key)) return fallback;
+        if (!raw(key).is_boolean()) fail(label(key) + "must be true or false");
+        return raw(key).get<bool>();
+    }
+    std::string string(std::string_view key, const std::string& fallback) const {
+        if (!has(key)) return fallback;
+        if (!raw(key).is_string()) fail(label(key) + "must be a string");
+        return raw(key).get<std::string>();
+    }
+    core::Vec3 vec3(std::string_view key, core::Vec3 fallback) const {
+        if (!has(key)) return fallback;
+        const json& v = raw(key);
+        if (!v.is_array() || v.size() != 3) fail(label(key) + "must be an array of 3 numbers");
+        core::Vec3 out;
+        for (int a = 0; a < 3; ++a) {
+            if (!v[a].is_number() || !std::isfinite(v[a].get<double>()))
+                fail(label(key) + "must be an array of 3 finite numbers");
+            out[a] = v[a].get<double>();
+        }
+        return out;
+    }
+    template <class T, class Parse>
+    T choice(std::string_view key, T fallback, Parse parse, const char* allowed) const {
+        if (!has(key)) return fallback;
+        const std::string s = string(key, "");
+        const auto v = parse(s);
+        if (!v) fail(label(key) + "has unknown value \"" + s + "\" (allowed: " + allowed + ")");
+        return *v;
+    }
+
+private:
+    const json& m_j;
+    std::string m_path;
+    std::string_view m_source;
+};
+
+// Line and column (1-based) of a byte offset, for parse errors.
+std::pair<std::size_t, std::size_t> line_column(std::string_view text, std::size_t byte) {
+    std::size_t line = 1, col = 1;
+    for (std::size_t i = 0; i < std::min(byte, text.size()); ++i) {
+        if (text[i] == '\n')
+            ++line, col = 1;
+        else
+            ++col;
+    }
+    return {line, col};
+}
+
+CameraSpec parse_camera(const Node& n) {
+    n.allow({"view", "azimuth", "elevation", "distance", "zoom", "projection", "fov", "eye",
+             "target", "up", "half_height"});
+    CameraSpec c;
+    c.projection = n.choice(
+        "projection", render::Projection::Perspective,
+        [](std::string_view s) -> std::optional<render::Projection> {
+            if (s == "perspective") return render::Projection::Perspective;
+            if (s == "orthographic") return render::Projection::Orthographic;
+            return std::nullopt;
+        },
+        "perspective, orthographic");
+    c.fov_y_deg = n.number("fov", 30.0);
+    if (!(c.fov_y_deg > 0.0 && c.fov_y_deg < 180.0)) n.fail("\"camera.fov\" must be in (0, 180)");
+    c.zoom = n.number("zoom", 1.0);
+    if (!(c.zoom > 0.0)) n.fail("\"camera.zoom\" must be positive");
+    c.distance_mm = n.number("distance", 0.0);
+    if (c.distance_mm < 0.0) n.fail("\"camera.distance\" must be >= 0");
+    const bool lookat = n.has("eye") || n.has("target");
+    if (n.has("view") && lookat) n.fail("\"camera\" takes either \"view\" or \"eye\"/\"target\"");
+    if (lookat) {
+        if (!n.has("eye") || !n.has("target"))
+            n.fail("\"camera\" look-at needs both \"eye\" and \"target\"");
+        if (n.has("azimuth") || n.has("elevation") || n.has("distance") || n.has("zoom"))
+            n.fail("\"camera\" look-at takes no azimuth/elevation/distance/zoom");
+        c.view.reset();
+        c.eye = n.vec3("eye", {});
+        c.target = n.vec3("target", {});
+        c.up = n.vec3("up", {0, 0, 1});
+        c.half_height_mm = n.number("half_height", 0.0);
+        if (c.half_height_mm < 0.0) n.fail("\"camera.half_height\" must be >= 0");
+    } else {
+        c.view = n.choice("view", render::PatientView::Anterior, render::parse_patient_view,
+                          "anterior, posterior, left, right, superior, inferior");
+        if (n.has("up") || n.has("half_height"))
+            n.fail("\"camera\" view takes no \"up\"/\"half_height\" (use zoom)");
+        c.azimuth_deg = n.number("azimuth", 0.0);
+        c.elevation_deg = n.number("elevation", 0.0);
+    }
+    return c;
+}
+
+void parse_effects(const Node& n, Scene& sc) {
+    n.allow({"shading", "gradient_opacity", "early_termination", "empty_space_skipping", "jitter",
+             "clip"});
+    render::Effects& fx = sc.settings.effects;
+    if (n.has("shading")) {
+        const json& v = n.raw("shading");
+        if (v.is_boolean()) {
+            fx.shading = v.get<bool>();
+        } else {
+            const Node s = n.child("shading");
+            s.allow({"ambient", "diffuse", "specular", "power"});
+            fx.shading = true;
+            sc.tf.shading.ambient = s.number("ambient", sc.tf.shading.ambient);
+            sc.tf.shading.diffuse = s.number("diffuse", sc.tf.shading.diffuse);
+            sc.tf.shading.specular = s.number("specular", sc.tf.shading.specular);
+            sc.tf.shading.power = s.number("power", sc.tf.shading.power);
+            if (sc.tf.shading.power < 0 || sc.tf.shading.ambient < 0 || sc.tf.shading.diffuse < 0 ||
+                sc.tf.shading.specular < 0)
+                n.fail("\"effects.shading\" coefficients must be >= 0");
+        }
+    }
+    fx.gradient_opacity = n.boolean("gradient_opacity", false);
+    if (fx.gradient_opacity && sc.tf.gradient_opacity_is_constant()) {
+        fx.gradient_opacity = false;  // a constant factor of 1: no gradient is computed
+        sc.notes.push_back("gradient_opacity: the transfer function's is constant 1; ignored");
+    }
+    if (n.has("early_termination")) {
+        const json& v = n.raw("early_termination");
+        if (v.is_boolean()) {
+            if (v.get<bool>()) fx.early_termination = 0.99;
+        } else {
+            const double t = n.number("early_termination", 0.99);
+            if (!(t > 0.0 && t <= 1.0)) n.fail("\"effects.early_termination\" must be in (0, 1]");
+            fx.early_termination = t;
+        }
+    }
+    fx.empty_space_skipping = n.boolean("empty_space_skipping", false);
+    if (n.has("jitter")) {
+        const json& v = n.raw("jitter");
+        if (v.is_boolean()) {
+            if (v.get<bool>()) fx.jitter_seed = 1;
+        } else {
+            const Node j = n.child("jitter");
+            j.allow({"seed"});
+            const std::int64_t seed = j.integer("seed", 1);
+            if (seed < 0) n.fail("\"effects.jitter.seed\" must be >= 0");
+            fx.jitter_seed = static_cast<std::uint64_t>(seed);
+        }
+    }
+    if (n.has("clip")) {
+        const Node c = n.child("clip");
+        c.allow({"box", "planes"});
+        if (c.has("box")) {
+            const Node b = c.child("box");
+            b.allow({"min", "max"});
+            if (!b.has("min") || !b.has("max")) n.fail("\"effects.clip.box\" needs min and max");
+            fx.clip_box = render::ClipBox{b.vec3("min", {}), b.vec3("max", {})};
+            for (int a = 0; a < 3; ++a)
+                if (!(fx.clip_box->min[a] <= fx.clip_box->max[a]))
+                    n.fail("\"effects.clip.box\" min must not exceed max");
+        }
+        if (c.has("planes")) {
+            const json& arr = c.raw("planes");
+            if (!arr.is_array()) n.fail("\"effects.clip.planes\" must be an array");
+            for (std::size_t i = 0; i < arr.size(); ++i) {
+                if (!arr[i].is_object()) n.fail("\"effects.clip.planes\" entries must be objects");
+                const Node p = n.child("clip").child_at(arr[i], i);
+                p.allow({"point", "normal"});
+                if (!p.has("point") || !p.has("normal"))
+                    n.fail("\"effects.clip.planes[" + std::to_string(i) +
+                           "]\" needs point and normal");
+                const core::Vec3 nrm = p.vec3("normal", {});
+                if (!(core::norm(nrm) > 0.0))
+                    n.fail("\"effects.clip.planes[" + std::to_string(i) + "].normal\" is zero");
+                fx.clip_planes.push_back({p.vec3("point", {}), core::normalized(nrm)});
+            }
+        }
+    }
+}
+
+}  // namespace
+
+Scene parse_scene(std::string_view text, std::string_view source,
+                  const std::filesystem::path& base_dir) {
+    json j;
+    try {
+        j = json::parse(text.begin(), text.end());
+    } catch (const json::parse_error& e) {
+        const auto [line, col] = line_column(text, e.byte > 0 ? e.byte - 1 : 0);
+        std::string what = e.what();
+        if (const auto p = what.find("parse error"); p != std::string::npos) what = what.substr(p);
+        throw Error(Errc::BadInput, std::string(source) + ": line " + std::to_string(line) +
+                                        ", column " + std::to_string(col) + ": malformed JSON (" +
+                                        what + ")");
+    }
+    const Node n(j, "", source);
+    n.allow({"volume", "camera", "image", "transfer_function", "classification", "sampler",
+             "plane_interp", "plane_family", "step", "mode", "effects", "threads"});
+    Scene sc;
+    // Volume: a gridded volume file, relative to the scene's directory
+    if (!n.has("volume")) n.fail("missing key \"volume\"");
+    const std::string vol = n.string("volume", "");
+    if (vol.empty()) n.fail("\"volume\" must not be empty");
+    sc.volume =
+        std::filesystem::path(vol).is_absolute() ? std::filesystem::path(vol) : base_dir / vol;
+    // Transfer function: a preset name or an inline TF (docs/transfer-functions.md)
+    if (!n.has("transfer_function")) n.fail("missing key \"transfer_function\"");
+    const json& tfj = n.raw("transfer_function");
+    if (tfj.is_string()) {
+        const auto tf = window::tf_preset(tfj.get<std::string>());
+        if (!tf) {
+            std::string names;
+            for (const auto& s : window::tf_preset_names())
+                names += (names.empty() ? "" : ", ") + s;
+            n.fail("\"transfer_function\" has unknown preset \"" + tfj.get<std::string>() +
+                   "\" (presets: " + names + ")");
+        }
+        sc.tf = *tf;
+    } else if (tfj.is_object()) {
+        sc.tf = window::parse_tf_json(tfj.dump(), std::string(source) + ": transfer_function");
+    } else {
+        n.fail("\"transfer_function\" must be a preset name or an object");
+    }
+    if (n.has("camera")) sc.camera = parse_camera(n.child("camera"));
+    render::RenderSettings& s = sc.settings;
+    if (n.has("image")) {
+        const Node im = n.child("image");
+        im.allow({"width", "height", "background"});
+        const std::int64_t w = im.integer("width", 512), h = im.integer("height", 512);
+        if (w < 1 || h < 1) n.fail("\"image\" width and height must be positive");
+        if (w > render::kMaxImageSide || h > render::kMaxImageSide ||
+            w * h > render::kMaxImagePixels)
+            throw Error(Errc::LimitExceeded,
+                        std::string(source) + ": image " + std::to_string(w) + "x" +
+                            std::to_string(h) + " exceeds the limit (16384 per side, 2^28 pixels)");
+        s.width = static_cast<int>(w);
+        s.height = static_cast<int>(h);
+        if (im.has("background")) {
+            const json& b = im.raw("background");
+            if (!b.is_array() || (b.size() != 3 && b.size() != 4))
+                n.fail("\"image.background\" must be [r, g, b] or [r, g, b, a] in [0, 1]");
+            for (std::size_t i = 0; i < b.size(); ++i) {
+                if (!b[i].is_number() || !(b[i].get<double>() >= 0.0 && b[i].get<double>() <= 1.0))
+                    n.fail("\"image.background\" values must be numbers in [0, 1]");
+                s.background[i] = b[i].get<double>();
+            }
+            if (b.size() == 3) s.background[3] = 1.0;
+        }
+    }
+    s.classification = n.choice("classification", render::Classification::Post,
+                                render::parse_classification, "post, pre");
+    s.sampler = n.choice("sampler", render::SamplerKind::Trilinear, render::parse_sampler,
+                         "trilinear, plane");
+    s.plane_interp = n.choice("plane_interp", render::PlaneInterp::Bilinear,
+                              render::parse_plane_interp, "bilinear, paper");
+    s.plane_family = n.choice("plane_family", render::PlaneFamily::Most, render::parse_plane_family,
+                              "most, fewest, x, y, z");
+    s.mode = n.choice("mode", render::Mode::Composite, render::parse_mode,
+                      "composite, mip, minip, average");
+    if (n.has("step")) {
+        const json& st = n.raw("step");
+        if (st.is_string() && st.get<std::string>() == "crossings") {
+            s.step_crossings = true;
+        } else if (st.is_number()) {
+            s.step_mm = st.get<double>();
+            if (!(s.step_mm > 0.0)) n.fail("\"step\" must be > 0 mm (got " + st.dump() + ")");
+        } else {
+            n.fail("\"step\" must be a number of mm or \"crossings\"");
+        }
+    }
+    const std::int64_t threads = n.integer("threads", 0);
+    if (threads < 0 || threads > 1024) n.fail("\"threads\" must be in [0, 1024]");
+    s.threads = static_cast<int>(threads);
+    if (n.has("effects")) parse_effects(n.child("effects"), sc);
+    if (s.step_crossings && s.sampler != render::SamplerKind::Plane)
+        n.fail("\"step\": \"crossings\" needs \"sampler\": \"plane\"");
+    try {
+        render::validate(s);
+    } catch (const Error& e) {
+        throw Error(e.code(), std::string(source) + ": " + e.what());
+    }
+    return sc;
+}
+
+render::Camera resolve_camera(const CameraSpec& c, const core::Geometry& g) {
+    if (c.view)
+        return render::patient_view_camera(g, *c.view, c.azimuth_deg, c.elevation_deg, c.projection,
+                                           c.fov_y_deg, c.distance_mm, c.zoom);
+    render::Camera cam;
+    cam.eye = c.eye;
+    cam.target = c.target;
+    cam.up = c.up;
+    cam.projection = c.projection;
+    cam.fov_y_deg = c.fov_y_deg;
+    cam.half_height_mm =
+        c.half_height_mm > 0.0
+            ? c.half_height_mm
+            : core::norm(c.target - c.eye) * std::tan(0.5 * c.fov_y_deg * 3.14159265358979 / 180.0);
+    return cam;
+}
+
+}  // namespace planecast::scene

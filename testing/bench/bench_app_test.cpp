@@ -1,0 +1,170 @@
+// SPDX-License-Identifier: Apache-2.0 — testing/bench/bench_app_test.cpp: planecast-bench on a
+// 32³ head phantom at 64² pixels: CSV/JSON content, cache hits, resume, bad input, plots.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include <planecast/phantom/phantom.hpp>
+#include <planecast/volume/volume_io.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+class BenchApp : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        s_dir = fs::temp_directory_path() / ("pc-bench-app-" + std::to_string(::getpid()));
+        fs::create_directories(s_dir);
+        // A 32³ head phantom, 7 mm voxels, centred on the LPS origin like the phantom itself
+        planecast::core::Geometry g;
+        g.extent = {32, 32, 32};
+        g.spacing = {7.0, 7.0, 7.0};
+        g.origin = {-108.5, -108.5, -108.5};
+        planecast::volume::write_volume(
+            s_dir / "vol.nrrd", planecast::phantom::sample(planecast::phantom::Anatomy::Head, g));
+        std::ofstream(s_dir / "scene.json")
+            << R"({"volume": "vol.nrrd", "camera": {"view": "anterior", "azimuth": 30,
+                   "elevation": 20}, "image": {"width": 64, "height": 64},
+                   "transfer_function": "CT-Bone"})";
+    }
+    static void TearDownTestSuite() { fs::remove_all(s_dir); }
+
+    // Runs planecast-bench; returns its exit code, stderr in *err
+    int run(const std::string& args, std::string* err = nullptr) const {
+        const fs::path bin = fs::path(PLANECAST_BINARY_DIR) / "bin" / "planecast-bench";
+        const fs::path e = s_dir / "stderr.txt";
+        const std::string cmd = bin.string() + " " + args + " > " +
+                                (s_dir / "stdout.txt").string() + " 2> " + e.string();
+        const int rc = std::system(cmd.c_str());
+        if (err) *err = slurp(e);
+        return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+    }
+    std::string base(const fs::path& out, int repeat = 1) const {
+        return "--scene " + (s_dir / "scene.json").string() + " --out " + out.string() +
+               " --samplers trilinear,plane --steps 4,2 --threads 1 --repeat " +
+               std::to_string(repeat) + " --reference-divisor 4";
+    }
+    static void expect_one_line(const std::string& err, const std::string& needle) {
+        EXPECT_NE(err.find(needle), std::string::npos) << err;
+        EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    }
+    static fs::path s_dir;
+};
+fs::path BenchApp::s_dir;
+
+TEST_F(BenchApp, WritesCsvAndJsonForEveryPoint) {
+    const fs::path out = s_dir / "o-content";
+    ASSERT_EQ(run(base(out) + " --truth head --no-plots"), 0);
+    // CSV: header plus one row per sampler × step, each naming its configuration
+    std::istringstream csv(slurp(out / "results.csv"));
+    std::vector<std::string> lines;
+    for (std::string l; std::getline(csv, l);) lines.push_back(l);
+    ASSERT_EQ(lines.size(), 5u);
+    EXPECT_EQ(lines[0].rfind("scene,sampler,plane_family,step_mm,classification,threads", 0), 0u);
+    EXPECT_EQ(lines[1].rfind("scene,trilinear,-,4,post,1,1,", 0), 0u) << lines[1];
+    EXPECT_EQ(lines[3].rfind("scene,plane,most,4,post,1,1,", 0), 0u) << lines[3];
+    const json j = json::parse(slurp(out / "results.json"));
+    EXPECT_TRUE(j.at("complete").get<bool>());
+    ASSERT_EQ(j.at("points").size(), 4u);
+    EXPECT_DOUBLE_EQ(j.at("reference").at("step_mm").get<double>(), 0.5);
+    EXPECT_DOUBLE_EQ(j.at("reference").at("check_step_mm").get<double>(), 0.25);
+    for (const json& p : j.at("points")) {
+        EXPECT_GT(p.at("samples").get<long long>(), 0);
+        EXPECT_GT(p.at("seconds").at("median").get<double>(), 0.0);
+        EXPECT_GE(p.at("seconds").at("max").get<double>(), p.at("seconds").at("min").get<double>());
+        EXPECT_GT(p.at("error").at("rmse").get<double>(), 0.0);
+        EXPECT_LE(p.at("error").at("ssim_luma").get<double>(), 1.0);
+        EXPECT_TRUE(p.contains("error_vs_truth"));
+    }
+    // A finer trilinear step is closer to the reference
+    EXPECT_LT(j["points"][1]["error"]["rmse"].get<double>(),
+              j["points"][0]["error"]["rmse"].get<double>());
+    EXPECT_EQ(j.at("truth").at("phantom"), "head");
+    EXPECT_TRUE(fs::exists(out / "images" / "reference.png"));
+}
+
+TEST_F(BenchApp, RerunIsServedFromTheCache) {
+    const fs::path out = s_dir / "o-cache";
+    ASSERT_EQ(run(base(out) + " --no-plots"), 0);
+    const json first = json::parse(slurp(out / "results.json"));
+    EXPECT_EQ(first.at("points_computed").get<int>(), 4);
+    ASSERT_EQ(run(base(out) + " --no-plots"), 0);
+    const json again = json::parse(slurp(out / "results.json"));
+    EXPECT_EQ(again.at("points_computed").get<int>(), 0);
+    EXPECT_EQ(again.at("points_from_cache").get<int>(), 4);
+    EXPECT_EQ(again["points"][2]["seconds"], first["points"][2]["seconds"]);
+    // A changed parameter (repeat) is a different point
+    ASSERT_EQ(run(base(out, 2) + " --no-plots"), 0);
+    EXPECT_EQ(json::parse(slurp(out / "results.json")).at("points_computed").get<int>(), 4);
+}
+
+TEST_F(BenchApp, InterruptedSweepResumesWithoutRecomputing) {
+    const fs::path out = s_dir / "o-resume";
+    std::string err;
+    EXPECT_EQ(run(base(out) + " --no-plots --max-points 1", &err), 75);
+    EXPECT_NE(err.find("rerun to resume"), std::string::npos) << err;
+    const json partial = json::parse(slurp(out / "results.json"));
+    EXPECT_FALSE(partial.at("complete").get<bool>());
+    EXPECT_EQ(partial.at("points").size(), 1u);
+    ASSERT_EQ(run(base(out) + " --no-plots"), 0);
+    const json done = json::parse(slurp(out / "results.json"));
+    EXPECT_TRUE(done.at("complete").get<bool>());
+    EXPECT_EQ(done.at("points_from_cache").get<int>(), 1);
+    EXPECT_EQ(done.at("points_computed").get<int>(), 3);
+    EXPECT_EQ(done["points"][0]["seconds"], partial["points"][0]["seconds"]);
+}
+
+TEST_F(BenchApp, BadInputGivesOneLineAndNonZeroExit) {
+    const std::string scene = "--scene " + (s_dir / "scene.json").string();
+    std::string err;
+    EXPECT_EQ(run(scene + " --out " + (s_dir / "o-bad").string() + " --samplers ,", &err), 2);
+    expect_one_line(err, "--samplers: the sampler set is empty");
+    EXPECT_EQ(run(scene + " --out " + (s_dir / "o-bad").string() + " --steps 1,0", &err), 2);
+    expect_one_line(err, "--steps: \"0\"");
+    EXPECT_EQ(run(scene + " --out " + (s_dir / "o-bad").string() + " --steps -0.5", &err), 2);
+    expect_one_line(err, "--steps");
+    EXPECT_EQ(run(scene + " --out " + (s_dir / "o-bad").string() + " --samplers cubic", &err), 2);
+    expect_one_line(err, "cubic");
+    // An output folder below a regular file cannot be created
+    std::ofstream(s_dir / "a-file") << "x";
+    EXPECT_EQ(run(scene + " --out " + (s_dir / "a-file" / "out").string(), &err), 6);
+    expect_one_line(err, "cannot create the output folder");
+    EXPECT_EQ(
+        run("--scene " + (s_dir / "nope.json").string() + " --out " + (s_dir / "o-bad").string(),
+            &err),
+        3);
+    expect_one_line(err, "nope.json");
+}
+
+TEST_F(BenchApp, PlotsAreWrittenWhenGnuplotIsInstalled) {
+    if (std::system("command -v gnuplot > /dev/null 2>&1") != 0)
+        GTEST_SKIP() << "gnuplot is not installed (Debian gnuplot-nox)";
+    const fs::path out = s_dir / "o-plots";
+    ASSERT_EQ(run(base(out) + " --heatmap-step 2"), 0);
+    for (const char* f : {"error_vs_time-1t", "maxerr_vs_time-1t", "time_vs_step-1t",
+                          "heat-trilinear-post-2", "heat-plane-most-post-2"})
+        for (const char* ext : {".png", ".svg"}) {
+            const fs::path p = out / "plots" / (std::string(f) + ext);
+            ASSERT_TRUE(fs::exists(p)) << p;
+            EXPECT_GT(fs::file_size(p), 1000u) << p;
+        }
+    EXPECT_EQ(slurp(out / "plots" / "error_vs_time-1t.png").substr(1, 3), "PNG");
+}
+
+}  // namespace

@@ -1,0 +1,7 @@
+# End-to-end report tests (issue 8): phantom studies written with planecast::dicom, the
+# planecast-report binary run as a process (its logs are checked for PHI), headless Chromium,
+# pdftotext, dciodvfy and dcmdump. All heavy: label slow.
+planecast_add_test(planecast_report_e2e_tests LABEL slow
+  SOURCES report_e2e_test.cpp
+  DEPS planecast::dicom planecast::phantom planecast::core)
+add_dependencies(planecast_report_e2e_tests planecast-report)

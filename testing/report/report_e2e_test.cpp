@@ -1,0 +1,312 @@
+// SPDX-License-Identifier: Apache-2.0 — testing/report/report_e2e_test.cpp: planecast-report end
+// to end (issue 8): report for head and heart phantoms, loaded in headless Chromium with no
+// network; no PHI anywhere; DICOM outputs valid and read back; bad input.
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <planecast/dicom/series.hpp>
+#include <planecast/dicom/write.hpp>
+#include <planecast/phantom/scene.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kBin = fs::path(PLANECAST_BINARY_DIR) / "bin";
+const fs::path kScenes = fs::path(PLANECAST_SOURCE_DIR) / "data-synthetic" / "scenes";
+
+// Canary strings: patient name, ID, birth date, accession, institution, study date and time
+const std::vector<std::string> kCanaries{"ZQXCANARYNAME", "ZQXID4711", "19230817", "ZQXACC0815",
+                                         "ZQXINSTITUT",   "20190923",  "235959"};
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+bool have(const char* tool) {
+    return std::system((std::string("command -v ") + tool + " > /dev/null 2>&1").c_str()) == 0;
+}
+
+// Runs a shell command, stdout+stderr into `log`; returns the exit status
+int run(const std::string& cmd, const fs::path& log) {
+    const int rc = std::system((cmd + " > '" + log.string() + "' 2>&1").c_str());
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+fs::path fresh_dir(const std::string& name) {
+    const fs::path d = fs::path(PLANECAST_BINARY_DIR) / "testing-report" / name;
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+
+// Writes a phantom study from a scene file (optionally with extra JSON keys merged in)
+fs::path write_phantom(const std::string& scene_name, const fs::path& dir,
+                       const std::string& extra_keys = {}) {
+    std::string text = slurp(kScenes / (scene_name + ".json"));
+    if (!extra_keys.empty()) {
+        const auto brace = text.rfind('}');
+        text = text.substr(0, brace) + ", " + extra_keys + "\n}\n";
+    }
+    const auto scene = planecast::phantom::parse_scene(text, scene_name, scene_name);
+    const fs::path study = dir / "study";
+    fs::create_directories(study);
+    planecast::dicom::write_study(scene, study, 0);
+    return study;
+}
+
+std::string report_cmd(const fs::path& study, const fs::path& out, const std::string& extra) {
+    return (kBin / "planecast-report").string() + " '" + study.string() + "' --out '" +
+           out.string() + "' --size 96 --bench-size 48 --bench-steps 1,0.5 --bench-repeat 1 " +
+           extra;
+}
+
+// Every file under `dir` (names and contents) and the log must be free of the canaries
+void expect_no_canary(const fs::path& dir, const std::string& log) {
+    for (const auto& c : kCanaries) EXPECT_EQ(log.find(c), std::string::npos) << c << " in log";
+    for (const auto& e : fs::recursive_directory_iterator(dir)) {
+        for (const auto& c : kCanaries)
+            EXPECT_EQ(e.path().string().find(c), std::string::npos) << c << " in a file name";
+        if (!e.is_regular_file()) continue;
+        const std::string bytes = slurp(e.path());
+        for (const auto& c : kCanaries)
+            EXPECT_EQ(bytes.find(c), std::string::npos) << c << " in " << e.path();
+    }
+}
+
+// Loads the report in headless Chromium with every host unresolvable; checks images and network
+void check_in_chromium(const fs::path& out) {
+    const std::string html = slurp(out / "report.html");
+    // No network reference: every src is a data URI and no URL scheme appears in markup
+    EXPECT_EQ(html.find("http://"), std::string::npos);
+    EXPECT_EQ(html.find("https://"), std::string::npos);
+    const std::regex src_re("src=\"([^\"]{0,32})");
+    std::size_t images = 0;
+    for (auto it = std::sregex_iterator(html.begin(), html.end(), src_re);
+         it != std::sregex_iterator(); ++it, ++images)
+        EXPECT_EQ((*it)[1].str().rfind("data:image/png;base64,", 0), 0u) << (*it)[1].str();
+    EXPECT_GE(images, 10u);
+    if (!have("chromium")) GTEST_SKIP() << "chromium is not installed: load check skipped";
+    const std::string common =
+        "chromium --headless --no-sandbox --disable-gpu --disable-background-networking "
+        "--disable-component-update --disable-sync --no-first-run "
+        "'--host-resolver-rules=MAP * ~NOTFOUND' --enable-logging=stderr --v=0 "
+        "--virtual-time-budget=5000 --user-data-dir=$(mktemp -d) ";
+    const fs::path dom_log = out.parent_path() / "chromium-dom.log";
+    const std::string dom_cmd = common + "--dump-dom 'file://" +
+                                fs::absolute(out / "report.html").string() + "' 2> '" +
+                                (out.parent_path() / "chromium-dom.err").string() + "'";
+    ASSERT_EQ(run(dom_cmd, dom_log), 0);
+    const std::string dom = slurp(dom_log);
+    const std::string want =
+        "data-images-loaded=\"" + std::to_string(images) + "/" + std::to_string(images) + "\"";
+    EXPECT_NE(dom.find(want), std::string::npos) << "expected " << want;
+    EXPECT_EQ(dom.find("data-loaded=\"0\""), std::string::npos);
+    const std::string err = slurp(out.parent_path() / "chromium-dom.err");
+    EXPECT_EQ(err.find("ERR_NAME_NOT_RESOLVED"), std::string::npos) << "a request left: " << err;
+    EXPECT_EQ(err.find("net::ERR_"), std::string::npos) << err;
+    // A screenshot of the page, for people to look at (testing-report/*/screenshot.png)
+    const fs::path shot = out.parent_path() / "screenshot.png";
+    ASSERT_EQ(run(common + "--window-size=1280,4000 --screenshot='" + shot.string() + "' 'file://" +
+                      fs::absolute(out / "report.html").string() + "'",
+                  out.parent_path() / "chromium-shot.log"),
+              0);
+    const std::string png = slurp(shot);
+    ASSERT_GT(png.size(), 1000u);
+    EXPECT_EQ(png.substr(1, 3), "PNG");
+}
+
+}  // namespace
+
+TEST(ReportEndToEnd, HeadPhantomReportLoadsInChromiumWithoutNetwork) {
+    const fs::path dir = fresh_dir("head");
+    const fs::path study = write_phantom("head-small", dir);
+    ASSERT_EQ(run(report_cmd(study, dir / "out", ""), dir / "log.txt"), 0)
+        << slurp(dir / "log.txt");
+    const std::string html = slurp(dir / "out" / "report.html");
+    EXPECT_NE(html.find("Research use only — not for diagnosis"), std::string::npos);
+    EXPECT_NE(html.find("BodyPartExamined"), std::string::npos);  // the tag that decided
+    for (const char* p : {"brain", "subdural", "stroke", "bone"})
+        EXPECT_TRUE(
+            fs::exists(dir / "out" / "images" / (std::string("window-") + p + "-axial.png")))
+            << p;
+    EXPECT_TRUE(fs::exists(dir / "out" / "images" / "render-difference.png"));
+    EXPECT_NE(html.find("Accuracy against time"), std::string::npos);
+    check_in_chromium(dir / "out");
+}
+
+TEST(ReportEndToEnd, HeartPhantomUsesHeartPresetsAndPrintsPdf) {
+    const fs::path dir = fresh_dir("heart");
+    const fs::path study = write_phantom("heart-small", dir);
+    const bool pdf = have("chromium");
+    ASSERT_EQ(run(report_cmd(study, dir / "out", pdf ? "--pdf" : ""), dir / "log.txt"), 0)
+        << slurp(dir / "log.txt");
+    for (const char* p : {"cardiac", "coronary-cta", "mediastinum", "lung"})
+        EXPECT_TRUE(
+            fs::exists(dir / "out" / "images" / (std::string("window-") + p + "-sagittal.png")))
+            << p;
+    check_in_chromium(dir / "out");
+    if (pdf) {
+        const std::string head = slurp(dir / "out" / "report.pdf").substr(0, 5);
+        EXPECT_EQ(head, "%PDF-");
+    }
+}
+
+TEST(ReportEndToEnd, CanaryPhiAppearsNowhereAndDicomOutputsAreValid) {
+    if (!have("chromium")) GTEST_SKIP() << "chromium is not installed (needed for --dicom-out)";
+    const fs::path dir = fresh_dir("phi");
+    const std::string identity =
+        "\"patient\": {\"name\": \"ZQXCANARYNAME^ZQX\", \"id\": \"ZQXID4711\", "
+        "\"birth_date\": \"19230817\"}, \"study\": {\"accession\": \"ZQXACC0815\", "
+        "\"institution\": \"ZQXINSTITUT\", \"date\": \"20190923\", \"time\": \"235959\"}";
+    const fs::path study = write_phantom("head-small", dir, identity);
+    // The source really carries the canaries (otherwise the test proves nothing)
+    const std::string first = slurp(*fs::directory_iterator(study));
+    for (const auto& c : kCanaries) ASSERT_NE(first.find(c), std::string::npos) << c;
+
+    const fs::path out = dir / "out", dcm = dir / "dcm";
+    ASSERT_EQ(
+        run(report_cmd(study, out, "--pdf --dicom-out '" + dcm.string() + "'"), dir / "log.txt"), 0)
+        << slurp(dir / "log.txt");
+    expect_no_canary(out, slurp(dir / "log.txt"));
+    expect_no_canary(dcm, "");
+    if (have("pdftotext")) {
+        ASSERT_EQ(run("pdftotext '" + (out / "report.pdf").string() + "' -", dir / "pdf.txt"), 0);
+        const std::string text = slurp(dir / "pdf.txt");
+        EXPECT_NE(text.find("Research use only"), std::string::npos);
+        for (const auto& c : kCanaries) EXPECT_EQ(text.find(c), std::string::npos) << c;
+    }
+
+    // dciodvfy: no "Error" line for any output; dcmdump reads each back
+    std::size_t sc = 0, doc = 0;
+    for (const auto& e : fs::directory_iterator(dcm)) {
+        const std::string name = e.path().filename().string();
+        sc += name.rfind("SC_", 0) == 0;
+        doc += name.rfind("DOC_", 0) == 0;
+        if (have("dciodvfy")) {
+            run("dciodvfy '" + e.path().string() + "'", dir / "dciodvfy.txt");
+            const std::string v = slurp(dir / "dciodvfy.txt");
+            EXPECT_EQ(v.find("Error"), std::string::npos) << name << ":\n" << v;
+        }
+        if (have("dcmdump")) {
+            EXPECT_EQ(run("dcmdump '" + e.path().string() + "'", dir / "dcmdump.txt"), 0) << name;
+            const std::string dump = slurp(dir / "dcmdump.txt");
+            EXPECT_NE(dump.find("WSD"), std::string::npos) << name;  // SC Equipment module
+            for (const auto& c : kCanaries) EXPECT_EQ(dump.find(c), std::string::npos) << c;
+        }
+    }
+    EXPECT_EQ(sc, 3u);
+    EXPECT_EQ(doc, 1u);
+
+    // Read back by the scan: every SC file is read (no BadDicom); libs/dicom's scan lists RGB
+    // images as "colour image ... not a scalar volume" (Unsupported) rather than as a series,
+    // and the PDF as a non-image object. dcmdump shows the study UID is the source's and the
+    // series UID is new.
+    planecast::dicom::ScanReport src_report, out_report;
+    const auto src_series = planecast::dicom::scan(study, src_report);
+    const auto out_series = planecast::dicom::scan(dcm, out_report);
+    ASSERT_FALSE(src_series.empty());
+    EXPECT_EQ(out_report.files_seen, 4);
+    std::size_t colour = 0, document = 0;
+    for (const auto& s : out_report.skipped) {
+        colour += s.reason.find("colour image") != std::string::npos;
+        document += s.reason.find("encapsulated document") != std::string::npos;
+    }
+    EXPECT_EQ(colour + out_series.size() * 3, 3u);
+    EXPECT_EQ(document, 1u);
+    EXPECT_EQ(out_report.skipped.size(), colour + document);  // nothing unreadable
+    auto tag = [&](const fs::path& file, const char* key) {
+        run("dcmdump +P " + std::string(key) + " '" + file.string() + "'", dir / "tag.txt");
+        return slurp(dir / "tag.txt");
+    };
+    const fs::path src_file = src_series[0].slices[0].file;
+    for (const char* f : {"SC_0001.dcm", "DOC_0001.dcm"}) {
+        const std::string study_uid = tag(dcm / f, "StudyInstanceUID");
+        ASSERT_NE(study_uid.find("StudyInstanceUID"), std::string::npos);
+        EXPECT_EQ(study_uid, tag(src_file, "StudyInstanceUID")) << f;
+        EXPECT_NE(tag(dcm / f, "SeriesInstanceUID"), tag(src_file, "SeriesInstanceUID")) << f;
+    }
+    EXPECT_NE(tag(dcm / "SC_0001.dcm", "SeriesInstanceUID"),
+              tag(dcm / "DOC_0001.dcm", "SeriesInstanceUID"));
+
+    // With --show-phi the DICOM outputs carry the source patient module, as documented
+    const fs::path dcm_phi = dir / "dcm-phi";
+    ASSERT_EQ(run(report_cmd(study, dir / "out-phi",
+                             "--no-bench --show-phi --dicom-out '" + dcm_phi.string() + "'"),
+                  dir / "log-phi.txt"),
+              0)
+        << slurp(dir / "log-phi.txt");
+    const std::string sc_phi = slurp(dcm_phi / "SC_0001.dcm");
+    EXPECT_NE(sc_phi.find("ZQXCANARYNAME"), std::string::npos);
+    EXPECT_NE(sc_phi.find("ZQXID4711"), std::string::npos);
+}
+
+TEST(ReportEndToEnd, BadInputGivesACompleteReportThatSaysSoOrAClearError) {
+    const fs::path dir = fresh_dir("bad");
+    // Missing folder: a clear error, nothing written
+    EXPECT_EQ(run(report_cmd(dir / "missing", dir / "out-missing", ""), dir / "log0.txt"), 3);
+    EXPECT_FALSE(fs::exists(dir / "out-missing"));
+    // Empty folder: a report that says so, and a non-zero exit
+    fs::create_directories(dir / "empty");
+    EXPECT_EQ(run(report_cmd(dir / "empty", dir / "out-empty", ""), dir / "log1.txt"), 3);
+    EXPECT_NE(slurp(dir / "out-empty" / "report.html").find("holds no files"), std::string::npos);
+    EXPECT_NE(slurp(dir / "log1.txt").find("says so"), std::string::npos);
+    // No image series: only a non-DICOM file and nothing usable
+    fs::create_directories(dir / "noimage");
+    std::ofstream(dir / "noimage" / "notes.txt") << "not DICOM\n";
+    EXPECT_EQ(run(report_cmd(dir / "noimage", dir / "out-noimage", ""), dir / "log2.txt"), 4);
+    EXPECT_NE(slurp(dir / "out-noimage" / "report.html").find("no usable image series"),
+              std::string::npos);
+    // A series that cannot be resampled: one slice moved 7.8 mm off the stack axis
+    if (have("dcmodify")) {
+        const fs::path study = write_phantom("heart-small", dir / "offaxis");
+        std::vector<fs::path> files;
+        for (const auto& e : fs::directory_iterator(study)) files.push_back(e.path());
+        std::sort(files.begin(), files.end());
+        ASSERT_GT(files.size(), 10u);
+        ASSERT_EQ(
+            run("dcmodify -nb -m '(0020,0032)=-73.1\\-81.0\\-2.0' '" + files[9].string() + "'",
+                dir / "dcmodify.txt"),
+            0);
+        EXPECT_EQ(run(report_cmd(study, dir / "out-offaxis", ""), dir / "log3.txt"), 7)
+            << slurp(dir / "log3.txt");
+        const std::string html = slurp(dir / "out-offaxis" / "report.html");
+        EXPECT_NE(html.find("No images could be produced"), std::string::npos);
+        EXPECT_NE(html.find("off the stack"), std::string::npos);
+        EXPECT_NE(html.find("Series</h2>"), std::string::npos);  // the scan part is there
+        EXPECT_FALSE(fs::exists(dir / "out-offaxis" / "images"));
+    }
+    // Never a half-written report: no temporary siblings left behind
+    for (const auto& e : fs::directory_iterator(dir))
+        EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+TEST(ReportEndToEnd, EveryCtSeriesOfTheSharedSetGetsAReport) {
+    const fs::path shared = fs::path(PLANECAST_SHARED_DIR) / "dicom";
+    if (!fs::is_directory(shared)) GTEST_SKIP() << shared << " is absent";
+    int done = 0;
+    for (const auto& e : fs::directory_iterator(shared)) {
+        const std::string name = e.path().filename().string();
+        if (!e.is_directory() || name.rfind("ct_", 0) != 0) continue;
+        const fs::path dir = fresh_dir("shared-" + name);
+        ASSERT_EQ(run(report_cmd(e.path(), dir / "out", ""), dir / "log.txt"), 0)
+            << name << ":\n"
+            << slurp(dir / "log.txt");
+        EXPECT_TRUE(fs::exists(dir / "out" / "images" / "render-plane.png")) << name;
+        check_in_chromium(dir / "out");
+        ++done;
+    }
+    EXPECT_GE(done, 1);
+}
