@@ -139,8 +139,15 @@ TEST(PeerDcm2pnm, AxialMiddleSliceEqualsDcm2pnmForEveryCtSeries) {
                 int tolerance;
             };
             std::vector<Case> cases;
-            if (!s.meta.window_centers.empty() && !s.meta.window_widths.empty())
-                cases.push_back({"--file-window", "+Wi 1", 0});
+            if (!s.meta.window_centers.empty() && !s.meta.window_widths.empty()) {
+                // dcm2pnm does not read the Frame VOI LUT functional group of Enhanced CT
+                // (+Wi finds no window there): give it the same first window explicitly.
+                const bool enhanced = s.meta.sop_class_uid == "1.2.840.10008.5.1.4.1.1.2.1";
+                char explicit_window[96];
+                std::snprintf(explicit_window, sizeof explicit_window, "+Ww %.17g %.17g",
+                              s.meta.window_centers.front(), s.meta.window_widths.front());
+                cases.push_back({"--file-window", enhanced ? explicit_window : "+Wi 1", 0});
+            }
             cases.push_back({"--window 80,40", "+Ww 40 80", 0});
             cases.push_back({"--window 1500,-600", "+Ww -600 1500", 0});
             cases.push_back({"--window 80,40 --function sigmoid", "+Ww 40 80 +Wfs", 1});
