@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -21,17 +19,6 @@ using planecast::Errc;
 using planecast::Error;
 namespace fs = std::filesystem;
 namespace render = planecast::render;
-
-std::string read_text(const fs::path& p) {
-    std::error_code ec;
-    if (!fs::is_regular_file(p, ec))
-        throw Error(Errc::InputMissing, p.string() + ": no such scene file");
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    if (!in && !in.eof()) throw Error(Errc::InputMissing, p.string() + ": cannot read");
-    return ss.str();
-}
 
 float srgb(float linear) {
     const float c = std::clamp(linear, 0.0f, 1.0f);
@@ -84,8 +71,8 @@ int main(int argc, char** argv) {
     return planecast::app::run(cli, argc, argv, [&] {
         // Scene and overrides, all validated before the volume is read
         const fs::path sp(scene_path);
-        planecast::scene::Scene sc =
-            planecast::scene::parse_scene(read_text(sp), sp.string(), sp.parent_path());
+        planecast::scene::Scene sc = planecast::scene::parse_scene(
+            planecast::scene::read_scene_file(sp), sp.string(), sp.parent_path());
         render::RenderSettings& s = sc.settings;
         auto bad = [](const std::string& m) { throw Error(Errc::Usage, m); };
         if (!sampler.empty()) {

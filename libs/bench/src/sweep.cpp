@@ -85,17 +85,6 @@ void validate(const SweepConfig& c) {
 
 namespace {
 
-std::string read_text(const fs::path& p) {
-    std::error_code ec;
-    if (!fs::is_regular_file(p, ec))
-        throw Error(Errc::InputMissing, p.string() + ": no such scene file");
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    if (!in && !in.eof()) throw Error(Errc::InputMissing, p.string() + ": cannot read");
-    return ss.str();
-}
-
 // The output folder must exist (created) and accept files before any work starts
 void prepare_out(const fs::path& out, const fs::path& cache) {
     std::error_code ec;
@@ -286,7 +275,7 @@ SweepResult run_sweep(const SweepConfig& c) {
     res.scene_name = c.scene.stem().string();
 
     // Scene, volume and camera; the cache key starts from their content and the build
-    const std::string text = read_text(c.scene);
+    const std::string text = scene::read_scene_file(c.scene);
     const scene::Scene sc = scene::parse_scene(text, c.scene.string(), c.scene.parent_path());
     const core::Volume vol = volume::read_volume(sc.volume);
     const render::Camera camera = scene::resolve_camera(sc.camera, vol.geometry());

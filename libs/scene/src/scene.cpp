@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0 — libs/scene/src/scene.cpp: strict render-scene parsing.
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <initializer_list>
+#include <sstream>
+#include <system_error>
 
 #include <nlohmann/json.hpp>
 
@@ -347,6 +350,17 @@ render::Camera resolve_camera(const CameraSpec& c, const core::Geometry& g) {
             ? c.half_height_mm
             : core::norm(c.target - c.eye) * std::tan(0.5 * c.fov_y_deg * 3.14159265358979 / 180.0);
     return cam;
+}
+
+std::string read_scene_file(const std::filesystem::path& path) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec))
+        throw Error(Errc::InputMissing, path.string() + ": no such scene file");
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    if (!in && !in.eof()) throw Error(Errc::InputMissing, path.string() + ": cannot read");
+    return ss.str();
 }
 
 }  // namespace planecast::scene

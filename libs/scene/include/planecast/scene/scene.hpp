@@ -44,6 +44,10 @@ struct Scene {
 Scene parse_scene(std::string_view text, std::string_view source,
                   const std::filesystem::path& base_dir);
 
+/// The text of a scene file; throws Error{InputMissing} naming the file if it is absent or
+/// unreadable. Kept apart from parse_scene so callers can also hash the text (bench cache).
+std::string read_scene_file(const std::filesystem::path& path);
+
 /// The camera for a volume's geometry.
 render::Camera resolve_camera(const CameraSpec& spec, const core::Geometry& volume);
 
