@@ -4,6 +4,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <planecast/core/error.hpp>
 #include <planecast/imageio/image.hpp>
@@ -15,8 +16,8 @@ namespace {
 
 fs::path temp_dir() {
     const fs::path d = fs::temp_directory_path() /
-                       ("planecast_imageio_test_" +
-                        std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+                       ("planecast_imageio_test_" + std::to_string(::getpid()) + "_" +
+                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(d);
     return d;
 }
