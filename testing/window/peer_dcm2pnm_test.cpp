@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0 — testing/window/peer_dcm2pnm_test.cpp: issue 5 acceptance 1.
 // For every CT series in shared/dicom, planecast-window's axial middle slice equals DCMTK's
 // dcm2pnm on the same slice file: pixel for pixel for LINEAR (file window, 80/40, 1500/-600),
-// within one grey level for SIGMOID.
+// within one grey level for SIGMOID — gantry-tilted (sheared) stacks included.
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -37,19 +37,28 @@ fs::path work_dir() {
 
 // Stored (column, row) of dcm2pnm's image for planecast's axial pixel (c, r): the axial view
 // puts +x (patient left) to the right and +y (posterior) down; the stored image has i along
-// the row cosine and j along the column cosine.
+// the row cosine and j along the column cosine. A patient-axis stack (row, column cosines along
+// ±x/±y) is cut on the grid; so is a sheared (gantry-tilted) axial stack, whose axial view is
+// the stored slice with its columns following the cosine closest to x and its rows the other,
+// each reversed when it points the other way (docs/window.md). Anything else is resampled by
+// planecast and not comparable with dcm2pnm's stored slice.
 struct AxialMap {
     bool ok = false, transpose = false, flip_c = false, flip_r = false;
 };
 AxialMap axial_map(const planecast::core::Geometry& g) {
+    namespace pc = planecast::core;
     AxialMap m;
-    const auto i = g.direction.column(0), j = g.direction.column(1);
+    const auto i = pc::normalized(g.direction.column(0));
+    const auto j = pc::normalized(g.direction.column(1));
     const auto unit = [](double v) { return std::abs(std::abs(v) - 1.0) < 1e-5; };
-    if (unit(i.x) && unit(j.y)) {
+    const auto n = pc::cross(i, j);
+    const bool tilted_axial = !g.is_orthonormal(1e-4) && std::abs(pc::dot(i, j)) < 1e-4 &&
+                              std::abs(n.z) >= std::abs(n.x) && std::abs(n.z) >= std::abs(n.y);
+    if ((unit(i.x) && unit(j.y)) || (tilted_axial && std::abs(i.x) >= std::abs(j.x))) {
         m.ok = true;
         m.flip_c = i.x < 0;
         m.flip_r = j.y < 0;
-    } else if (unit(i.y) && unit(j.x)) {
+    } else if ((unit(i.y) && unit(j.x)) || tilted_axial) {
         m.ok = true;
         m.transpose = true;
         m.flip_c = j.x < 0;  // image column follows x = stored row
@@ -93,7 +102,7 @@ TEST(PeerDcm2pnm, AxialMiddleSliceEqualsDcm2pnmForEveryCtSeries) {
     if (run("command -v dcm2pnm > /dev/null 2>&1") != 0) GTEST_SKIP() << "dcm2pnm not installed";
     ASSERT_TRUE(fs::exists(kApp)) << kApp;
     const fs::path tmp = work_dir();
-    int compared = 0;
+    int compared = 0, sheared_compared = 0;
     for (const auto& entry : fs::directory_iterator(kShared)) {
         if (!entry.is_directory()) continue;
         dicom::ScanReport report;
@@ -110,18 +119,10 @@ TEST(PeerDcm2pnm, AxialMiddleSliceEqualsDcm2pnmForEveryCtSeries) {
                 entry.path().filename().string() + " series " + std::to_string(s.index);
             SCOPED_TRACE(name);
             const auto map = axial_map(s.geometry);
-            if (!s.geometry.is_orthonormal(1e-4)) {
-                // Sheared stacks (gantry tilt) are refused by design (issue 5): resample first
-                const int rc = run(quote(kApp) + " " + quote(entry.path()) + " --series " +
-                                   std::to_string(s.index) + " --file-window --out " +
-                                   quote(tmp / "x.png") + " 2> /dev/null");
-                EXPECT_EQ(rc, 5) << name << ": a sheared stack was not refused as Unsupported";
-                std::printf(
-                    "[ note ] %s: sheared %s stack refused as expected (exit %d); "
-                    "not compared\n",
-                    name.c_str(), s.orientation.c_str(), rc);
-                continue;
-            }
+            const bool sheared = !s.geometry.is_orthonormal(1e-4);
+            if (sheared)
+                std::printf("[ note ] %s: sheared (gantry-tilted) %s stack, compared unresampled\n",
+                            name.c_str(), s.orientation.c_str());
             if (!map.ok) {
                 // dcm2pnm shows the stored plane; planecast's axial view of a non-axial stack
                 // is a different plane, so there is nothing to compare
@@ -182,9 +183,14 @@ TEST(PeerDcm2pnm, AxialMiddleSliceEqualsDcm2pnmForEveryCtSeries) {
                     name.c_str(), mid, ref.file.filename().c_str(), ref.frame + 1, c.ours.c_str(),
                     c.theirs.c_str(), worst, mismatches, a.width * a.height);
                 ++compared;
+                sheared_compared += sheared ? 1 : 0;
             }
         }
     }
     fs::remove_all(tmp);
     EXPECT_GT(compared, 0) << "no CT series compared";
+    // The gantry-tilt series must be compared, not skipped (issue 5, acceptance 1)
+    if (fs::is_directory(kShared / "ct_philips_head_tilt_minus18p5")) {
+        EXPECT_GE(sheared_compared, 4) << "the gantry-tilted series was not compared";
+    }
 }

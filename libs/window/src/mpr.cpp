@@ -157,12 +157,8 @@ Mpr::Mpr(const core::Volume& volume, const View& view, const std::string& what)
     : m_volume(&volume), m_what(what) {
     const core::Geometry& g = volume.geometry();
     core::validate(g, what);
-    // A sheared stack (gantry tilt) has no planes of constant patient position: refuse it
-    if (!g.is_orthonormal(1e-4))
-        throw Error(Errc::Unsupported,
-                    what +
-                        ": the volume's axes are not orthogonal (sheared, e.g. gantry tilt); "
-                        "resample it onto a regular grid first (planecast-resample)");
+    // A sheared stack (gantry tilt) is still a stack of acquired slices (see below)
+    const bool sheared = !g.is_orthonormal(1e-4);
 
     // In-plane axes: those of the view, or of the closest patient-axis view for oblique
     Frame f = frame_of(view.kind);
@@ -180,8 +176,34 @@ Mpr::Mpr(const core::Volume& volume, const View& view, const std::string& what)
         m_v = f.v;
     }
 
+    // A sheared stack whose slices (index axes 0, 1: orthonormal) face this view most: the view
+    // shows stored slice k in its own acquired plane, image right/down along the in-plane index
+    // axis closest to the view's right/down patient axis (docs/window.md)
+    if (view.kind != ViewKind::Oblique && sheared) {
+        const Vec3 c0 = core::normalized(g.direction.column(0));
+        const Vec3 c1 = core::normalized(g.direction.column(1));
+        Vec3 s = core::normalized(core::cross(c0, c1));
+        const int pn = patient_axis(f.n);
+        const double sn = std::abs(s[pn]);
+        if (std::abs(core::dot(c0, c1)) < 1e-4 && sn >= std::abs(s[(pn + 1) % 3]) &&
+            sn >= std::abs(s[(pn + 2) % 3])) {
+            const int pu = patient_axis(f.u), pv = patient_axis(f.v);
+            const bool swap = std::abs(c1[pu]) > std::abs(c0[pu]);
+            m_axis_u = swap ? 1 : 0;
+            m_axis_v = swap ? 0 : 1;
+            m_axis_n = 2;
+            const Vec3 cu = swap ? c1 : c0, cv = swap ? c0 : c1;
+            m_flip_u = cu[pu] * f.u[pu] < 0;
+            m_flip_v = cv[pv] * f.v[pv] < 0;
+            m_u = m_flip_u ? -cu : cu;
+            m_v = m_flip_v ? -cv : cv;
+            m_normal = s[pn] * f.n[pn] < 0 ? -s : s;
+            m_on_grid = true;
+        }
+    }
+
     // On the grid when each view axis is one index axis (a signed permutation direction)
-    if (view.kind != ViewKind::Oblique) {
+    if (view.kind != ViewKind::Oblique && !sheared) {
         std::array<int, 3> axis_of{-1, -1, -1};  // patient axis → index axis
         std::array<double, 3> sign_of{0, 0, 0};
         for (int a = 0; a < 3; ++a) {
@@ -202,20 +224,21 @@ Mpr::Mpr(const core::Volume& volume, const View& view, const std::string& what)
             m_axis_n = axis_of[pn];
             m_flip_u = sign_of[pu] * f.u[static_cast<int>(pu)] < 0;
             m_flip_v = sign_of[pv] * f.v[static_cast<int>(pv)] < 0;
-            const double su = g.spacing[m_axis_u], sv = g.spacing[m_axis_v];
-            m_pixel_mm = std::min(su, sv);
-            const auto span = [&](int axis, double s) {
-                const double len =
-                    static_cast<double>(g.extent[static_cast<std::size_t>(axis)] - 1);
-                return s == m_pixel_mm ? len : std::floor(len * s / m_pixel_mm + kEps);
-            };
-            m_width_d = span(m_axis_u, su) + 1;
-            m_height_d = span(m_axis_v, sv) + 1;
-            m_count = g.extent[static_cast<std::size_t>(m_axis_n)];
-            // n·p of plane k = n·origin + k·spacing·(n·direction column)
-            m_step_n = g.spacing[m_axis_n] * core::dot(m_normal, g.direction.column(m_axis_n));
-            m_n0 = core::dot(m_normal, g.origin);
         }
+    }
+    if (m_on_grid) {
+        const double su = g.spacing[m_axis_u], sv = g.spacing[m_axis_v];
+        m_pixel_mm = std::min(su, sv);
+        const auto span = [&](int axis, double s) {
+            const double len = static_cast<double>(g.extent[static_cast<std::size_t>(axis)] - 1);
+            return s == m_pixel_mm ? len : std::floor(len * s / m_pixel_mm + kEps);
+        };
+        m_width_d = span(m_axis_u, su) + 1;
+        m_height_d = span(m_axis_v, sv) + 1;
+        m_count = g.extent[static_cast<std::size_t>(m_axis_n)];
+        // n·p of plane k = n·origin + k·spacing·(n·direction column)
+        m_step_n = g.spacing[m_axis_n] * core::dot(m_normal, g.direction.column(m_axis_n));
+        m_n0 = core::dot(m_normal, g.origin);
     }
 
     // Otherwise planes spaced by the finest spacing, centred on the volume

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0 — libs/window/test/mpr_test.cpp: view orientation (the
 // radiological convention), physical aspect on the heart-paper geometry, slice selection, oblique
-// planes, montages and refusal of sheared volumes.
+// planes, montages and sheared (gantry-tilted) stacks.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -235,19 +235,124 @@ TEST(MprOblique, RotatedOrthogonalVolumeIsSampledNotCut) {
     EXPECT_FALSE(std::isnan(centre));
 }
 
-TEST(MprRefuses, ShearedVolume) {
+namespace {
+
+// A gantry-tilted stack as the DICOM importer builds it (IOP row/column = direction columns 0
+// and 1, IPPs stepping along patient z): index-coded voxels v = i + 100·j + 10000·k.
+pc::Volume tilted_stack(std::int64_t ex, std::int64_t ey, std::int64_t ez, pc::Vec3 row,
+                        pc::Vec3 col) {
     pc::Geometry g;
-    g.extent = {4, 4, 4};
-    g.direction = pc::Mat3::from_columns({1, 0, 0}, {0, 0.9483237, -0.3173047}, {0, 0, 1});
-    const auto v = pc::Volume::make_int16(g);
-    try {
-        const pw::Mpr mpr(v, pw::parse_view("axial"), "tilted.nrrd");
-        FAIL();
-    } catch (const planecast::Error& e) {
-        EXPECT_EQ(e.code(), planecast::Errc::Unsupported);
-        EXPECT_NE(std::string(e.what()).find("tilted.nrrd: the volume's axes are not orthogonal"),
-                  std::string::npos)
-            << e.what();
+    g.extent = {ex, ey, ez};
+    g.spacing = {0.5, 0.5, 2.5};
+    g.origin = {-3.0, 2.0, 700.0};
+    g.direction = pc::Mat3::from_columns(row, col, {0, 0, 1});
+    auto v = pc::Volume::make_float(g);
+    for (std::int64_t k = 0; k < ez; ++k)
+        for (std::int64_t j = 0; j < ey; ++j)
+            for (std::int64_t i = 0; i < ex; ++i)
+                v.set(i, j, k, static_cast<double>(i + 100 * j + 10000 * k));
+    return v;
+}
+constexpr double kTiltC = 0.9483237, kTiltS = 0.3173047;  // cos/sin 18.5 deg (the shared CT)
+
+}  // namespace
+
+TEST(MprSheared, AxialOfTiltedStackIsTheStoredSliceUnresampled) {
+    const auto v = tilted_stack(6, 5, 4, {1, 0, 0}, {0, kTiltC, -kTiltS});
+    ASSERT_FALSE(v.geometry().is_orthonormal(1e-4));
+    const pw::Mpr ax(v, pw::parse_view("axial"), "tilted.nrrd");
+    EXPECT_TRUE(ax.on_grid());
+    ASSERT_EQ(ax.width(), 6);
+    ASSERT_EQ(ax.height(), 5);
+    ASSERT_EQ(ax.plane_count(), 4);
+    EXPECT_DOUBLE_EQ(ax.pixel_mm(), 0.5);
+    EXPECT_EQ(ax.resolve({pw::SliceSelect::Mode::Mid, 0}), 2.0);
+    for (int k = 0; k < 4; ++k) {
+        const auto img = ax.sample(k);
+        for (int r = 0; r < 5; ++r)
+            for (int c = 0; c < 6; ++c)
+                ASSERT_EQ(at(img, 6, c, r), static_cast<float>(c + 100 * r + 10000 * k))
+                    << "slice " << k << " pixel " << c << "," << r;
+    }
+    // Planes are positioned along the acquired slice normal (≈ (0, sin, cos)), signed towards +z
+    const pc::Vec3 n = pc::normalized(pc::cross({1, 0, 0}, {0, kTiltC, -kTiltS}));
+    ASSERT_GT(n.z, 0.9);
+    const double n0 = pc::dot(n, v.geometry().origin);
+    EXPECT_NEAR(ax.plane_mm(0), n0, 1e-6);
+    EXPECT_NEAR(ax.plane_mm(3) - ax.plane_mm(0), 3 * 2.5 * n.z, 1e-6);
+    const double half = ax.resolve({pw::SliceSelect::Mode::Mm, n0 + 1.5 * 2.5 * n.z});
+    EXPECT_NEAR(half, 1.5, 1e-9);
+    EXPECT_NEAR(at(ax.sample(half), 6, 2, 3), 2 + 300 + 15000, 1e-2);
+}
+
+TEST(MprSheared, TiltedStackAxialKeepsTheRadiologicalOrientation) {
+    // Row = −x, column ≈ −y: both image axes reversed, as for a non-tilted row = −x stack
+    const auto flipped = tilted_stack(6, 5, 3, {-1, 0, 0}, {0, -kTiltC, kTiltS});
+    const pw::Mpr fa(flipped, pw::parse_view("axial"), "t");
+    ASSERT_TRUE(fa.on_grid());
+    ASSERT_EQ(fa.width(), 6);
+    ASSERT_EQ(fa.height(), 5);
+    const auto f1 = fa.sample(1);
+    for (int r = 0; r < 5; ++r)
+        for (int c = 0; c < 6; ++c)
+            ASSERT_EQ(at(f1, 6, c, r), static_cast<float>((5 - c) + 100 * (4 - r) + 10000));
+    // Row ≈ +y, column = +x: the image is the stored slice transposed (columns follow x)
+    const auto swapped = tilted_stack(6, 5, 3, {0, kTiltC, -kTiltS}, {1, 0, 0});
+    const pw::Mpr sa(swapped, pw::parse_view("axial"), "t");
+    ASSERT_TRUE(sa.on_grid());
+    ASSERT_EQ(sa.width(), 5);
+    ASSERT_EQ(sa.height(), 6);
+    EXPECT_GT(sa.plane_mm(2), sa.plane_mm(0));  // normal signed towards +z
+    const auto s2 = sa.sample(2);
+    for (int r = 0; r < 6; ++r)
+        for (int c = 0; c < 5; ++c)
+            ASSERT_EQ(at(s2, 5, c, r), static_cast<float>(r + 100 * c + 20000));
+}
+
+TEST(MprSheared, OtherViewsOfATiltedStackAreCutInPhysicalSpace) {
+    // v = 3x + 5y + 7z (LPS mm) is reproduced exactly by linear interpolation on any grid
+    pc::Geometry g;
+    g.extent = {24, 24, 10};
+    g.spacing = {1.0, 1.0, 2.5};
+    g.origin = {-10.0, 4.0, 50.0};
+    g.direction = pc::Mat3::from_columns({1, 0, 0}, {0, kTiltC, -kTiltS}, {0, 0, 1});
+    auto v = pc::Volume::make_float(g);
+    const pc::Affine to_p = g.index_to_patient();
+    for (std::int64_t k = 0; k < 10; ++k)
+        for (std::int64_t j = 0; j < 24; ++j)
+            for (std::int64_t i = 0; i < 24; ++i) {
+                const pc::Vec3 p = to_p.apply(
+                    {static_cast<double>(i), static_cast<double>(j), static_cast<double>(k)});
+                v.set(i, j, k, 3 * p.x + 5 * p.y + 7 * p.z);
+            }
+    struct Case {
+        const char* view;
+        double right, down, normal;  // d value / d mm along image right, image down, normal
+    };
+    for (const Case& t :
+         {Case{"coronal", 3, -7, 5}, Case{"sagittal", 5, -7, 3}, Case{"oblique:0,0,1", 3, 5, 7}}) {
+        SCOPED_TRACE(t.view);
+        const pw::Mpr m(v, pw::parse_view(t.view), "t");
+        EXPECT_FALSE(m.on_grid());
+        const double px = m.pixel_mm();
+        EXPECT_DOUBLE_EQ(px, 1.0);
+        const double mid = m.resolve({pw::SliceSelect::Mode::Mid, 0});
+        const auto a = m.sample(mid), b = m.sample(mid + 1);
+        int checked = 0;
+        for (int r = 0; r + 1 < m.height(); ++r)
+            for (int c = 0; c + 1 < m.width(); ++c) {
+                const float here = at(a, m.width(), c, r);
+                const float right = at(a, m.width(), c + 1, r);
+                const float down = at(a, m.width(), c, r + 1);
+                const float next = at(b, m.width(), c, r);
+                if (std::isnan(here) || std::isnan(right) || std::isnan(down) || std::isnan(next))
+                    continue;
+                ASSERT_NEAR(right - here, t.right * px, 2e-3) << c << "," << r;
+                ASSERT_NEAR(down - here, t.down * px, 2e-3) << c << "," << r;
+                ASSERT_NEAR(next - here, t.normal * px, 2e-3) << c << "," << r;
+                ++checked;
+            }
+        EXPECT_GT(checked, 50);
     }
 }
 

@@ -48,10 +48,19 @@ SliceSelect parse_slice(std::string_view text);
 /// linearly interpolated onto square pixels of the finer spacing. Every other case (oblique, or
 /// a rotated orthogonal volume) samples trilinearly on planes spaced by the finest volume
 /// spacing, INDEX counting from the plane through the corner lowest along the normal.
-/// A sheared (non-orthogonal) direction is refused: resample first (planecast-resample).
+///
+/// A sheared volume (non-orthogonal direction, e.g. a gantry-tilted DICOM stack) whose index
+/// axes 0 and 1 are orthonormal is a stack of acquired slices along axis 2: the patient-axis
+/// view whose normal is closest to the slice normal (axial for a tilted axial stack) is cut on
+/// the grid, plane INDEX being stored slice INDEX in its own acquired plane, unresampled; image
+/// right/down follow the in-plane index axis closest to the view's right/down patient axis,
+/// reversed when it points the other way; the plane normal (for MMmm and plane_mm) is the slice
+/// normal, signed towards the view's normal. Every other view of a sheared volume (and any
+/// other sheared volume) is sampled trilinearly in physical space like an oblique plane.
 class Mpr {
 public:
-    /// Throws Error{Unsupported} for a sheared volume, naming `what`.
+    /// Throws Error{BadInput} for an invalid geometry (core::validate) and Error{LimitExceeded}
+    /// for a plane over 2^26 pixels, naming `what`.
     Mpr(const core::Volume& volume, const View& view, const std::string& what);
 
     std::int64_t plane_count() const noexcept { return m_count; }
