@@ -11,7 +11,6 @@
 #include <planecast/imageio/image.hpp>
 #include <planecast/render/render.hpp>
 #include <planecast/scene/scene.hpp>
-#include <planecast/volume/volume_io.hpp>
 
 namespace {
 
@@ -134,14 +133,9 @@ int main(int argc, char** argv) {
         std::transform(ext.begin(), ext.end(), ext.begin(),
                        [](unsigned char c) { return std::tolower(c); });
         if (ext != ".png" && ext != ".exr") bad(out_path + ": output must end in .png or .exr");
-        // Volume: a gridded volume file (DICOM folders: import and resample first)
-        std::error_code ec;
-        if (fs::is_directory(sc.volume, ec))
-            throw Error(Errc::Unsupported,
-                        sc.volume.string() +
-                            ": a DICOM folder as scene volume is not supported yet; run "
-                            "planecast-import and planecast-resample first");
-        const planecast::core::Volume vol = planecast::volume::read_volume(sc.volume);
+        // Volume: a gridded volume file, or a DICOM folder imported and resampled on the fly
+        const planecast::core::Volume vol =
+            planecast::scene::load_scene_volume(sc.volume, s.threads, sc.notes);
         render::Renderer renderer(vol);
         const render::Camera cam = planecast::scene::resolve_camera(sc.camera, vol.geometry());
         // One warm-up when repeating, then the median of the timed renders

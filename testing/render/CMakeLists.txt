@@ -6,5 +6,6 @@ if(TARGET planecast-render AND TARGET planecast_volume)
   add_dependencies(planecast_render_app_tests planecast-render)
   planecast_add_test(planecast_render_app_slow_tests LABEL slow SOURCES render_app_slow_test.cpp
                      DEPS planecast::volume planecast::imageio planecast::core)
-  add_dependencies(planecast_render_app_slow_tests planecast-render)
+  add_dependencies(planecast_render_app_slow_tests planecast-render planecast-import
+                   planecast-resample)
 endif()

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0 — testing/render/render_app_slow_test.cpp: planecast-render
-// writes PNG and EXR with stats, and identical images on 1 and 2 threads.
+// writes PNG and EXR with stats, identical images on 1 and 2 threads, and renders a DICOM folder.
 #include "render_app_fixture.hpp"
 
 namespace planecast_render_app {
@@ -37,6 +37,43 @@ TEST_F(RenderApp, OneAndTwoThreadsWriteIdenticalFiles) {
         EXPECT_TRUE(a.f32 == b.f32) << sampler;
         EXPECT_TRUE(bytes(dir / "t1.png") == bytes(dir / "t2.png")) << sampler;
     }
+}
+
+TEST_F(RenderApp, DicomFolderIsImportedAndResampledOnTheFly) {
+    // A gantry-tilted CT: the scene's folder is de-sheared on the fly, and the image equals the
+    // one rendered from planecast-import + planecast-resample --orient lps, byte for byte.
+    const fs::path series =
+        fs::path(PLANECAST_SHARED_DIR) / "dicom" / "ct_philips_head_tilt_minus18p5";
+    if (!fs::is_directory(series)) GTEST_SKIP() << "no shared DICOM data at " << series;
+    const fs::path bin = fs::path(PLANECAST_BINARY_DIR) / "bin";
+    auto scene_for = [&](const fs::path& volume) {
+        return R"({"volume": ")" + volume.string() + R"(", "transfer_function": "CT-Bone",
+                   "camera": {"view": "anterior", "azimuth": 30, "elevation": 20},
+                   "image": {"width": 64, "height": 64}, "step": 0.8})";
+    };
+    write("folder.json", scene_for(series));
+    std::string err;
+    ASSERT_EQ(
+        run("--scene " + (dir / "folder.json").string() + " --out " + (dir / "folder.png").string(),
+            &err),
+        0)
+        << err;
+    EXPECT_NE(err.find("imported and resampled"), std::string::npos) << err;
+    EXPECT_NE(err.find("de-sheared a gantry tilt"), std::string::npos) << err;
+
+    const std::string chain = (bin / "planecast-import").string() + " " + series.string() +
+                              " --out " + (dir / "t.nrrd").string() + " 2>/dev/null && " +
+                              (bin / "planecast-resample").string() + " " +
+                              (dir / "t.nrrd").string() + " --orient lps --out " +
+                              (dir / "lps.nrrd").string() + " 2>/dev/null";
+    ASSERT_EQ(std::system(chain.c_str()), 0) << chain;
+    write("file.json", scene_for(dir / "lps.nrrd"));
+    ASSERT_EQ(
+        run("--scene " + (dir / "file.json").string() + " --out " + (dir / "file.png").string()),
+        0);
+    const std::string a = bytes(dir / "folder.png"), b = bytes(dir / "file.png");
+    EXPECT_FALSE(a.empty());
+    EXPECT_TRUE(a == b) << "the on-the-fly import differs from the import + resample chain";
 }
 
 }  // namespace

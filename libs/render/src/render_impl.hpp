@@ -209,34 +209,46 @@ struct ScalarComp {
 template <class Run>
 inline bool occupied_runs(const Job& job, const RaySetup& rs, const RayFrame& fr, float margin,
                           Run&& run) noexcept {
+    // Per-axis state in named scalars (not arrays indexed by a run-time axis), so that the
+    // walk through empty cells stays in registers: this loop is the cost of skipping air.
     const double b = job.cell;
     const core::Vec3 p0 = rs.o + rs.t_in * rs.d;
-    int cell[3], stepc[3];
-    double tmax[3], tdelta[3];
+    const std::int64_t cstride[3] = {1, job.nc[0],
+                                     static_cast<std::int64_t>(job.nc[0]) * job.nc[1]};
+    double tm[3], td[3];
+    std::int64_t step[3], ci = 0;
+    int left[3];
     for (int a = 0; a < 3; ++a) {
         const double x = std::clamp(p0[a], 0.0, static_cast<double>(job.grid.hi[a]));
-        cell[a] = std::clamp(static_cast<int>(std::floor(x / b)), 0, job.nc[a] - 1);
+        const int c = std::clamp(static_cast<int>(std::floor(x / b)), 0, job.nc[a] - 1);
+        ci += c * cstride[a];
         const double d = rs.d[a];
         if (d > 1e-12) {
-            stepc[a] = 1, tmax[a] = ((cell[a] + 1) * b - p0[a]) / d, tdelta[a] = b / d;
+            step[a] = cstride[a], left[a] = job.nc[a] - 1 - c;
+            tm[a] = ((c + 1) * b - p0[a]) / d, td[a] = b / d;
         } else if (d < -1e-12) {
-            stepc[a] = -1, tmax[a] = (cell[a] * b - p0[a]) / d, tdelta[a] = -b / d;
+            step[a] = -cstride[a], left[a] = c;
+            tm[a] = (c * b - p0[a]) / d, td[a] = -b / d;
         } else {
-            stepc[a] = 0, tmax[a] = tdelta[a] = std::numeric_limits<double>::infinity();
+            step[a] = 0, left[a] = 0;
+            tm[a] = td[a] = std::numeric_limits<double>::infinity();
         }
     }
+    double tx = tm[0], ty = tm[1], tz = tm[2];
+    const double dx = td[0], dy = td[1], dz = td[2];
+    int lx = left[0], ly = left[1], lz = left[2];
+    const std::int64_t sx = step[0], sy = step[1], sz = step[2];
+    const std::uint8_t* occ = job.occ->data();
+
     const double end = fr.tau_end, pad = margin + 1e-3;
     double t = 0.0, run_lo = 0.0, run_hi = -1.0;  // the pending run (none while run_hi < 0)
-    const auto& occ = *job.occ;
     auto flush = [&] {
         return run(static_cast<float>(std::max(run_lo - pad, 0.0)),
                    static_cast<float>(std::min(run_hi + pad, end)));
     };
     while (t <= end) {
-        const int a = tmax[0] < tmax[1] ? (tmax[0] < tmax[2] ? 0 : 2) : (tmax[1] < tmax[2] ? 1 : 2);
-        const double t_exit = std::min(tmax[a], end);
-        const std::size_t ci =
-            (static_cast<std::size_t>(cell[2]) * job.nc[1] + cell[1]) * job.nc[0] + cell[0];
+        const int a = tx < ty ? (tx < tz ? 0 : 2) : (ty < tz ? 1 : 2);
+        const double t_next = a == 0 ? tx : (a == 1 ? ty : tz);
         if (occ[ci] != 0) {
             if (run_hi < 0.0) {
                 run_lo = t;
@@ -244,13 +256,18 @@ inline bool occupied_runs(const Job& job, const RaySetup& rs, const RayFrame& fr
                 if (!flush()) return false;
                 run_lo = t;
             }
-            run_hi = t_exit;
+            run_hi = std::min(t_next, end);
         }
-        if (stepc[a] == 0) break;
-        cell[a] += stepc[a];
-        if (cell[a] < 0 || cell[a] >= job.nc[a]) break;
-        t = tmax[a];
-        tmax[a] += tdelta[a];
+        if (a == 0) {
+            if (sx == 0 || --lx < 0) break;
+            ci += sx, t = tx, tx += dx;
+        } else if (a == 1) {
+            if (sy == 0 || --ly < 0) break;
+            ci += sy, t = ty, ty += dy;
+        } else {
+            if (sz == 0 || --lz < 0) break;
+            ci += sz, t = tz, tz += dz;
+        }
     }
     return run_hi >= 0.0 ? flush() : true;
 }
