@@ -17,31 +17,6 @@ using planecast::Errc;
 using planecast::Error;
 namespace dicom = planecast::dicom;
 
-// --series as an index or a SeriesInstanceUID; without it the folder must hold one series.
-const dicom::SeriesInfo& pick(const std::vector<dicom::SeriesInfo>& all,
-                              const dicom::ScanReport& report, const std::string& dir,
-                              const std::string& which) {
-    if (all.empty()) {
-        // A folder of only bad files fails with the first file's own error
-        if (!report.skipped.empty())
-            throw Error(report.skipped.front().code, report.skipped.front().reason);
-        throw Error(Errc::InputMissing, dir + ": no DICOM image series found");
-    }
-    if (which.empty()) {
-        if (all.size() == 1) return all.front();
-        throw Error(Errc::Usage, dir + ": " + std::to_string(all.size()) +
-                                     " series found; choose one with --series INDEX|UID "
-                                     "(see planecast-scan)");
-    }
-    for (const auto& s : all)
-        if (s.series_uid == which) return s;
-    if (which.find_first_not_of("0123456789") == std::string::npos) {
-        const auto i = std::stoul(which);
-        if (i < all.size()) return all[i];
-    }
-    throw Error(Errc::Usage, dir + ": no series " + which + " (see planecast-scan)");
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -57,7 +32,7 @@ int main(int argc, char** argv) {
     return planecast::app::run(cli, argc, argv, [&] {
         dicom::ScanReport report;
         const auto all = dicom::scan(dir, report, {threads});
-        const auto& series = pick(all, report, dir, which);
+        const auto& series = dicom::select_series(all, report, dir, which);
         dicom::ImportOptions options;
         options.threads = threads;
         const auto imported = dicom::import_series(series, options);

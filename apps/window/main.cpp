@@ -44,25 +44,7 @@ Input read_input(const std::string& in, const std::string& which, int threads) {
     }
     dicom::ScanReport report;
     const auto all = dicom::scan(in, report, {threads});
-    if (all.empty()) {
-        if (!report.skipped.empty())
-            throw Error(report.skipped.front().code, report.skipped.front().reason);
-        throw Error(Errc::InputMissing, in + ": no DICOM image series found");
-    }
-    const dicom::SeriesInfo* pick = nullptr;
-    if (which.empty()) {
-        if (all.size() > 1)
-            throw Error(Errc::Usage, in + ": " + std::to_string(all.size()) +
-                                         " series found; choose one with --series INDEX|UID "
-                                         "(see planecast-scan)");
-        pick = &all.front();
-    }
-    for (const auto& s : all)
-        if (!pick && s.series_uid == which) pick = &s;
-    if (!pick && !which.empty() && which.find_first_not_of("0123456789") == std::string::npos &&
-        std::stoul(which) < all.size())
-        pick = &all[std::stoul(which)];
-    if (!pick) throw Error(Errc::Usage, in + ": no series " + which + " (see planecast-scan)");
+    const dicom::SeriesInfo* pick = &dicom::select_series(all, report, in, which);
     dicom::ImportOptions options;
     options.threads = threads;
     auto imported = dicom::import_series(*pick, options);

@@ -3,5 +3,5 @@
 # pdftotext, dciodvfy and dcmdump. All heavy: label slow.
 planecast_add_test(planecast_report_e2e_tests LABEL slow
   SOURCES report_e2e_test.cpp
-  DEPS planecast::dicom planecast::phantom planecast::core)
-add_dependencies(planecast_report_e2e_tests planecast-report)
+  DEPS planecast::dicom planecast::phantom planecast::core nlohmann_json::nlohmann_json)
+add_dependencies(planecast_report_e2e_tests planecast-report planecast-scan planecast-import)

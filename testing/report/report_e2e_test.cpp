@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0 — testing/report/report_e2e_test.cpp: planecast-report end
 // to end (issue 8): report for head and heart phantoms, loaded in headless Chromium with no
-// network; no PHI anywhere; DICOM outputs valid and read back; bad input.
+// network; no PHI anywhere; DICOM outputs valid and read back (dcmdump, planecast-scan: own
+// non-importable series of the source study); bad input.
 #include <algorithm>
 #include <array>
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
 #include <planecast/dicom/series.hpp>
@@ -210,23 +212,26 @@ TEST(ReportEndToEnd, CanaryPhiAppearsNowhereAndDicomOutputsAreValid) {
     EXPECT_EQ(sc, 3u);
     EXPECT_EQ(doc, 1u);
 
-    // Read back by the scan: every SC file is read (no BadDicom); libs/dicom's scan lists RGB
-    // images as "colour image ... not a scalar volume" (Unsupported) rather than as a series,
-    // and the PDF as a non-image object. dcmdump shows the study UID is the source's and the
-    // series UID is new.
-    planecast::dicom::ScanReport src_report, out_report;
-    const auto src_series = planecast::dicom::scan(study, src_report);
-    const auto out_series = planecast::dicom::scan(dcm, out_report);
+    // Read back by the scan: the three SC renders and the PDF are two series of their own,
+    // listed after the image series as not importable, nothing skipped. dcmdump shows the
+    // study UID is the source's and the series UIDs are new.
+    namespace dicom = planecast::dicom;
+    dicom::ScanReport src_report, out_report;
+    const auto src_series = dicom::scan(study, src_report);
+    const auto out_series = dicom::scan(dcm, out_report);
     ASSERT_FALSE(src_series.empty());
     EXPECT_EQ(out_report.files_seen, 4);
-    std::size_t colour = 0, document = 0;
-    for (const auto& s : out_report.skipped) {
-        colour += s.reason.find("colour image") != std::string::npos;
-        document += s.reason.find("encapsulated document") != std::string::npos;
+    EXPECT_TRUE(out_report.skipped.empty());  // nothing unreadable, nothing left out
+    ASSERT_EQ(out_series.size(), 2u);
+    EXPECT_EQ(out_series[0].kind, dicom::SeriesKind::ColourImages);
+    EXPECT_EQ(out_series[0].files, 3);
+    EXPECT_EQ(out_series[1].kind, dicom::SeriesKind::Documents);
+    EXPECT_EQ(out_series[1].files, 1);
+    for (const auto& s : out_series) {
+        EXPECT_FALSE(s.importable());
+        EXPECT_EQ(s.study_uid, src_series[0].study_uid);
+        EXPECT_NE(s.series_uid, src_series[0].series_uid);
     }
-    EXPECT_EQ(colour + out_series.size() * 3, 3u);
-    EXPECT_EQ(document, 1u);
-    EXPECT_EQ(out_report.skipped.size(), colour + document);  // nothing unreadable
     auto tag = [&](const fs::path& file, const char* key) {
         run("dcmdump +P " + std::string(key) + " '" + file.string() + "'", dir / "tag.txt");
         return slurp(dir / "tag.txt");
@@ -236,10 +241,100 @@ TEST(ReportEndToEnd, CanaryPhiAppearsNowhereAndDicomOutputsAreValid) {
         const std::string study_uid = tag(dcm / f, "StudyInstanceUID");
         ASSERT_NE(study_uid.find("StudyInstanceUID"), std::string::npos);
         EXPECT_EQ(study_uid, tag(src_file, "StudyInstanceUID")) << f;
+        EXPECT_NE(study_uid.find(src_series[0].study_uid), std::string::npos) << f;
         EXPECT_NE(tag(dcm / f, "SeriesInstanceUID"), tag(src_file, "SeriesInstanceUID")) << f;
     }
     EXPECT_NE(tag(dcm / "SC_0001.dcm", "SeriesInstanceUID"),
               tag(dcm / "DOC_0001.dcm", "SeriesInstanceUID"));
+
+    // planecast-scan on the source study plus the outputs: the SC series and the PDF series
+    // are separate, non-importable series of the CT's study, in the JSON and in the table
+    const fs::path both = dir / "study-and-outputs";
+    fs::create_directories(both);
+    fs::copy(study, both / "study", fs::copy_options::recursive);
+    fs::copy(dcm, both / "dcm", fs::copy_options::recursive);
+    const std::string scan_exe = (kBin / "planecast-scan").string();
+    ASSERT_EQ(run(scan_exe + " --json '" + both.string() + "'", dir / "scan.json"), 0)
+        << slurp(dir / "scan.json");
+    const auto j = nlohmann::json::parse(slurp(dir / "scan.json"));
+    ASSERT_EQ(j["series"].size(), src_series.size() + 2);
+    EXPECT_TRUE(j["skipped"].empty()) << j["skipped"].dump();
+    const auto& ct = j["series"][0];
+    EXPECT_EQ(ct["metadata"]["modality"], "CT");
+    EXPECT_TRUE(ct["importable"].get<bool>());
+    const std::string study_uid = ct["study_uid"].get<std::string>();
+    EXPECT_EQ(study_uid, src_series[0].study_uid);
+    std::size_t sc_series = 0, doc_series = 0;
+    std::vector<std::string> series_uids;
+    for (const auto& e : j["series"]) {
+        series_uids.push_back(e["series_uid"].get<std::string>());
+        EXPECT_EQ(e["study_uid"], study_uid) << e.dump();
+        const std::string kind = e["kind"].get<std::string>();
+        if (kind == "image_stack") continue;
+        EXPECT_FALSE(e["importable"].get<bool>()) << e.dump();
+        EXPECT_GT(e["index"].get<int>(), ct["index"].get<int>());
+        const std::string reason = e["reason"].get<std::string>();
+        if (kind == "colour_images") {
+            ++sc_series;
+            EXPECT_EQ(e["metadata"]["modality"], "OT");
+            EXPECT_EQ(e["sop_class"], "Secondary Capture Image Storage");
+            EXPECT_EQ(e["files"], 3);
+            EXPECT_NE(reason.find("colour Secondary Capture image (RGB"), std::string::npos)
+                << reason;
+        } else if (kind == "documents") {
+            ++doc_series;
+            EXPECT_EQ(e["metadata"]["modality"], "DOC");
+            EXPECT_EQ(e["sop_class"], "Encapsulated PDF Storage");
+            EXPECT_EQ(e["files"], 1);
+            EXPECT_EQ(reason, "Encapsulated PDF document, not an image volume");
+        } else {
+            ADD_FAILURE() << "unexpected kind " << kind;
+        }
+    }
+    EXPECT_EQ(sc_series, 1u);
+    EXPECT_EQ(doc_series, 1u);
+    std::sort(series_uids.begin(), series_uids.end());
+    EXPECT_EQ(std::unique(series_uids.begin(), series_uids.end()), series_uids.end());
+    ASSERT_EQ(run(scan_exe + " '" + both.string() + "'", dir / "scan.txt"), 0);
+    const std::string table = slurp(dir / "scan.txt");
+    EXPECT_NE(table.find("not importable: colour Secondary Capture image"), std::string::npos)
+        << table;
+    EXPECT_NE(table.find("not importable: Encapsulated PDF document"), std::string::npos) << table;
+    EXPECT_NE(table.find("(the study of series 0)"), std::string::npos) << table;
+    for (const auto& c : kCanaries) {
+        EXPECT_EQ(table.find(c), std::string::npos) << c << " in the scan table";
+        EXPECT_EQ(j.dump().find(c), std::string::npos) << c << " in the scan JSON";
+    }
+    // Import picks the CT on its own and refuses the renders with one line (Unsupported)
+    const std::string import_exe = (kBin / "planecast-import").string();
+    EXPECT_EQ(
+        run(import_exe + " '" + both.string() + "' --out '" + (dir / "ct.nrrd").string() + "'",
+            dir / "import-ct.txt"),
+        0)
+        << slurp(dir / "import-ct.txt");
+    const std::string sc_index = std::to_string(src_series.size());
+    EXPECT_EQ(run(import_exe + " '" + both.string() + "' --series " + sc_index + " --out '" +
+                      (dir / "sc.nrrd").string() + "'",
+                  dir / "import-sc.txt"),
+              5);
+    const std::string refusal = slurp(dir / "import-sc.txt");
+    EXPECT_NE(refusal.find("not importable as a volume"), std::string::npos) << refusal;
+    EXPECT_EQ(std::count(refusal.begin(), refusal.end(), '\n'), 1) << refusal;
+    EXPECT_FALSE(fs::exists(dir / "sc.nrrd"));
+    // The report's picker reports the CT and lists the outputs as not importable
+    ASSERT_EQ(run(report_cmd(both, dir / "out-both", "--no-bench"), dir / "log-both.txt"), 0)
+        << slurp(dir / "log-both.txt");
+    const std::string html_both = slurp(dir / "out-both" / "report.html");
+    EXPECT_NE(html_both.find("<b>reported</b>"), std::string::npos);
+    EXPECT_NE(html_both.find("colour Secondary Capture image"), std::string::npos);
+    EXPECT_NE(html_both.find("Encapsulated PDF document"), std::string::npos);
+    // Asked to report the renders: a report that says why not, and Unsupported (exit 5)
+    EXPECT_EQ(run(report_cmd(both, dir / "out-sc", "--no-bench --series " + sc_index),
+                  dir / "log-sc.txt"),
+              5)
+        << slurp(dir / "log-sc.txt");
+    EXPECT_NE(slurp(dir / "out-sc" / "report.html").find("is not importable as a volume"),
+              std::string::npos);
 
     // With --show-phi the DICOM outputs carry the source patient module, as documented
     const fs::path dcm_phi = dir / "dcm-phi";

@@ -119,13 +119,44 @@ std::optional<std::string> non_image_class(const std::string& uid) {
         {"1.2.840.10008.5.1.4.1.1.88.", "structured report"},
         {"1.2.840.10008.5.1.4.1.1.481.", "radiotherapy object"},
         {"1.2.840.10008.5.1.4.1.1.11.", "presentation state"},
-        {"1.2.840.10008.5.1.4.1.1.104.", "encapsulated document"},
         {"1.2.840.10008.5.1.4.1.1.9.", "waveform"},
         {"1.2.840.10008.5.1.4.1.1.66", "raw data / registration / segmentation"},
     };
     for (const auto& p : kPrefixes)
         if (starts_with(uid, p.uid)) return std::string(p.name);
     return std::nullopt;
+}
+
+constexpr std::string_view kEncapsulatedDocument = "1.2.840.10008.5.1.4.1.1.104.";
+
+// DCMTK's name of a SOP class, spaced ("SecondaryCaptureImageStorage" → "Secondary Capture
+// Image Storage", "EncapsulatedPDFStorage" → "Encapsulated PDF Storage"); the UID if unknown.
+std::string sop_class_name(const std::string& uid) {
+    if (uid.empty()) return {};
+    const char* raw = dcmFindNameOfUID(uid.c_str(), nullptr);
+    if (!raw) return uid;
+    const std::string n(raw);
+    auto upper = [](char c) { return c >= 'A' && c <= 'Z'; };
+    auto lower = [](char c) { return c >= 'a' && c <= 'z'; };
+    std::string out;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+        if (i > 0 && upper(n[i]) &&
+            (lower(n[i - 1]) || (upper(n[i - 1]) && i + 1 < n.size() && lower(n[i + 1]))))
+            out += ' ';
+        out += n[i];
+    }
+    return out;
+}
+
+// "Secondary Capture Image Storage" → "Secondary Capture" (the kind of object, for reasons)
+std::string short_class_name(std::string name) {
+    for (std::string_view tail : {" Image Storage", " Storage"})
+        if (name.size() > tail.size() &&
+            name.compare(name.size() - tail.size(), tail.size(), tail) == 0) {
+            name.resize(name.size() - tail.size());
+            break;
+        }
+    return name;
 }
 
 // Geometry and rescale of one functional-group item (shared or per frame) into `f`.
@@ -201,23 +232,11 @@ FileHeader read_file_header(const fs::path& file) {
     if (h.transfer_syntax_uid.empty()) h.transfer_syntax_uid = xf.getXferID();
     h.transfer_syntax_name = xf.getXferName();
     h.series_uid = get_string(ds, DCM_SeriesInstanceUID);
+    h.study_uid = get_string(ds, DCM_StudyInstanceUID);
+    h.sop_class_name = sop_class_name(h.sop_class_uid);
     const bool has_pixels = ds.tagExists(DCM_PixelData);
     if (h.sop_class_uid.empty() && !has_pixels && !ds.tagExists(DCM_Rows))
         throw Error(Errc::BadDicom, name + ": not DICOM (no SOPClassUID, no image tags)");
-    if (auto what = non_image_class(h.sop_class_uid)) {
-        h.skip = SkipKind::NonImage;
-        h.skip_reason = "non-image object: " + *what;
-        return h;
-    }
-    if (!has_pixels) {
-        h.skip = SkipKind::NonImage;
-        h.skip_reason = "no PixelData (not an image)";
-        return h;
-    }
-
-    const auto fail = [&h](Errc code, const std::string& msg) {
-        throw HeaderError(code, msg, h.series_uid);
-    };
 
     // Metadata (de-identified by construction: only these tags are read)
     SeriesMetadata& m = h.meta;
@@ -236,6 +255,27 @@ FileHeader read_file_header(const fs::path& file) {
     m.window_centers = get_doubles(ds, DCM_WindowCenter);
     m.window_widths = get_doubles(ds, DCM_WindowWidth);
     m.transfer_syntaxes = {h.transfer_syntax_uid};
+
+    // Encapsulated documents are listed as a series of their own; other non-images skipped
+    if (starts_with(h.sop_class_uid, kEncapsulatedDocument)) {
+        h.skip = SkipKind::Document;
+        h.skip_reason = short_class_name(h.sop_class_name) + " document, not an image volume";
+        return h;
+    }
+    if (auto what = non_image_class(h.sop_class_uid)) {
+        h.skip = SkipKind::NonImage;
+        h.skip_reason = "non-image object: " + *what;
+        return h;
+    }
+    if (!has_pixels) {
+        h.skip = SkipKind::NonImage;
+        h.skip_reason = "no PixelData (not an image)";
+        return h;
+    }
+
+    const auto fail = [&h](Errc code, const std::string& msg) {
+        throw HeaderError(code, msg, h.series_uid);
+    };
 
     // Pixel layout
     const auto rows = get_int(ds, DCM_Rows);
@@ -269,8 +309,10 @@ FileHeader read_file_header(const fs::path& file) {
                                       " exceeds the limit of " + std::to_string(kMaxFrames));
     if (h.samples_per_pixel != 1) {
         h.skip = SkipKind::Colour;
-        h.skip_reason = "colour image (SamplesPerPixel " + std::to_string(h.samples_per_pixel) +
-                        ", " + m.photometric + ") is not a scalar volume";
+        h.skip_reason = "colour " + short_class_name(h.sop_class_name) + " image (" +
+                        (m.photometric.empty() ? std::string("no photometric") : m.photometric) +
+                        ", SamplesPerPixel " + std::to_string(h.samples_per_pixel) +
+                        "), not a scalar volume";
         return h;
     }
     if (h.bits_allocated != 8 && h.bits_allocated != 16)

@@ -26,13 +26,16 @@ struct FrameHeader {
 };
 
 /// Why a readable file is not part of any series (not an error).
-enum class SkipKind { None, NonImage, Localizer, Colour };
+/// Colour and Document files are listed as ColourImages/Documents series, the others skipped.
+enum class SkipKind { None, NonImage, Localizer, Colour, Document };
 
 /// Everything scan and import need from one file, read without loading pixel data.
 struct FileHeader {
     std::filesystem::path file;
     SeriesMetadata meta;  ///< this file's metadata (transfer_syntaxes has one UID)
     std::string series_uid, sop_class_uid, transfer_syntax_uid, transfer_syntax_name;
+    std::string study_uid;       ///< StudyInstanceUID
+    std::string sop_class_name;  ///< readable SOP class name ("Secondary Capture Image Storage")
     std::int64_t rows = 0, columns = 0, frames = 1;
     int samples_per_pixel = 1, bits_allocated = 16, bits_stored = 16, high_bit = 15;
     int pixel_representation = 0;

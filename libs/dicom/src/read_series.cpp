@@ -110,6 +110,11 @@ bool decode_into(const SeriesInfo& s, core::Volume& vol, const ImportOptions& op
 }  // namespace
 
 ImportedSeries import_series(const SeriesInfo& s, const ImportOptions& opt) {
+    if (s.kind != SeriesKind::ImageStack) {
+        const std::string what =
+            s.instance_files.empty() ? s.series_uid : s.instance_files.front().string();
+        throw Error(Errc::Unsupported, what + ": not importable as a volume: " + s.unsupported);
+    }
     if (s.slices.empty()) throw Error(Errc::BadDicom, s.series_uid + ": series has no slices");
     const std::string first = s.slices.front().file.string();
     if (!s.unsupported.empty()) throw Error(Errc::Unsupported, first + ": " + s.unsupported);

@@ -145,6 +145,8 @@ SeriesInfo build_series(const std::vector<Item>& items) {
     s.meta.rescale_slope = items.front().fh.slope;
     s.meta.rescale_intercept = items.front().fh.intercept;
     s.series_uid = h0.series_uid;
+    s.study_uid = h0.study_uid;
+    s.sop_class_name = h0.sop_class_name;
     s.rows = h0.rows;
     s.columns = h0.columns;
     std::set<fs::path> files;
@@ -257,6 +259,35 @@ SeriesInfo build_series(const std::vector<Item>& items) {
     return s;
 }
 
+// Colour images and encapsulated documents of one series (and SOP class): one listed entry
+// that import refuses with `reason` (SeriesKind ColourImages / Documents).
+SeriesInfo listed_series(const std::vector<const FileHeader*>& files) {
+    const FileHeader& h0 = *files.front();
+    SeriesInfo s;
+    s.kind = h0.skip == detail::SkipKind::Colour ? SeriesKind::ColourImages : SeriesKind::Documents;
+    s.series_uid = h0.series_uid;
+    s.study_uid = h0.study_uid;
+    s.sop_class_name = h0.sop_class_name;
+    s.meta = h0.meta;
+    s.unsupported = h0.skip_reason;
+    s.orientation = "none";
+    std::int64_t frames = 0;
+    for (const FileHeader* h : files) {
+        s.instance_files.push_back(h->file);
+        merge_meta(s.meta, h->meta);
+        frames += h->frames;
+    }
+    s.files = static_cast<std::int64_t>(files.size());
+    if (s.kind == SeriesKind::ColourImages) {
+        s.rows = h0.rows;
+        s.columns = h0.columns;
+        s.geometry.extent = {h0.columns, h0.rows, frames};
+    } else {
+        s.geometry.extent = {0, 0, 0};
+    }
+    return s;
+}
+
 std::string bucket_key(const Item& it) {
     const FileHeader& h = *it.header;
     std::string key = h.series_uid + "|" +
@@ -303,6 +334,48 @@ const char* to_string(WarningKind k) noexcept {
     return "unknown";
 }
 
+const char* to_string(SeriesKind k) noexcept {
+    switch (k) {
+        case SeriesKind::ImageStack:
+            return "image_stack";
+        case SeriesKind::ColourImages:
+            return "colour_images";
+        case SeriesKind::Documents:
+            return "documents";
+    }
+    return "unknown";
+}
+
+// --series as an index or a SeriesInstanceUID; without it the folder must hold one image
+// series (colour images and documents, listed by the scan after the image series, are not
+// counted: picking one of them fails in import_series as Unsupported).
+const SeriesInfo& select_series(const std::vector<SeriesInfo>& all, const ScanReport& report,
+                                const std::string& dir, const std::string& which) {
+    std::vector<const SeriesInfo*> stacks;
+    for (const auto& s : all)
+        if (s.kind == SeriesKind::ImageStack) stacks.push_back(&s);
+    if (stacks.empty()) {
+        // A folder of only bad files fails with the first file's own error
+        if (!report.skipped.empty())
+            throw Error(report.skipped.front().code, report.skipped.front().reason);
+        if (!all.empty() && which.empty()) return all.front();  // refused as Unsupported
+        if (all.empty()) throw Error(Errc::InputMissing, dir + ": no DICOM image series found");
+    }
+    if (which.empty()) {
+        if (stacks.size() == 1) return *stacks.front();
+        throw Error(Errc::Usage, dir + ": " + std::to_string(stacks.size()) +
+                                     " series found; choose one with --series INDEX|UID "
+                                     "(see planecast-scan)");
+    }
+    for (const auto& s : all)
+        if (s.series_uid == which) return s;
+    if (which.find_first_not_of("0123456789") == std::string::npos) {
+        const auto i = std::stoul(which);
+        if (i < all.size()) return all[i];
+    }
+    throw Error(Errc::Usage, dir + ": no series " + which + " (see planecast-scan)");
+}
+
 std::string orientation_label(const Vec3& row_cosine, const Vec3& column_cosine) {
     const Vec3 n = core::normalized(core::cross(row_cosine, column_cosine));
     const double ax = std::abs(n.x), ay = std::abs(n.y), az = std::abs(n.z);
@@ -323,16 +396,24 @@ std::vector<SeriesInfo> assemble_series(std::vector<FileHeader> headers, ScanRep
         report.skipped.push_back(
             {h.file, h.file.string() + ": " + why, Errc::BadDicom, h.series_uid});
     };
+    // Colour images and documents by (kind, SeriesInstanceUID, SOP class), in first-seen order
+    std::map<std::string, std::vector<const FileHeader*>> listed;
+    std::vector<std::string> listed_order;
     for (const auto& h : headers) {
+        if (h.skip == SkipKind::Colour || h.skip == SkipKind::Document) {
+            const std::string key = std::to_string(static_cast<int>(h.skip)) + "|" + h.series_uid +
+                                    "|" + h.sop_class_uid + "|" + h.skip_reason;
+            if (!listed.count(key)) listed_order.push_back(key);
+            listed[key].push_back(&h);
+            continue;
+        }
         if (h.skip != SkipKind::None) {
             const bool loc = h.skip == SkipKind::Localizer;
             report.skipped.push_back(
-                {h.file, h.skip_reason,
-                 loc || h.skip == SkipKind::Colour ? Errc::Unsupported : Errc::BadDicom});
-            if (h.skip != SkipKind::Colour)
-                report.notes.push_back(
-                    {loc ? WarningKind::LocalizerSkipped : WarningKind::NonImageSkipped,
-                     h.file.filename().string() + ": skipped, " + h.skip_reason});
+                {h.file, h.skip_reason, loc ? Errc::Unsupported : Errc::BadDicom});
+            report.notes.push_back(
+                {loc ? WarningKind::LocalizerSkipped : WarningKind::NonImageSkipped,
+                 h.file.filename().string() + ": skipped, " + h.skip_reason});
             continue;
         }
         for (std::int32_t f = 0; f < static_cast<std::int32_t>(h.frame_headers.size()); ++f) {
@@ -375,6 +456,8 @@ std::vector<SeriesInfo> assemble_series(std::vector<FileHeader> headers, ScanRep
             const FileHeader& h = *items.front().header;
             s.meta = h.meta;
             s.series_uid = h.series_uid;
+            s.study_uid = h.study_uid;
+            s.sop_class_name = h.sop_class_name;
             s.rows = h.rows;
             s.columns = h.columns;
             s.files = 1;
@@ -444,6 +527,20 @@ std::vector<SeriesInfo> assemble_series(std::vector<FileHeader> headers, ScanRep
         const int k = seen[out[i].series_uid]++;
         if (per_uid[out[i].series_uid] > 1) out[i].series_uid += "#" + std::to_string(k + 1);
     }
+
+    // Colour images and documents after every image stack (stack indices stay as they were)
+    std::vector<SeriesInfo> extra;
+    for (const auto& key : listed_order) extra.push_back(listed_series(listed[key]));
+    std::stable_sort(extra.begin(), extra.end(), [](const SeriesInfo& a, const SeriesInfo& b) {
+        const int na = a.meta.series_number.value_or(0), nb = b.meta.series_number.value_or(0);
+        if (na != nb) return na < nb;
+        if (a.kind != b.kind) return a.kind < b.kind;
+        return a.series_uid < b.series_uid;
+    });
+    for (auto& s : extra) {
+        s.index = static_cast<int>(out.size());
+        out.push_back(std::move(s));
+    }
     return out;
 }
 
@@ -488,7 +585,8 @@ std::vector<SeriesInfo> scan(const fs::path& dir, ScanReport& report, const Scan
     for (const auto& sk : report.skipped) {
         if (sk.series_uid.empty()) continue;
         for (auto& s : series)
-            if (s.series_uid.compare(0, sk.series_uid.size(), sk.series_uid) == 0)
+            if (s.kind == SeriesKind::ImageStack &&
+                s.series_uid.compare(0, sk.series_uid.size(), sk.series_uid) == 0)
                 s.warnings.push_back({WarningKind::BadSlice, sk.reason});
     }
     return series;

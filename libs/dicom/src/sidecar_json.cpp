@@ -79,17 +79,27 @@ std::string num(double v, int prec = 4) {
 std::string scan_json(const std::vector<SeriesInfo>& series, const ScanReport& report) {
     json j{{"series", json::array()}, {"skipped", json::array()}, {"notes", json::array()}};
     for (const auto& s : series) {
-        j["series"].push_back({{"index", s.index},
-                               {"series_uid", s.series_uid},
-                               {"files", s.files},
-                               {"rows", s.rows},
-                               {"columns", s.columns},
-                               {"slices", s.slices.size()},
-                               {"orientation", s.orientation},
-                               {"geometry", geometry_json(s.geometry)},
-                               {"metadata", meta_json(s.meta)},
-                               {"importable", s.unsupported.empty()},
-                               {"warnings", warnings_json(s.warnings)}});
+        json e{{"index", s.index},
+               {"series_uid", s.series_uid},
+               {"study_uid", s.study_uid},
+               {"kind", to_string(s.kind)},
+               {"sop_class", s.sop_class_name},
+               {"files", s.files},
+               {"rows", s.rows},
+               {"columns", s.columns},
+               {"slices", s.slices.size()},
+               {"orientation", s.orientation},
+               {"geometry", geometry_json(s.geometry)},
+               {"metadata", meta_json(s.meta)},
+               {"importable", s.importable()},
+               {"warnings", warnings_json(s.warnings)}};
+        if (!s.importable()) e["reason"] = s.unsupported;
+        if (!s.instance_files.empty()) {
+            json files = json::array();
+            for (const auto& f : s.instance_files) files.push_back(f.string());
+            e["instance_files"] = files;
+        }
+        j["series"].push_back(std::move(e));
     }
     for (const auto& k : report.skipped)
         j["skipped"].push_back({{"file", k.file.string()}, {"reason", k.reason}});
@@ -115,6 +125,29 @@ std::string scan_table(const std::vector<SeriesInfo>& series, const ScanReport& 
     o << "index  modality  files  size(cols x rows x slices)  spacing(mm)  orientation  "
          "description | transfer syntaxes | warnings\n";
     for (const auto& s : series) {
+        if (s.kind != SeriesKind::ImageStack) {
+            // Listed, never imported: what it is, which study, and why not
+            o << s.index << "  " << (s.meta.modality.empty() ? "?" : s.meta.modality) << "  "
+              << s.files << "  "
+              << (s.kind == SeriesKind::Documents
+                      ? std::string("-")
+                      : std::to_string(s.columns) + "x" + std::to_string(s.rows) + "x" +
+                            std::to_string(s.geometry.extent[2]))
+              << "  -  " << s.orientation << "  \"" << s.meta.description << "\" |";
+            for (const auto& ts : s.meta.transfer_syntaxes) o << " " << ts;
+            o << " | not importable: " << s.unsupported << " | " << s.sop_class_name << ", "
+              << s.files << (s.files == 1 ? " instance" : " instances") << ", SeriesInstanceUID "
+              << s.series_uid << ", StudyInstanceUID "
+              << (s.study_uid.empty() ? std::string("?") : s.study_uid);
+            for (const auto& t : series)
+                if (t.kind == SeriesKind::ImageStack && !s.study_uid.empty() &&
+                    t.study_uid == s.study_uid) {
+                    o << " (the study of series " << t.index << ")";
+                    break;
+                }
+            o << "\n";
+            continue;
+        }
         const auto& g = s.geometry;
         o << s.index << "  " << (s.meta.modality.empty() ? "?" : s.meta.modality) << "  " << s.files
           << "  " << s.columns << "x" << s.rows << "x" << s.slices.size() << "  "

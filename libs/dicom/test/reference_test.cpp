@@ -93,6 +93,20 @@ TEST(ReferenceSeries, MixedFolderSkipsLocalizerAndNonImages) {
     const SeriesInfo* axial = by_number(all, 201);
     ASSERT_NE(axial, nullptr);
     EXPECT_EQ(axial->slices.size(), 28u);
+    // The RGB dose page (S4010_I50) is listed as a colour series of the same study, after the
+    // two image stacks, and never imported; it is not among the skipped files.
+    ASSERT_EQ(all.size(), 3u);
+    const SeriesInfo& dose = all[2];
+    EXPECT_EQ(dose.kind, SeriesKind::ColourImages);
+    EXPECT_FALSE(dose.importable());
+    EXPECT_TRUE(dose.slices.empty());
+    ASSERT_EQ(dose.instance_files.size(), 1u);
+    EXPECT_EQ(dose.instance_files[0].filename(), "S4010_I50");
+    EXPECT_EQ(dose.study_uid, axial->study_uid);
+    EXPECT_NE(dose.unsupported.find("colour Secondary Capture image (RGB"), std::string::npos)
+        << dose.unsupported;
+    for (const auto& sk : report.skipped) EXPECT_NE(sk.file.filename(), "S4010_I50") << sk.reason;
+    EXPECT_THROW(import_series(dose), Error);
     const auto im = import_series(*axial);
     test::expect_matches(
         im.volume,

@@ -218,9 +218,16 @@ std::string build_html(const ReportData& d) {
             h << "<tr><td>" << i << "</td><td>"
               << (s.meta.series_number ? std::to_string(*s.meta.series_number) : string("—"))
               << "</td><td>" << esc(s.meta.modality) << "</td><td>" << esc(s.meta.description)
-              << "</td><td>" << esc(s.orientation) << "</td><td>" << s.columns << " × " << s.rows
-              << " × " << s.slices.size() << "</td><td>" << vec(g.spacing, 3) << "</td><td>"
-              << s.files << "</td><td>" << s.warnings.size() << "</td><td>"
+              << "</td><td>" << esc(s.orientation) << "</td><td>"
+              << (s.kind == dicom::SeriesKind::Documents
+                      ? string("—")
+                      : std::to_string(s.columns) + " × " + std::to_string(s.rows) + " × " +
+                            std::to_string(s.kind == dicom::SeriesKind::ImageStack
+                                               ? static_cast<std::int64_t>(s.slices.size())
+                                               : g.extent[2]))
+              << "</td><td>"
+              << (s.kind == dicom::SeriesKind::ImageStack ? vec(g.spacing, 3) : string("—"))
+              << "</td><td>" << s.files << "</td><td>" << s.warnings.size() << "</td><td>"
               << (d.chosen && *d.chosen == i
                       ? "<b>reported</b>"
                       : (s.unsupported.empty() ? string("—") : esc(s.unsupported)))

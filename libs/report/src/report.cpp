@@ -173,7 +173,7 @@ std::optional<std::size_t> pick_series(const std::vector<dicom::SeriesInfo>& ser
         return std::pair{s.meta.modality == "CT" ? 1 : 0, static_cast<long long>(s.slices.size())};
     };
     for (std::size_t i = 0; i < series.size(); ++i) {
-        if (!series[i].unsupported.empty() || series[i].slices.empty()) continue;
+        if (!series[i].importable() || series[i].slices.empty()) continue;
         if (!best || score(i) > score(*best)) best = i;
     }
     return best;
@@ -389,7 +389,13 @@ ReportResult make_report(const ReportOptions& o) {
         } else {
             chosen = pick_series(series);
         }
-        if (d.scan.files_seen == 0)
+        if (chosen && series[*chosen].kind != dicom::SeriesKind::ImageStack) {
+            // Colour images or documents (e.g. an earlier --dicom-out): listed, never imported
+            failure = Error(Errc::Unsupported,
+                            "series " + std::to_string(*chosen) +
+                                " is not importable as a volume: " + series[*chosen].unsupported);
+            chosen.reset();
+        } else if (d.scan.files_seen == 0)
             failure = Error(Errc::InputMissing, "the folder holds no files");
         else if (!chosen)
             failure = Error(Errc::BadDicom, "the folder holds no usable image series (" +

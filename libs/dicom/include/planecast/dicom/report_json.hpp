@@ -10,6 +10,8 @@
 namespace planecast::dicom {
 
 /// {"series":[...], "skipped":[{"file","reason"}], "notes":[...]} for planecast-scan --json.
+/// Each series has "importable"; a non-importable one also "reason" (and, for colour images
+/// and documents, "instance_files").
 std::string scan_json(const std::vector<SeriesInfo>& series, const ScanReport& report);
 /// The sidecar written beside an imported volume: geometry, metadata and warnings.
 std::string sidecar_json(const ImportedSeries& imported);

@@ -88,10 +88,25 @@ struct SliceRef {
     double slope = 1.0, intercept = 0.0;  ///< rescale to HU / real-world value
 };
 
+/// What a series entry of scan() holds. Only ImageStack entries can become a volume; the
+/// others are listed so that a folder's whole study shows (e.g. planecast-report's Secondary
+/// Capture renders and Encapsulated PDF), always with `unsupported` set and `slices` empty.
+enum class SeriesKind {
+    ImageStack,    ///< scalar (grey-scale) images: importable unless `unsupported` says why not
+    ColourImages,  ///< SamplesPerPixel > 1 (RGB Secondary Capture, dose pages): never a volume
+    Documents,     ///< Encapsulated Document objects (PDF, CDA, STL ...): not images at all
+};
+const char* to_string(SeriesKind k) noexcept;
+
 /// A series as found by scan(): slices sorted along the slice normal, geometry from positions.
 struct SeriesInfo {
     int index = 0;           ///< 0-based position in scan()'s result
     std::string series_uid;  ///< SeriesInstanceUID, plus "#n" when split
+    std::string study_uid;   ///< StudyInstanceUID of the first file ("" when absent)
+    SeriesKind kind = SeriesKind::ImageStack;
+    std::string sop_class_name;  ///< e.g. "Secondary Capture Image Storage" (or the UID)
+    /// ColourImages/Documents only: the files listed (their `slices` stay empty).
+    std::vector<std::filesystem::path> instance_files;
     std::int64_t rows = 0, columns = 0;
     std::vector<SliceRef> slices;  ///< sorted by position on the slice normal
     core::Geometry geometry;       ///< i = along a row, j = down the columns, k = slice offset
@@ -100,6 +115,11 @@ struct SeriesInfo {
     SeriesMetadata meta;
     std::vector<Warning> warnings;
     std::string unsupported;  ///< non-empty: import refuses (Errc::Unsupported) with this
+
+    /// True when import_series() may be tried (an image stack with no known refusal).
+    bool importable() const noexcept {
+        return kind == SeriesKind::ImageStack && unsupported.empty();
+    }
 };
 
 /// Options for scan(); 0 threads = core::default_thread_count().
@@ -109,10 +129,19 @@ struct ScanOptions {
 
 /// Walks `dir` (recursively; a single file is accepted too), groups files by SeriesInstanceUID,
 /// splits by orientation/size/spacing/frame type, skips localizers and non-image objects with a
-/// note, sorts and checks each series. Unreadable/bad files go to `report.skipped`.
+/// note, sorts and checks each series. Unreadable/bad files go to `report.skipped`. Colour
+/// images and encapsulated documents become ColourImages/Documents entries (not importable),
+/// placed after every ImageStack entry so that image-stack indices do not depend on them.
 /// Throws Error{InputMissing} when `dir` does not exist or cannot be listed.
 std::vector<SeriesInfo> scan(const std::filesystem::path& dir, ScanReport& report,
                              const ScanOptions& options = {});
+
+/// The series a command-line tool works on: `which` is a scan index or a SeriesInstanceUID;
+/// empty, the folder must hold exactly one image stack (colour images and documents are not
+/// counted). Throws Error{Usage} (several stacks and no choice, no such series) or, for a
+/// folder of bad files only, the first file's own error. `dir` names the folder in messages.
+const SeriesInfo& select_series(const std::vector<SeriesInfo>& all, const ScanReport& report,
+                                const std::string& dir, const std::string& which);
 
 /// A decoded series: HU (CT) or real-world values (MR) as int16 where they fit, float32
 /// otherwise, with the series' geometry, metadata and warnings (including decode warnings).
@@ -130,8 +159,9 @@ struct ImportOptions {
 };
 
 /// Decodes every slice of `series` in parallel. Throws Error{BadDicom} naming the file for
-/// corrupt/short pixel data, Error{Unsupported} naming the transfer syntax, Error{LimitExceeded}
-/// before allocating an absurd extent.
+/// corrupt/short pixel data, Error{Unsupported} naming the transfer syntax (or the file and
+/// reason of a series that is not importable()), Error{LimitExceeded} before allocating an
+/// absurd extent.
 ImportedSeries import_series(const SeriesInfo& series, const ImportOptions& options = {});
 
 /// Orientation label of a slice normal: axial/coronal/sagittal when within 10° of an axis.
