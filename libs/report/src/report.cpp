@@ -196,18 +196,10 @@ void run_pipeline(const ReportOptions& o, dicom::ImportedSeries imported,
                   const dicom::SeriesInfo& info, const fs::path& out, const fs::path& scratch,
                   ReportData& d, Stopwatch& clock) {
     // Resample onto an orthogonal, patient-aligned grid (de-shear, regularise)
-    volume::Stack stack;
     std::vector<core::Vec3> positions;
     for (const auto& s : info.slices) positions.push_back(s.position);
-    const auto nz = static_cast<std::size_t>(imported.volume.geometry().extent[2]);
-    if (positions.size() == nz && nz > 1)
-        stack = volume::stack_from_positions(std::move(imported.volume), positions);
-    else
-        stack.volume = std::move(imported.volume);
-    volume::ResampleOptions ro;
-    ro.orientation = volume::Orientation::Lps;
-    ro.threads = o.threads;
-    volume::ResampleResult rs = volume::resample(std::move(stack), ro);
+    volume::ResampleResult rs =
+        volume::resample_acquired_to_lps(std::move(imported.volume), positions, o.threads);
     d.resample = rs.transform;
     d.resample_warnings = rs.warnings;
     d.resampled = true;

@@ -57,16 +57,8 @@ core::Volume load_scene_volume(const fs::path& path, int threads, std::vector<st
     // Resample onto an orthogonal, patient-aligned grid (de-shear gantry tilt, regularise gaps)
     std::vector<core::Vec3> positions;
     for (const auto& s : info.slices) positions.push_back(s.position);
-    const auto nz = static_cast<std::size_t>(imported.volume.geometry().extent[2]);
-    volume::Stack stack;
-    if (positions.size() == nz && nz > 1)
-        stack = volume::stack_from_positions(std::move(imported.volume), positions);
-    else
-        stack.volume = std::move(imported.volume);
-    volume::ResampleOptions ro;
-    ro.orientation = volume::Orientation::Lps;
-    ro.threads = threads;
-    volume::ResampleResult rs = volume::resample(std::move(stack), ro);
+    volume::ResampleResult rs =
+        volume::resample_acquired_to_lps(std::move(imported.volume), positions, threads);
 
     std::string note = path.string() + ": DICOM series " + std::to_string(info.index) + " (" +
                        std::to_string(info.slices.size()) + " slices";
