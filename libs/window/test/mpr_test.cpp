@@ -19,16 +19,19 @@ namespace pc = planecast::core;
 namespace {
 
 // A volume whose voxel value encodes its index: v = i + 100·j + 10000·k (fits int16 for small).
+pc::Volume index_volume(const pc::Geometry& g) {
+    auto v = pc::Volume::make_float(g);
+    for (std::int64_t k = 0; k < g.extent[2]; ++k)
+        for (std::int64_t j = 0; j < g.extent[1]; ++j)
+            for (std::int64_t i = 0; i < g.extent[0]; ++i)
+                v.set(i, j, k, static_cast<double>(i + 100 * j + 10000 * k));
+    return v;
+}
 pc::Volume index_volume(std::int64_t ex, std::int64_t ey, std::int64_t ez, pc::Mat3 dir = {}) {
     pc::Geometry g;
     g.extent = {ex, ey, ez};
     g.direction = dir;
-    auto v = pc::Volume::make_float(g);
-    for (std::int64_t k = 0; k < ez; ++k)
-        for (std::int64_t j = 0; j < ey; ++j)
-            for (std::int64_t i = 0; i < ex; ++i)
-                v.set(i, j, k, static_cast<double>(i + 100 * j + 10000 * k));
-    return v;
+    return index_volume(g);
 }
 
 float at(const std::vector<float>& img, int width, int c, int r) {
@@ -246,12 +249,7 @@ pc::Volume tilted_stack(std::int64_t ex, std::int64_t ey, std::int64_t ez, pc::V
     g.spacing = {0.5, 0.5, 2.5};
     g.origin = {-3.0, 2.0, 700.0};
     g.direction = pc::Mat3::from_columns(row, col, {0, 0, 1});
-    auto v = pc::Volume::make_float(g);
-    for (std::int64_t k = 0; k < ez; ++k)
-        for (std::int64_t j = 0; j < ey; ++j)
-            for (std::int64_t i = 0; i < ex; ++i)
-                v.set(i, j, k, static_cast<double>(i + 100 * j + 10000 * k));
-    return v;
+    return index_volume(g);
 }
 constexpr double kTiltC = 0.9483237, kTiltS = 0.3173047;  // cos/sin 18.5 deg (the shared CT)
 
