@@ -8,7 +8,10 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 #include <vector>
+
+#include "simd.hpp"
 
 #include <planecast/core/geometry.hpp>
 #include <planecast/render/camera.hpp>
@@ -40,7 +43,13 @@ struct Grid {
     std::int64_t off[3];
     int cmax[3];
     float lo[3], hi[3];  ///< domain [0, E-1], or [-0.5, 0.5] for an extent of 1
+    /// The AVX2 int16 kernels may be used: CPU support, x extent >= 2 (the x neighbour is the
+    /// next voxel of the row), fewer than 2^31 voxels (int32 indices), not disabled.
+    bool simd = false;
 };
+
+template <class F>
+inline constexpr bool kIsInt16Field = false;
 
 template <class T>
 struct ScalarField {
@@ -49,6 +58,9 @@ struct ScalarField {
     float load(std::int64_t i) const noexcept { return static_cast<float>(p[i]); }
     void prefetch(std::int64_t i) const noexcept { __builtin_prefetch(p + i); }
 };
+template <>
+inline constexpr bool kIsInt16Field<ScalarField<std::int16_t>> = true;
+
 struct RgbaField {
     using Value = Vec4;
     const std::array<std::uint8_t, 4>* p;
@@ -238,6 +250,11 @@ public:
         const float end = m_steps.end(tb);
         int s = m_steps.first(ta);
         bool go = true;
+#if PLANECAST_RENDER_X86
+        if constexpr (kIsInt16Field<F>) {
+            if (m_g.simd && m_steps.tau(s + 7) <= end && !run_simd(s, end, consume)) return false;
+        }
+#endif
         for (float tau = m_steps.tau(s); tau <= end; tau = m_steps.tau(++s)) {
             const float x = m_fr.p0[0] + tau * m_fr.d[0];
             const float y = m_fr.p0[1] + tau * m_fr.d[1];
@@ -253,6 +270,36 @@ public:
     }
 
 private:
+#if PLANECAST_RENDER_X86
+    /// Blocks of 8 samples (AVX2, the consumer inlined) while 8 fit before `end`; advances s.
+    template <class C>
+    PLANECAST_AVX2 bool run_simd(int& s, float end, C& consume) noexcept {
+        const simd::TriParams q = tri_params();
+        alignas(32) float buf[8];
+        while (m_steps.tau(s + 7) <= end) {
+            simd::trilinear8_i16(m_f.p, q, s, buf);
+            for (int i = 0; i < 8; ++i) {
+                if (!consume(m_steps.tau(s + i), m_steps.step(), buf[i])) {
+                    m_steps.m_next = s + i + 1;
+                    return false;
+                }
+            }
+            s += 8;
+        }
+        return true;
+    }
+#endif
+    simd::TriParams tri_params() const noexcept {
+        simd::TriParams q;
+        for (int a = 0; a < 3; ++a)
+            q.p0[a] = m_fr.p0[a], q.d[a] = m_fr.d[a], q.cmax[a] = m_g.cmax[a];
+        q.off = m_steps.tau(0);
+        q.step = m_steps.step();
+        q.st1 = static_cast<int>(m_g.stride[1]), q.st2 = static_cast<int>(m_g.stride[2]);
+        q.oy = static_cast<int>(m_g.off[1]), q.oz = static_cast<int>(m_g.off[2]);
+        return q;
+    }
+
     F m_f;
     const Grid& m_g;
     RayFrame m_fr;
@@ -304,6 +351,7 @@ public:
         : m_f(f), m_fr(fr) {
         const int a = choose_family(g, fr.d, policy);
         m_pa = plane_axes(g, a);
+        m_simd = g.simd;
         m_da = fr.d[a];
         m_inv_da = 1.0f / m_da;
         // Domain ends of the full line, interpolated in their own face's plane
@@ -330,6 +378,46 @@ public:
         if (!(xa >= m_cur_lo && xa <= m_cur_hi)) locate(xa);
         return lerp(m_il, m_ir, (xa - m_cur_lo) * m_cur_inv);
     }
+    /// The same reconstruction for samples that advance monotonically along the ray (the
+    /// regular-step loop): between two planes (the common case) the two knots come from a
+    /// small ring of crossing values filled kBatch at a time, so the loop has no per-interval
+    /// branch; the rare intervals at the domain ends go through at().
+    [[gnu::always_inline]] Value at_forward(float xa) noexcept {
+        const float xc = std::clamp(xa, m_alo, m_ahi);
+        const int k = static_cast<int>(xc);  // xc >= -0.5: truncation is floor where it matters
+        if (k >= m_jlo && k < m_jhi) [[likely]] {
+            // ring position n counts crossings from the first one in the ray's direction
+            const int n_near = m_dir_j > 0 ? k - m_jlo : m_jhi - (k + 1);
+            if (n_near < m_ring_lo || n_near >= m_refill_at) [[unlikely]]
+                fill(n_near);
+            const Value& vk = m_ring[(m_dir_j > 0 ? n_near : n_near + 1) & kRingMask];
+            const Value& vk1 = m_ring[(m_dir_j > 0 ? n_near + 1 : n_near) & kRingMask];
+            return lerp(vk, vk1, xa - static_cast<float>(k));
+        }
+        return at(xa);
+    }
+    bool simd() const noexcept { return m_simd; }
+#if PLANECAST_RENDER_X86
+    /// Samples s .. s + 7 of the regular steps in one AVX2 call, when all of them lie between
+    /// interior planes and their knots fit the ring (else false: the caller goes one by one).
+    PLANECAST_AVX2 bool samples8(const RegularSteps& st, float pa0, int s,
+                                 float* out) noexcept requires std::is_same_v<Value, float> {
+        auto k_of = [&](int si) {
+            return static_cast<int>(std::clamp(pa0 + st.tau(si) * m_da, m_alo, m_ahi));
+        };
+        const int k0 = k_of(s), k7 = k_of(s + 7);
+        if (!(k0 >= m_jlo && k0 < m_jhi && k7 >= m_jlo && k7 < m_jhi)) return false;
+        const int n0 = m_dir_j > 0 ? k0 - m_jlo : m_jhi - (k0 + 1);
+        const int n7 = m_dir_j > 0 ? k7 - m_jlo : m_jhi - (k7 + 1);
+        if (n7 - n0 >= kBatch) return false;
+        if (n0 < m_ring_lo || n0 >= m_refill_at) fill(n0);
+        if (n7 + 1 >= m_ring_hi) return false;
+        const simd::RingParams q{st.tau(0), st.step(), pa0,     m_da,
+                                 m_alo,     m_ahi,     m_dir_j, m_dir_j > 0 ? -m_jlo : m_jhi};
+        simd::plane_samples8(m_ring, kRingMask, q, s, out);
+        return true;
+    }
+#endif
     /// Value at crossing j (in-plane interpolation), cached for the neighbouring interval.
     Value crossing(int j) noexcept {
         if (j == m_cj[0]) return m_cv[0];
@@ -359,6 +447,68 @@ public:
     }
 
 private:
+    /// Makes crossings n_near and n_near + 1 available in the ring, and one batch beyond them
+    /// so that the next batch's loads overlap the samples of this one: continues the ring when
+    /// n_near is in it, else restarts it at n_near (a skipped stretch of the ray).
+    [[gnu::noinline]] void fill(int n_near) noexcept {
+        const int count = m_jhi - m_jlo + 1;
+        const bool restart = !(n_near >= m_ring_lo && n_near < m_ring_hi);
+        if (restart) m_ring_lo = m_ring_hi = n_near;
+        while (m_ring_hi < count && m_ring_hi <= n_near + 1 + kAheadBatches * kBatch)
+            fill_batch(count);
+        m_ring_lo = std::max(m_ring_lo, m_ring_hi - kRing);
+        m_refill_at = m_ring_hi < count ? m_ring_hi - kAheadBatches * kBatch - 1
+                                        : std::numeric_limits<int>::max();
+        // Start loading the batches after: crossings are independent of each other, so their
+        // memory latency need not be paid in turn
+#if PLANECAST_RENDER_X86
+        if constexpr (kIsInt16Field<F>) {
+            if (m_simd) {
+                const simd::PlaneParams q = plane_params();
+                for (int n = restart ? m_ring_hi : m_ring_hi + (kPrefetchBatches - 1) * kBatch;
+                     n < std::min(m_ring_hi + kPrefetchBatches * kBatch, count); n += kBatch)
+                    simd::plane_prefetch8_i16(m_f.p, q, j_of(n), m_dir_j);
+                return;
+            }
+        }
+#endif
+        for (int n = m_ring_hi; n < std::min(m_ring_hi + kBatch, count); ++n) prefetch(j_of(n));
+    }
+    void fill_batch(int count) noexcept {
+        const int from = m_ring_hi, to = std::min(from + kBatch, count);
+#if PLANECAST_RENDER_X86
+        if constexpr (kIsInt16Field<F>) {
+            if (m_simd && to - from == kBatch) {  // interior crossings: j <= E_a - 2
+                alignas(32) float buf[kBatch];
+                simd::plane8_i16<kPaper>(m_f.p, plane_params(), j_of(from), m_dir_j, buf);
+                for (int i = 0; i < kBatch; ++i) m_ring[(from + i) & kRingMask] = buf[i];
+                m_ring_hi = to;
+                return;
+            }
+        }
+#endif
+        for (int n = from; n < to; ++n) {
+            const int j = j_of(n);
+            const float tau = (static_cast<float>(j) - m_fr.p0[m_pa.a]) * m_inv_da;
+            m_ring[n & kRingMask] =
+                in_plane<kPaper>(m_f, m_pa, j, m_fr.p0[m_pa.u] + tau * m_fr.d[m_pa.u],
+                                 m_fr.p0[m_pa.v] + tau * m_fr.d[m_pa.v]);
+        }
+        m_ring_hi = to;
+    }
+    int j_of(int n) const noexcept { return m_dir_j > 0 ? m_jlo + n : m_jhi - n; }
+    simd::PlaneParams plane_params() const noexcept {
+        simd::PlaneParams q;
+        q.p0a = m_fr.p0[m_pa.a], q.inv_da = m_inv_da;
+        q.p0u = m_fr.p0[m_pa.u], q.du = m_fr.d[m_pa.u];
+        q.p0v = m_fr.p0[m_pa.v], q.dv = m_fr.d[m_pa.v];
+        q.st_a = static_cast<int>(m_pa.st_a), q.st_u = static_cast<int>(m_pa.st_u);
+        q.st_v = static_cast<int>(m_pa.st_v);
+        q.off_u = static_cast<int>(m_pa.off_u), q.off_v = static_cast<int>(m_pa.off_v);
+        q.cmax_u = m_pa.cmax_u, q.cmax_v = m_pa.cmax_v;
+        q.x_role = m_pa.a == 0 ? 0 : (m_pa.u == 0 ? 1 : 2);
+        return q;
+    }
     static float axis_at(const RaySetup& rs, double t, const Grid& g, int a) noexcept {
         return std::clamp(static_cast<float>(rs.o[a] + t * rs.d[a]), g.lo[a], g.hi[a]);
     }
@@ -404,6 +554,14 @@ private:
     int m_slot = 0;
     int m_dir_j = 1;
     static constexpr int kAhead = 4;
+    /// Ring filled kAheadBatches ahead of the samples, prefetched kPrefetchBatches beyond it
+    /// (1 to 3 batches measured the same on the head MIP, 2026-12-12).
+    static constexpr int kPrefetchBatches = 1, kAheadBatches = 1;
+    static constexpr int kBatch = 8, kRing = 32, kRingMask = kRing - 1;
+    bool m_simd = false;
+    int m_ring_lo = 0, m_ring_hi = 0;  ///< ring holds crossings n in [lo, hi) (n & mask)
+    int m_refill_at = std::numeric_limits<int>::min();  ///< n_near from which to fill again
+    Value m_ring[kRing];
 };
 
 /// Plane sampler at the regular step: every sample is the blend of its two knots.
@@ -425,8 +583,13 @@ public:
         const float end = m_steps.end(tb);
         int s = m_steps.first(ta);
         bool go = true;
+#if PLANECAST_RENDER_X86
+        if constexpr (std::is_same_v<Value, float>) {
+            if (m_line.simd()) return run_simd(s, end, consume);
+        }
+#endif
         for (float tau = m_steps.tau(s); tau <= end; tau = m_steps.tau(++s)) {
-            if (!consume(tau, m_steps.step(), m_line.at(m_pa0 + tau * m_da))) {
+            if (!consume(tau, m_steps.step(), m_line.at_forward(m_pa0 + tau * m_da))) {
                 go = false;
                 ++s;
                 break;
@@ -437,6 +600,36 @@ public:
     }
 
 private:
+#if PLANECAST_RENDER_X86
+    /// The same loop in blocks of 8 samples (AVX2, the consumer inlined), one sample at a time
+    /// where a block does not fit between two interior planes.
+    template <class C>
+    PLANECAST_AVX2 bool run_simd(int s, float end, C& consume) noexcept {
+        alignas(32) float buf[8];
+        for (;;) {
+            if (m_steps.tau(s + 7) <= end && m_line.samples8(m_steps, m_pa0, s, buf)) {
+                for (int i = 0; i < 8; ++i) {
+                    if (!consume(m_steps.tau(s + i), m_steps.step(), buf[i])) {
+                        m_steps.m_next = s + i + 1;
+                        return false;
+                    }
+                }
+                s += 8;
+                continue;
+            }
+            const float tau = m_steps.tau(s);
+            if (!(tau <= end)) break;
+            if (!consume(tau, m_steps.step(), m_line.at_forward(m_pa0 + tau * m_da))) {
+                m_steps.m_next = s + 1;
+                return false;
+            }
+            ++s;
+        }
+        m_steps.m_next = s;
+        return true;
+    }
+#endif
+
     PlaneLine<F, kPaper> m_line;
     float m_pa0, m_da;
     RegularSteps m_steps;

@@ -132,6 +132,9 @@ detail::Grid make_grid(const core::Geometry& g) {
         gr.lo[a] = e >= 2 ? 0.0f : -0.5f;
         gr.hi[a] = e >= 2 ? static_cast<float>(e - 1) : 0.5f;
     }
+    const std::int64_t voxels = g.extent[0] * g.extent[1] * g.extent[2];
+    gr.simd = detail::simd::cpu_has_avx2() && gr.ext[0] >= 2 &&
+              voxels < std::numeric_limits<std::int32_t>::max();
     return gr;
 }
 
@@ -261,6 +264,7 @@ RenderResult Renderer::render(const Camera& camera, const window::TransferFuncti
     const RayGenerator rays(camera, s.width, s.height);
     detail::Job job;
     job.grid = st.grid;
+    job.grid.simd = st.grid.simd && s.simd;
     job.p2i = st.p2i;
     job.rays = &rays;
     job.s = &s;
@@ -411,18 +415,19 @@ std::vector<TracedSample> Renderer::trace(const core::Ray& ray, const RenderSett
     const State& st = *m_state;
     std::vector<TracedSample> out;
     const core::Ray r{ray.origin, core::normalized(ray.direction)};
-    const detail::RaySetup rs = detail::setup_ray(st.grid, st.p2i, r, s.effects);
+    detail::Grid grid = st.grid;
+    grid.simd = st.grid.simd && s.simd;
+    const detail::RaySetup rs = detail::setup_ray(grid, st.p2i, r, s.effects);
     if (!rs.hit) return out;
     const float off = s.effects.jitter_seed ? detail::jitter01(*s.effects.jitter_seed, 0, 0) *
                                                   static_cast<float>(s.step_mm)
                                             : 0.0f;
-    const detail::RayFrame fr = detail::make_frame(st.grid, rs, off);
+    const detail::RayFrame fr = detail::make_frame(grid, rs, off);
     if (st.volume->type() == core::VoxelType::Int16)
-        trace_field(st.grid, detail::ScalarField<std::int16_t>{st.volume->int16().data()}, rs, fr,
-                    s, out);
-    else
-        trace_field(st.grid, detail::ScalarField<float>{st.volume->float32().data()}, rs, fr, s,
+        trace_field(grid, detail::ScalarField<std::int16_t>{st.volume->int16().data()}, rs, fr, s,
                     out);
+    else
+        trace_field(grid, detail::ScalarField<float>{st.volume->float32().data()}, rs, fr, s, out);
     return out;
 }
 

@@ -19,7 +19,7 @@ struct Lut {
     std::vector<float> rgba;
     float hu_min = 0, inv_step = 1;
     int n = 1;
-    void at(float hu, float out[4]) const noexcept {
+    [[gnu::always_inline]] void at(float hu, float out[4]) const noexcept {
         const float x = (hu - hu_min) * inv_step;
         const float last = static_cast<float>(n - 1);
         const float xc = x > 0.0f ? (x < last ? x : last) : 0.0f;
@@ -36,7 +36,7 @@ struct Lut {
 struct Table {
     std::vector<float> v;
     float inv_step = 1;
-    float at(float x) const noexcept {
+    [[gnu::always_inline]] float at(float x) const noexcept {
         const float xs = x * inv_step;
         const float last = static_cast<float>(v.size() - 1);
         const float xc = xs > 0.0f ? (xs < last ? xs : last) : 0.0f;
@@ -123,7 +123,7 @@ struct CompositeComp {
         light[2] = static_cast<float>(-r.direction.z);
     }
 
-    bool operator()(float tau, float dt, V v) noexcept {
+    [[gnu::always_inline]] bool operator()(float tau, float dt, V v) noexcept {
         ++count;
         float rgb[3], a;
         // Classify: per-vertex RGBA was interpolated (pre) or HU is looked up (post)
@@ -185,7 +185,7 @@ struct ScalarComp {
     std::int64_t count = 0;
     template <class GF>
     ScalarComp(const Job& j, const GF&, const RayFrame&, const core::Ray&) noexcept : job(j) {}
-    bool operator()(float, float dt, float v) noexcept {
+    [[gnu::always_inline]] bool operator()(float, float dt, float v) noexcept {
         ++count;
         if constexpr (kKind == 0) m = v > m ? v : m;
         if constexpr (kKind == 1) m = v < m ? v : m;

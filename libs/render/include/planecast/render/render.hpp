@@ -71,6 +71,9 @@ struct RenderSettings {
     Effects effects;
     std::array<double, 4> background{0, 0, 0, 1};  ///< linear RGBA, composited last
     int threads = 0;                               ///< 0 = core::default_thread_count()
+    /// Use the SIMD (AVX2) kernels when the CPU has them; false forces the scalar code. The
+    /// image is the same either way (tested); this is a test and benchmark switch.
+    bool simd = true;
 };
 
 /// Throws Error{Usage} (step, sizes, thresholds) or Error{LimitExceeded} (image size).

@@ -1,0 +1,197 @@
+// SPDX-License-Identifier: Apache-2.0 — libs/render/src/simd.hpp: AVX2 kernels for int16 volumes
+// (8 trilinear samples, 8 plane crossings per call), chosen at run time by CPU detection; the
+// scalar code in march.hpp is the fallback and computes bit-identical values (same float
+// operations in the same order, no FMA: the library builds with -ffp-contract=off).
+#pragma once
+
+#include <cstdint>
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define PLANECAST_RENDER_X86 1
+#include <immintrin.h>
+#define PLANECAST_AVX2 __attribute__((target("avx2")))
+#else
+#define PLANECAST_RENDER_X86 0
+#endif
+
+namespace planecast::render::detail::simd {
+
+/// True when the CPU runs AVX2 (checked once). The kernels below need it.
+inline bool cpu_has_avx2() noexcept {
+#if PLANECAST_RENDER_X86
+    static const bool has = __builtin_cpu_supports("avx2") != 0;
+    return has;
+#else
+    return false;
+#endif
+}
+
+/// Geometry of the int16 kernels, all indices in int32 (the volume has < 2^31 voxels).
+struct TriParams {
+    float p0[3], d[3];
+    float off, step;
+    int cmax[3];
+    int st1, st2, oy, oz;  ///< strides of y and z; neighbour offsets (x's is 1)
+};
+
+/// One plane family's crossings: j = j0 + dj·lane; x_role: 0 = x is the normal axis, 1 = x is
+/// the in-plane u axis, 2 = x is the in-plane v axis.
+struct PlaneParams {
+    float p0a, inv_da, p0u, du, p0v, dv;
+    int st_a, st_u, st_v, off_u, off_v, cmax_u, cmax_v;
+    int x_role;
+};
+
+#if PLANECAST_RENDER_X86
+
+PLANECAST_AVX2 inline __m256 lerp8(__m256 a, __m256 b, __m256 w) noexcept {
+    return _mm256_add_ps(a, _mm256_mul_ps(w, _mm256_sub_ps(b, a)));
+}
+PLANECAST_AVX2 inline __m256i cell8(__m256 x, int cmax) noexcept {
+    const __m256i i = _mm256_cvttps_epi32(x);
+    return _mm256_min_epi32(_mm256_max_epi32(i, _mm256_setzero_si256()), _mm256_set1_epi32(cmax));
+}
+/// Voxels idx and idx + 1 (one 32-bit gather of two int16), as floats.
+PLANECAST_AVX2 inline void pair8(const std::int16_t* p, __m256i idx, __m256& lo,
+                                 __m256& hi) noexcept {
+    const __m256i w = _mm256_i32gather_epi32(reinterpret_cast<const int*>(p), idx, 2);
+    lo = _mm256_cvtepi32_ps(_mm256_srai_epi32(_mm256_slli_epi32(w, 16), 16));
+    hi = _mm256_cvtepi32_ps(_mm256_srai_epi32(w, 16));
+}
+/// Voxel idx alone (the gather reads idx + 1 too: callers guarantee it is inside the row).
+PLANECAST_AVX2 inline __m256 single8(const std::int16_t* p, __m256i idx) noexcept {
+    const __m256i w = _mm256_i32gather_epi32(reinterpret_cast<const int*>(p), idx, 2);
+    return _mm256_cvtepi32_ps(_mm256_srai_epi32(_mm256_slli_epi32(w, 16), 16));
+}
+
+/// Trilinear samples s0 .. s0 + 7 at tau = off + s·step (as TrilinearCursor computes them).
+/// Needs an x extent >= 2 (the x neighbour is the next int16 of the row).
+PLANECAST_AVX2 inline void trilinear8_i16(const std::int16_t* p, const TriParams& q, int s0,
+                                          float* out) noexcept {
+    const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    const __m256 s = _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(s0), lanes));
+    const __m256 tau =
+        _mm256_add_ps(_mm256_set1_ps(q.off), _mm256_mul_ps(s, _mm256_set1_ps(q.step)));
+    const __m256 x =
+        _mm256_add_ps(_mm256_set1_ps(q.p0[0]), _mm256_mul_ps(tau, _mm256_set1_ps(q.d[0])));
+    const __m256 y =
+        _mm256_add_ps(_mm256_set1_ps(q.p0[1]), _mm256_mul_ps(tau, _mm256_set1_ps(q.d[1])));
+    const __m256 z =
+        _mm256_add_ps(_mm256_set1_ps(q.p0[2]), _mm256_mul_ps(tau, _mm256_set1_ps(q.d[2])));
+    const __m256i i = cell8(x, q.cmax[0]), j = cell8(y, q.cmax[1]), k = cell8(z, q.cmax[2]);
+    const __m256 fx = _mm256_sub_ps(x, _mm256_cvtepi32_ps(i));
+    const __m256 fy = _mm256_sub_ps(y, _mm256_cvtepi32_ps(j));
+    const __m256 fz = _mm256_sub_ps(z, _mm256_cvtepi32_ps(k));
+    const __m256i b =
+        _mm256_add_epi32(_mm256_add_epi32(i, _mm256_mullo_epi32(j, _mm256_set1_epi32(q.st1))),
+                         _mm256_mullo_epi32(k, _mm256_set1_epi32(q.st2)));
+    const __m256i oy = _mm256_set1_epi32(q.oy), oz = _mm256_set1_epi32(q.oz);
+    __m256 a0, a1, b0, b1, c0, c1, d0, d1;
+    pair8(p, b, a0, a1);
+    pair8(p, _mm256_add_epi32(b, oy), b0, b1);
+    pair8(p, _mm256_add_epi32(b, oz), c0, c1);
+    pair8(p, _mm256_add_epi32(_mm256_add_epi32(b, oz), oy), d0, d1);
+    const __m256 c00 = lerp8(a0, a1, fx), c10 = lerp8(b0, b1, fx);
+    const __m256 c01 = lerp8(c0, c1, fx), c11 = lerp8(d0, d1, fx);
+    _mm256_storeu_ps(out, lerp8(lerp8(c00, c10, fy), lerp8(c01, c11, fy), fz));
+}
+
+/// Voxel index of the cell corner of crossings j0 + dj·lane, and the in-plane fractions.
+PLANECAST_AVX2 inline __m256i plane_index8(const PlaneParams& q, int j0, int dj, __m256& fu,
+                                           __m256& fv) noexcept {
+    const __m256i lanes =
+        _mm256_mullo_epi32(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), _mm256_set1_epi32(dj));
+    const __m256i j = _mm256_add_epi32(_mm256_set1_epi32(j0), lanes);
+    const __m256 tau = _mm256_mul_ps(_mm256_sub_ps(_mm256_cvtepi32_ps(j), _mm256_set1_ps(q.p0a)),
+                                     _mm256_set1_ps(q.inv_da));
+    const __m256 u = _mm256_add_ps(_mm256_set1_ps(q.p0u), _mm256_mul_ps(tau, _mm256_set1_ps(q.du)));
+    const __m256 v = _mm256_add_ps(_mm256_set1_ps(q.p0v), _mm256_mul_ps(tau, _mm256_set1_ps(q.dv)));
+    const __m256i iu = cell8(u, q.cmax_u), iv = cell8(v, q.cmax_v);
+    fu = _mm256_sub_ps(u, _mm256_cvtepi32_ps(iu));
+    fv = _mm256_sub_ps(v, _mm256_cvtepi32_ps(iv));
+    return _mm256_add_epi32(_mm256_add_epi32(_mm256_mullo_epi32(j, _mm256_set1_epi32(q.st_a)),
+                                             _mm256_mullo_epi32(iu, _mm256_set1_epi32(q.st_u))),
+                            _mm256_mullo_epi32(iv, _mm256_set1_epi32(q.st_v)));
+}
+
+/// Starts loading the voxels of crossings j0 + dj·lane (prefetches never fault, so lanes
+/// beyond the ray's last crossing are harmless).
+PLANECAST_AVX2 inline void plane_prefetch8_i16(const std::int16_t* p, const PlaneParams& q, int j0,
+                                               int dj) noexcept {
+    __m256 fu, fv;
+    alignas(32) int idx[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(idx), plane_index8(q, j0, dj, fu, fv));
+    const auto base = reinterpret_cast<std::uintptr_t>(p);
+    const std::uintptr_t far = 2u * static_cast<std::uintptr_t>(q.off_u + q.off_v);
+    for (int i = 0; i < 8; ++i) {
+        const std::uintptr_t a = base + 2u * static_cast<std::uintptr_t>(idx[i]);
+        _mm_prefetch(reinterpret_cast<const char*>(a), _MM_HINT_T0);
+        _mm_prefetch(reinterpret_cast<const char*>(a + far), _MM_HINT_T0);
+    }
+}
+
+/// In-plane values at crossings j0 + dj·lane (as PlaneLine computes them), bilinear or the
+/// paper's eq. 10. Needs an x extent >= 2 and, when x is the normal axis, j <= E_x − 2.
+template <bool kPaper>
+PLANECAST_AVX2 inline void plane8_i16(const std::int16_t* p, const PlaneParams& q, int j0, int dj,
+                                      float* out) noexcept {
+    __m256 fu, fv;
+    const __m256i b = plane_index8(q, j0, dj, fu, fv);
+    const __m256i ou = _mm256_set1_epi32(q.off_u), ov = _mm256_set1_epi32(q.off_v);
+    __m256 i0, i1, i2, i3;
+    if (q.x_role == 1) {  // u = x: (i0, i1) and (i3, i2) are pairs
+        pair8(p, b, i0, i1);
+        if constexpr (kPaper)
+            i3 = single8(p, _mm256_add_epi32(b, ov)), i2 = i3;
+        else
+            pair8(p, _mm256_add_epi32(b, ov), i3, i2);
+    } else if (q.x_role == 2) {  // v = x: (i0, i3) and (i1, i2) are pairs
+        pair8(p, b, i0, i3);
+        if constexpr (kPaper)
+            i1 = single8(p, _mm256_add_epi32(b, ou)), i2 = i1;
+        else
+            pair8(p, _mm256_add_epi32(b, ou), i1, i2);
+    } else {
+        i0 = single8(p, b);
+        i1 = single8(p, _mm256_add_epi32(b, ou));
+        i3 = single8(p, _mm256_add_epi32(b, ov));
+        i2 = kPaper ? i3 : single8(p, _mm256_add_epi32(_mm256_add_epi32(b, ou), ov));
+    }
+    __m256 r;
+    if constexpr (kPaper) {
+        r = _mm256_add_ps(_mm256_add_ps(i0, _mm256_mul_ps(fu, _mm256_sub_ps(i1, i0))),
+                          _mm256_mul_ps(fv, _mm256_sub_ps(i3, i0)));
+    } else {
+        r = lerp8(lerp8(i0, i1, fu), lerp8(i3, i2, fu), fv);
+    }
+    _mm256_storeu_ps(out, r);
+}
+
+/// The regular-step samples s0 .. s0 + 7 of the plane reconstruction (as PlaneLine::at_forward
+/// computes them), all between two interior planes, their knots read from the ring.
+struct RingParams {
+    float off, step, pa0, da, alo, ahi;
+    int dir, base;  ///< ring position of crossing k: dir·k + base
+};
+PLANECAST_AVX2 inline void plane_samples8(const float* ring, int mask, const RingParams& q, int s0,
+                                          float* out) noexcept {
+    const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    const __m256 s = _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(s0), lanes));
+    const __m256 tau =
+        _mm256_add_ps(_mm256_set1_ps(q.off), _mm256_mul_ps(s, _mm256_set1_ps(q.step)));
+    const __m256 xa =
+        _mm256_add_ps(_mm256_set1_ps(q.pa0), _mm256_mul_ps(tau, _mm256_set1_ps(q.da)));
+    const __m256 xc =
+        _mm256_min_ps(_mm256_max_ps(xa, _mm256_set1_ps(q.alo)), _mm256_set1_ps(q.ahi));
+    const __m256i k = _mm256_cvttps_epi32(xc);
+    const __m256i dir = _mm256_set1_epi32(q.dir), m = _mm256_set1_epi32(mask);
+    const __m256i ik = _mm256_add_epi32(_mm256_mullo_epi32(k, dir), _mm256_set1_epi32(q.base));
+    const __m256i ik1 = _mm256_add_epi32(ik, dir);
+    const __m256 vk = _mm256_i32gather_ps(ring, _mm256_and_si256(ik, m), 4);
+    const __m256 vk1 = _mm256_i32gather_ps(ring, _mm256_and_si256(ik1, m), 4);
+    _mm256_storeu_ps(out, lerp8(vk, vk1, _mm256_sub_ps(xa, _mm256_cvtepi32_ps(k))));
+}
+
+#endif  // PLANECAST_RENDER_X86
+
+}  // namespace planecast::render::detail::simd
