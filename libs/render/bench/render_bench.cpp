@@ -21,6 +21,15 @@ namespace {
 
 using namespace planecast;
 
+// planecast_bench_render_noeffects links a renderer built without any effect code
+// (PLANECAST_RENDER_NO_EFFECTS) and runs only the effect-free workloads, for comparison with
+// the same workloads in the normal build.
+#ifdef PLANECAST_RENDER_NO_EFFECTS
+constexpr bool kNoEffects = true;
+#else
+constexpr bool kNoEffects = false;
+#endif
+
 struct Workload {
     std::string name;
     core::Volume volume;
@@ -149,6 +158,7 @@ int main(int argc, char** argv) {
         for (const Samp& sp : samplers) {
             auto add = [&](const std::string& what, Workload& (*wl)(), const char* tf, M mode,
                            bool skip, bool et) {
+                if (kNoEffects && (skip || et)) return;  // this build has no effect code
                 render::RenderSettings s = base(sp.kind, sp.crossings, mode, threads);
                 s.effects.empty_space_skipping = skip;
                 if (et) s.effects.early_termination = 0.99;
@@ -164,6 +174,7 @@ int main(int argc, char** argv) {
     }
     // Cost of each effect when declared (head bone, ESS+ET base, 2 threads)
     for (const Samp& sp : {samplers[0], samplers[1]}) {
+        if (kNoEffects) break;
         auto eff = [&](const std::string& what, auto mutate, bool gtf = false) {
             render::RenderSettings s = base(sp.kind, sp.crossings, M::Composite, 2);
             s.effects.empty_space_skipping = true;
@@ -192,7 +203,10 @@ int main(int argc, char** argv) {
     benchmark::Initialize(&argc, argv);
     benchmark::RunSpecifiedBenchmarks();
     // Summary: plane / trilinear time ratio measured in this run, and peak memory
-    std::printf("\nvolumes: head %s; heart %s\n", head().source.c_str(), heart().source.c_str());
+    std::printf("\nrenderer build: %s\n", kNoEffects
+                                              ? "effects not built (PLANECAST_RENDER_NO_EFFECTS)"
+                                              : "normal (every effect built)");
+    std::printf("volumes: head %s; heart %s\n", head().source.c_str(), heart().source.c_str());
     std::printf("%-32s %10s %10s %10s %12s\n", "workload/threads", "tri_s", "plane_s", "cross_s",
                 "tri/plane");
     for (const auto& [label, t] : g_median) {

@@ -19,6 +19,16 @@
 
 namespace planecast::render::detail {
 
+/// False only in the benchmark's "effects do not exist" build (PLANECAST_RENDER_NO_EFFECTS):
+/// there the ray loop has no code for clipping, jitter, empty-space skipping, shading,
+/// gradient opacity or early termination at all, the baseline that shows an undeclared effect
+/// costs nothing in the normal build (docs/render.md).
+#ifdef PLANECAST_RENDER_NO_EFFECTS
+inline constexpr bool kEffectsBuilt = false;
+#else
+inline constexpr bool kEffectsBuilt = true;
+#endif
+
 // ---- values -------------------------------------------------------------------------------
 
 /// Opacity-weighted RGBA of the pre-classified field (raw 0..255 units until the compositor).
@@ -173,15 +183,17 @@ inline RaySetup setup_ray(const Grid& g, const core::Affine& p2i, const core::Ra
     rs.t_dom_out = t1;
     // Near plane (t >= 0) and the scene's clips narrow the sampled segment only
     double s0 = std::max(t0, 0.0), s1 = t1;
-    if (fx.clip_box) {
-        for (int a = 0; a < 3; ++a) {
-            core::Vec3 n{};
-            n[a] = 1.0;
-            clip_half_space(r, fx.clip_box->min, n, s0, s1);
-            clip_half_space(r, fx.clip_box->max, -n, s0, s1);
+    if constexpr (kEffectsBuilt) {
+        if (fx.clip_box) {
+            for (int a = 0; a < 3; ++a) {
+                core::Vec3 n{};
+                n[a] = 1.0;
+                clip_half_space(r, fx.clip_box->min, n, s0, s1);
+                clip_half_space(r, fx.clip_box->max, -n, s0, s1);
+            }
         }
+        for (const ClipPlane& p : fx.clip_planes) clip_half_space(r, p.point, p.normal, s0, s1);
     }
-    for (const ClipPlane& p : fx.clip_planes) clip_half_space(r, p.point, p.normal, s0, s1);
     if (!(s0 <= s1)) return rs;
     rs.t_in = s0;
     rs.t_out = s1;

@@ -300,13 +300,13 @@ void cast_image(const Job& job, const F& field, const GF& gfield) {
                 float px[4] = {0, 0, 0, 0};
                 if (rs.hit) {
                     ++hits;
-                    const float off = s.effects.jitter_seed
+                    const float off = kEffectsBuilt && s.effects.jitter_seed
                                           ? jitter01(*s.effects.jitter_seed, x, y) * job.step
                                           : 0.0f;
                     const RayFrame fr = make_frame(job.grid, rs, off);
                     Cursor cur(field, job.grid, rs, fr, job.step, s.plane_family);
                     Comp comp(job, gfield, fr, r);
-                    if (job.ess)
+                    if (kEffectsBuilt && job.ess)
                         occupied_runs(job, rs, fr, cur.margin(),
                                       [&](float a, float b) { return cur.run(a, b, comp); });
                     else
@@ -330,31 +330,36 @@ void cast_image(const Job& job, const F& field, const GF& gfield) {
 
 template <class Fn>
 void with_flags(int flags, Fn&& fn) {
-    switch (flags & 7) {
-        case 0:
-            fn(std::integral_constant<int, 0>{});
-            break;
-        case 1:
-            fn(std::integral_constant<int, 1>{});
-            break;
-        case 2:
-            fn(std::integral_constant<int, 2>{});
-            break;
-        case 3:
-            fn(std::integral_constant<int, 3>{});
-            break;
-        case 4:
-            fn(std::integral_constant<int, 4>{});
-            break;
-        case 5:
-            fn(std::integral_constant<int, 5>{});
-            break;
-        case 6:
-            fn(std::integral_constant<int, 6>{});
-            break;
-        default:
-            fn(std::integral_constant<int, 7>{});
-            break;
+    if constexpr (!kEffectsBuilt) {
+        (void)flags;
+        fn(std::integral_constant<int, 0>{});
+    } else {
+        switch (flags & 7) {
+            case 0:
+                fn(std::integral_constant<int, 0>{});
+                break;
+            case 1:
+                fn(std::integral_constant<int, 1>{});
+                break;
+            case 2:
+                fn(std::integral_constant<int, 2>{});
+                break;
+            case 3:
+                fn(std::integral_constant<int, 3>{});
+                break;
+            case 4:
+                fn(std::integral_constant<int, 4>{});
+                break;
+            case 5:
+                fn(std::integral_constant<int, 5>{});
+                break;
+            case 6:
+                fn(std::integral_constant<int, 6>{});
+                break;
+            default:
+                fn(std::integral_constant<int, 7>{});
+                break;
+        }
     }
 }
 
