@@ -3,7 +3,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake ninja-build pkg-config git
+  build-essential cmake ninja-build pkg-config git ccache
   libdcmtk-dev dcmtk libopenjp2-7-dev     # DICOM (libs/dicom), dcm2pnm peer
   libinsighttoolkit5-dev                  # ITK 5.2 (libs/volume)
   libopenimageio-dev                      # OpenImageIO 2.4 (libs/imageio)
