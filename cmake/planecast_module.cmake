@@ -50,10 +50,16 @@ function(planecast_add_test target)
   add_executable(${target} ${T_SOURCES})
   target_link_libraries(${target} PRIVATE ${T_DEPS} GTest::gtest_main planecast_warnings
                                           planecast_options)
-  target_compile_definitions(${target} PRIVATE
-    PLANECAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    PLANECAST_SHARED_DIR="${PLANECAST_SHARED_DIR}"
-    PLANECAST_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  # PLANECAST_SOURCE_DIR / _SHARED_DIR / _BINARY_DIR come from one generated file per build tree
+  # (cmake/planecast_test_paths.hpp says why), not from -D flags.
+  if(NOT TARGET planecast_test_paths)
+    configure_file(${PROJECT_SOURCE_DIR}/cmake/planecast_test_paths.cpp.in
+                   ${PROJECT_BINARY_DIR}/planecast_test_paths.cpp @ONLY)
+    add_library(planecast_test_paths STATIC ${PROJECT_BINARY_DIR}/planecast_test_paths.cpp)
+    target_compile_options(planecast_test_paths INTERFACE
+                           -include ${PROJECT_SOURCE_DIR}/cmake/planecast_test_paths.hpp)
+  endif()
+  target_link_libraries(${target} PRIVATE planecast_test_paths)
   gtest_discover_tests(${target} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endfunction()
