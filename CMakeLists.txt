@@ -35,5 +35,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 
 add_subdirectory(libs)
+include(cmake/planecast_module_graph.cmake)
+planecast_write_module_graph()
 add_subdirectory(apps)
 add_subdirectory(testing)

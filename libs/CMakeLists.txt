@@ -2,5 +2,6 @@
 foreach(lib IN ITEMS core phantom dicom volume window imageio render scene metrics bench report)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/CMakeLists.txt)
     add_subdirectory(${lib})
+    set_property(GLOBAL APPEND PROPERTY PLANECAST_LIBRARIES ${lib})
   endif()
 endforeach()

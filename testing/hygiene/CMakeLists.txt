@@ -11,3 +11,10 @@ if(CLANG_FORMAT)
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(hygiene.SourcesAreClangFormatted PROPERTIES LABELS fast)
 endif()
+
+# docs/architecture.md's module table is the build's library graph (cmake/planecast_module_graph.cmake).
+add_test(NAME hygiene.ArchitectureTableMatchesBuildGraph
+         COMMAND ${CMAKE_COMMAND} -DGRAPH=${PROJECT_BINARY_DIR}/module-graph.md
+                 -DDOC=${PROJECT_SOURCE_DIR}/docs/architecture.md
+                 -P ${PROJECT_SOURCE_DIR}/cmake/check_module_graph.cmake)
+set_tests_properties(hygiene.ArchitectureTableMatchesBuildGraph PROPERTIES LABELS fast)
