@@ -12,6 +12,7 @@ packages=(
   dicom3tools dcm2niix                    # dciodvfy and the dcm2niix peer, used by tests
   time                                    # /usr/bin/time for peak-memory figures
   clang-format                            # formatting check (hygiene test)
+  clang libclang-rt-14-dev                # libFuzzer targets (scripts/fuzz.sh)
   gnuplot-nox                             # plots of planecast-bench (libs/bench)
   chromium poppler-utils                  # planecast-report: headless PDF/screenshot, pdftoppm/pdftotext
 )

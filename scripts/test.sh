@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # README command two: install what is missing, build, and run every test: once in a normal
-# build, once under AddressSanitizer + UndefinedBehaviorSanitizer (fast tests). Idempotent.
+# build, then the libFuzzer targets for a bounded time, then once under AddressSanitizer +
+# UndefinedBehaviorSanitizer (fast tests). Idempotent.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 jobs=$(nproc)
@@ -10,6 +11,9 @@ echo "== build (Release, -Werror)"
 "$root/scripts/build.sh" "$root/build"
 echo "== tests (Release)"
 ctest --test-dir "$root/build" --output-on-failure --parallel "$jobs" --timeout 900
+
+echo "== fuzz (libFuzzer, clang, ASan + UBSan: ${FUZZ_SECONDS:-30} s per target)"
+FUZZ_SECONDS=${FUZZ_SECONDS:-30} "$root/scripts/fuzz.sh"
 
 echo "== build (ASan + UBSan)"
 "$root/scripts/build.sh" "$root/build-asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo \

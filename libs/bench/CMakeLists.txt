@@ -6,7 +6,9 @@ planecast_add_module(bench
   PRIVATE_DEPS planecast::scene planecast::volume planecast::imageio nlohmann_json::nlohmann_json
   TEST_SOURCES test/speedup_test.cpp test/cache_test.cpp
   TEST_DEPS nlohmann_json::nlohmann_json)
-target_include_directories(planecast_bench_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+if(TARGET planecast_bench_tests)
+  target_include_directories(planecast_bench_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+endif()
 
 # Cached points are keyed by the build: version, compiler, build type and git describe at
 # configure time (docs/bench.md).

@@ -245,6 +245,8 @@ Scene parse_scene(std::string_view text, std::string_view source,
         throw Error(Errc::BadInput, std::string(source) + ": line " + std::to_string(line) +
                                         ", column " + std::to_string(col) + ": malformed JSON (" +
                                         what + ")");
+    } catch (const json::exception& e) {  // e.g. out_of_range.406: a number beyond double
+        throw Error(Errc::BadInput, std::string(source) + ": malformed JSON (" + e.what() + ")");
     }
     const Node n(j, "", source);
     n.allow({"volume", "camera", "image", "transfer_function", "classification", "sampler",

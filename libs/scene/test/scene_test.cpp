@@ -123,5 +123,15 @@ TEST(Scene, LookAtCameraResolves) {
     EXPECT_DOUBLE_EQ(c.fov_y_deg, 40.0);
 }
 
+// Found by planecast_fuzz_scene's sibling: a number beyond double made nlohmann throw
+// out_of_range.406, which escaped as an internal error (exit 70) instead of bad input.
+TEST(Scene, NumberBeyondDoubleIsBadInputNamingTheFile) {
+    std::string msg;
+    EXPECT_EQ(
+        code_of(R"({"volume": "v.nrrd", "transfer_function": "CT-Bone", "step": 1e400})", &msg),
+        Errc::BadInput);
+    EXPECT_NE(msg.find("s.json"), std::string::npos) << msg;
+}
+
 }  // namespace
 }  // namespace planecast::scene

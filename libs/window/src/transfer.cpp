@@ -313,16 +313,18 @@ TransferFunction parse_tf_json(std::string_view text, std::string_view source) {
     Json j;
     try {
         j = Json::parse(text);
-    } catch (const Json::parse_error& e) {
+    } catch (const Json::exception& e) {  // parse_error, or out_of_range.406 for 1e400
         bad(source, std::string("not valid JSON: ") + e.what());
     }
     if (!j.is_object()) bad(source, "a transfer function must be a JSON object");
     static const char* const kKeys[] = {"name",  "unit_distance_mm", "scalar_opacity",
                                         "color", "gradient_opacity", "shading"};
-    for (const auto& [key, value] : j.items())
+    for (const auto& item : j.items()) {
+        const std::string& key = item.key();  // not a structured binding: Clang 14 (fuzz build)
         if (std::find_if(std::begin(kKeys), std::end(kKeys),
                          [&](const char* k) { return key == k; }) == std::end(kKeys))
             bad(source, "unknown key \"" + key + "\"");
+    }
 
     TransferFunction tf;
     tf.name = "custom";

@@ -186,3 +186,14 @@ TEST(TransferSlicerXml, ReadsVolumePropertyEntriesAndRejectsBadCounts) {
     expect_error_containing([] { pw::parse_slicer_presets_xml("<MRML/>", "s.xml"); },
                             "no <VolumeProperty>");
 }
+
+// Found by planecast_fuzz_tf (input "1e400..."): nlohmann's out_of_range.406 for a number beyond
+// double escaped parse_tf_json as a non-planecast exception (exit 70) instead of bad input.
+TEST(TransferJson, NumberBeyondDoubleIsBadInputNamingTheFile) {
+    expect_error_containing(
+        [] {
+            pw::parse_tf_json(R"({"scalar_opacity": [[0, 1e400]], "color": [[0, 1, 1, 1]]})",
+                              "big.json");
+        },
+        "big.json");
+}

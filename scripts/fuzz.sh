@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (clang, ASan + UBSan, tree build-fuzz/) and runs each from its seed
+# corpus for a bounded time. A crash, sanitizer report, leak or hang (> 10 s on one input) fails
+# the run, and the input that did it is kept in build-fuzz/artifacts/.
+# Usage: scripts/fuzz.sh [HOURS]      a long campaign: HOURS per target (e.g. 0.5)
+#        FUZZ_SECONDS=N scripts/fuzz.sh   N seconds per target (CI: 30)
+# Prints one line per target: executions, executions/s, corpus size, coverage (edges, features).
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=${FUZZ_BUILD:-"$root/build-fuzz"}
+if [ $# -ge 1 ]; then
+  seconds=$(awk -v h="$1" 'BEGIN { if (h + 0 <= 0) exit 1; printf "%d", h * 3600 }') ||
+    { echo "fuzz.sh: HOURS must be a positive number, got '$1'" >&2; exit 2; }
+else
+  seconds=${FUZZ_SECONDS:-60}
+fi
+shared="$root/../shared/dicom"
+
+launcher=()
+if command -v ccache >/dev/null 2>&1; then
+  cc="env;CCACHE_BASEDIR=$root;CCACHE_NOHASHDIR=1;ccache"
+  launcher=("-DCMAKE_C_COMPILER_LAUNCHER=$cc" "-DCMAKE_CXX_COMPILER_LAUNCHER=$cc")
+fi
+CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DPLANECAST_FUZZ=ON -DPLANECAST_BUILD_BENCHMARKS=OFF \
+  "${launcher[@]}" >/dev/null
+targets=(dicom scene tf)
+cmake --build "$build" --parallel "$(nproc)" --target "${targets[@]/#/planecast_fuzz_}"
+
+mkdir -p "$build/artifacts"
+status=0
+for t in "${targets[@]}"; do
+  corpus="$build/corpus/$t"   # grows across runs; the seeds below are read-only
+  mkdir -p "$corpus"
+  seeds=()
+  [ -d "$root/testing/fuzz/corpus/$t" ] && seeds+=("$root/testing/fuzz/corpus/$t")
+  dict=()
+  case $t in
+    dicom) [ -d "$shared" ] && seeds+=("$shared"); dict=(-dict="$root/testing/fuzz/dicom.dict") ;;
+    scene | tf) dict=(-dict="$root/testing/fuzz/json.dict") ;;
+  esac
+  log="$build/fuzz-$t.log"
+  if ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+    "$build/bin/planecast_fuzz_$t" "$corpus" "${seeds[@]}" "${dict[@]}" \
+    -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+    -artifact_prefix="$build/artifacts/$t-" >"$log" 2>&1; then
+    result=ok
+  else
+    result=FAILED
+    status=1
+  fi
+  runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
+  rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
+  cov=$(grep -Eo 'cov: [0-9]+ ft: [0-9]+' "$log" | tail -1)
+  files=$(find "$corpus" -type f | wc -l)
+  echo "fuzz $t: $result, ${runs:-?} inputs in ${seconds} s (${rate:-?}/s), corpus $files files, ${cov:-cov ?}"
+  if [ "$result" = FAILED ]; then
+    grep -E 'ERROR|SUMMARY|Test unit written' "$log" | head -5 >&2
+  fi
+done
+exit $status
