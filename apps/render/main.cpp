@@ -112,7 +112,13 @@ int main(int argc, char** argv) {
                 s.step_crossings = false;
             }
         }
-        if (threads >= 0) s.threads = threads;
+        if (cli.count("--threads") > 0) {
+            // The same range as the scene's "threads" key
+            if (threads < 0 || threads > 1024)
+                bad("--threads: must be in [0, 1024] (0 = all cores), got " +
+                    std::to_string(threads));
+            s.threads = threads;
+        }
         if (repeat < 1) bad("--repeat must be >= 1");
         if (!size.empty()) {
             long w = 0, h = 0;

@@ -50,6 +50,9 @@ int main(int argc, char** argv) {
     cli.add_option("--dicom-out", dicom_out,
                    "folder for the renders as Secondary Capture and the PDF as Encapsulated PDF "
                    "(implies --pdf)");
+    cli.add_flag("--force", o.force,
+                 "write into an existing non-empty folder that is not a previous report (files "
+                 "of the same names are replaced, others kept)");
     cli.add_flag("--show-phi", o.show_phi,
                  "show the patient identity in the report and copy it into the DICOM outputs");
     cli.add_option("--series", series, "scan index of the series to report (default: largest CT)");
@@ -73,7 +76,7 @@ int main(int argc, char** argv) {
         o.dicom_dir = dicom_dir;
         o.out_dir = out;
         if (!dicom_out.empty()) o.dicom_out = dicom_out;
-        if (series >= 0) o.series = series;
+        if (cli.count("--series") > 0) o.series = series;
         o.bench = !no_bench;
         o.bench_steps = parse_steps(steps);
         const report::ReportResult res = report::make_report(o);

@@ -79,8 +79,28 @@ void validate(const SweepConfig& c) {
     if (c.reference_divisor < 2) bad("--reference-divisor must be >= 2");
     if (c.truth_refine < 0 || c.truth_refine > 4) bad("--truth-refine must be in [0, 4]");
     if (!(c.heatmap_step > 0.0)) bad("--heatmap-step must be > 0");
+    const double min_step = *std::min_element(c.steps.begin(), c.steps.end());
+    if (min_step < smallest_step(c.reference_divisor))
+        bad("--steps: the smallest step " + detail::format_number(min_step) +
+            " mm gives a reference step of " +
+            detail::format_number(min_step / c.reference_divisor) + " mm (smallest step / " +
+            "--reference-divisor " + std::to_string(c.reference_divisor) +
+            ") and a check at half that, below the renderer's 0.0001 mm minimum: use steps >= " +
+            detail::format_number(smallest_step(c.reference_divisor)) +
+            " mm or a smaller --reference-divisor");
     if (c.scene.empty()) bad("--scene is required");
     if (c.out.empty()) bad("--out is required");
+}
+
+double smallest_step(int reference_divisor) noexcept {
+    return 2.0 * 1e-4 * std::max(1, reference_divisor);
+}
+
+std::vector<int> unique_threads(const std::vector<int>& threads) {
+    std::vector<int> out;
+    for (const int t : threads)
+        if (std::find(out.begin(), out.end(), t) == out.end()) out.push_back(t);
+    return out;
 }
 
 namespace {
@@ -264,10 +284,30 @@ void write_png(const fs::path& p, const FloatImage& im) {
     imageio::write_image(p, out);
 }
 
+// Heat maps an earlier run wrote (plots/heat-*.{png,svg,gp,f32}) for steps or curves this run
+// does not draw: removed, so no map claims to be current when it is not
+void remove_stale_heat_maps(const fs::path& plots, const std::vector<detail::HeatMap>& current) {
+    std::error_code ec;
+    if (!fs::is_directory(plots, ec)) return;
+    std::vector<fs::path> stale;
+    for (const auto& e : fs::directory_iterator(plots, ec)) {
+        const std::string stem = e.path().stem().string(), ext = e.path().extension().string();
+        if (!e.is_regular_file() || stem.rfind("heat-", 0) != 0) continue;
+        if (ext != ".png" && ext != ".svg" && ext != ".gp" && ext != ".f32") continue;
+        const bool keep =
+            std::any_of(current.begin(), current.end(),
+                        [&](const detail::HeatMap& h) { return h.file_stem == stem; });
+        if (!keep) stale.push_back(e.path());
+    }
+    for (const auto& p : stale) fs::remove(p, ec);
+}
+
 }  // namespace
 
-SweepResult run_sweep(const SweepConfig& c) {
-    validate(c);
+SweepResult run_sweep(const SweepConfig& config) {
+    validate(config);
+    SweepConfig c = config;
+    c.threads = unique_threads(c.threads);  // "--threads 0,0": one set of points and tables
     const fs::path cache = c.cache.empty() ? c.out / "cache" : c.cache;
     prepare_out(c.out, cache);
     SweepResult res;
@@ -277,7 +317,11 @@ SweepResult run_sweep(const SweepConfig& c) {
     // Scene, volume and camera; the cache key starts from their content and the build
     const std::string text = scene::read_scene_file(c.scene);
     const scene::Scene sc = scene::parse_scene(text, c.scene.string(), c.scene.parent_path());
-    const core::Volume vol = volume::read_volume(sc.volume);
+    // A gridded volume file, or a DICOM folder imported and resampled as planecast-render does
+    std::vector<std::string> notes;
+    const core::Volume vol = scene::load_scene_volume(sc.volume, 0, notes);
+    for (const auto& note : notes)
+        std::fprintf(stderr, "planecast-bench: note: %s\n", note.c_str());
     const render::Camera camera = scene::resolve_camera(sc.camera, vol.geometry());
     res.width = sc.settings.width;
     res.height = sc.settings.height;
@@ -360,8 +404,11 @@ SweepResult run_sweep(const SweepConfig& c) {
                 {p.curve_label() + " @ " +
                      (p.step_mm ? p.step_label() + " mm" : std::string("crossings")),
                  "heat-" + stem_safe(p.curve_label()) + "-" + p.step_label(), dfile});
-        // Cached: a complete point file was renamed into place after its diff map
-        if (std::ifstream in(pfile); in) {
+        // Cached: a complete point file was renamed into place after its diff map. A point
+        // cached by a run with another --heatmap-step has no map: computed again for it.
+        std::error_code hec;
+        const bool heat_missing = want_heat && !fs::exists(dfile, hec);
+        if (std::ifstream in(pfile); in && !heat_missing) {
             try {
                 Point q = detail::point_from_json(nlohmann::json::parse(in));
                 q.cached = true;
@@ -407,6 +454,7 @@ SweepResult run_sweep(const SweepConfig& c) {
     std::vector<detail::HeatMap> ready;
     for (const auto& h : heat_maps)
         if (fs::exists(h.data)) ready.push_back(h);
+    remove_stale_heat_maps(c.out / "plots", ready);
     fs::create_directories(c.out / "images");
     write_png(c.out / "images" / "reference.png", ref_img);
     res.outputs.push_back("images/reference.png");

@@ -191,6 +191,7 @@ std::string build_html(const ReportData& d) {
           << esc(d.region.explanation) << "</td></tr>";
     }
     h << "</table>";
+    if (!d.modality_note.empty()) h << "<p><b>" << esc(d.modality_note) << "</b></p>";
     if (d.show_phi) {
         h << "<p class=\"failure\"><b>Patient identity shown because --show-phi was given. "
              "Do not share this report outside the care team.</b><br>"
@@ -259,7 +260,8 @@ std::string build_html(const ReportData& d) {
               << "</td></tr><tr><th colspan=\"2\">resampled grid (" << esc(t.engine) << ", "
               << volume::to_string(t.interpolator) << ", orientation "
               << volume::to_string(t.orientation) << ", outside " << num(t.pad_hu)
-              << " HU)</th></tr>" << geometry_rows(t.output);
+              << (d.unit.empty() ? string() : " " + d.unit) << ")</th></tr>"
+              << geometry_rows(t.output);
             for (const auto& g : t.gaps)
                 h << "<tr><th>gap</th><td>between slices " << g.after_slice << " and "
                   << g.next_slice << ": " << num(g.gap_mm) << " mm (median " << num(g.median_mm)

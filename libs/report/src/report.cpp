@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "output_folder.hpp"
 #include "report_internal.hpp"
 #include <unistd.h>
 
@@ -37,7 +38,10 @@ using detail::ReportData;
 class ScratchDir {
 public:
     ScratchDir() {
-        std::string tmpl = (fs::temp_directory_path() / "planecast-report-XXXXXX").string();
+        // planecast-report-PID-XXXXXX: a later run sweeps it when this process is gone
+        std::string tmpl = (fs::temp_directory_path() /
+                            ("planecast-report-" + std::to_string(::getpid()) + "-XXXXXX"))
+                               .string();
         if (::mkdtemp(tmpl.data()) == nullptr)
             throw Error(Errc::WriteFailed, tmpl + ": cannot create a scratch folder");
         m_path = tmpl;
@@ -53,6 +57,16 @@ public:
 private:
     fs::path m_path;
 };
+
+// The bench sweep's reference step: the smallest --bench-steps value / this
+constexpr int kBenchReferenceDivisor = 4;
+
+// "study/" names "study"
+fs::path tidy(const fs::path& p) {
+    fs::path t = p.lexically_normal();
+    if (t.filename().empty() && t.has_parent_path()) t = t.parent_path();
+    return t;
+}
 
 class Stopwatch {
 public:
@@ -137,10 +151,12 @@ imageio::Image diff_image(const render::RenderResult& a, const render::RenderRes
     return im;
 }
 
+// `tf`: a preset name, or an inline transfer function (a JSON object)
 std::string scene_json(const std::string& tf, const std::string& sampler, int size, double step,
                        bool shading) {
     std::ostringstream o;
-    o << "{\n  \"volume\": \"volume.nrrd\",\n  \"transfer_function\": \"" << tf << "\",\n"
+    const std::string tf_value = !tf.empty() && tf.front() == '{' ? tf : "\"" + tf + "\"";
+    o << "{\n  \"volume\": \"volume.nrrd\",\n  \"transfer_function\": " << tf_value << ",\n"
       << "  \"camera\": {\"view\": \"anterior\", \"azimuth\": 30, \"elevation\": 20},\n"
       << "  \"image\": {\"width\": " << size << ", \"height\": " << size << "},\n"
       << "  \"sampler\": \"" << sampler << "\",\n  \"step\": " << step << ",\n"
@@ -191,6 +207,54 @@ std::string chromium_version(const std::string& exe) {
     return out.empty() ? "not available" : out;
 }
 
+// Percentiles (0..100) of a volume's values, from at most ~2M voxels on a regular stride
+std::vector<double> percentiles(const core::Volume& v, const std::vector<double>& qs) {
+    const auto& e = v.geometry().extent;
+    const std::int64_t n = v.geometry().voxel_count();
+    const std::int64_t stride = std::max<std::int64_t>(1, n / 2'000'000);
+    std::vector<double> values;
+    values.reserve(static_cast<std::size_t>(n / stride + 1));
+    for (std::int64_t idx = 0; idx < n; idx += stride) {
+        const std::int64_t i = idx % e[0], j = (idx / e[0]) % e[1], k = idx / (e[0] * e[1]);
+        const double x = v.at(i, j, k);
+        if (std::isfinite(x)) values.push_back(x);
+    }
+    std::vector<double> out;
+    if (values.empty()) values.push_back(0.0);
+    std::sort(values.begin(), values.end());
+    for (const double q : qs) {
+        const auto r = static_cast<std::size_t>(
+            std::llround(q / 100.0 * static_cast<double>(values.size() - 1)));
+        out.push_back(values[std::min(r, values.size() - 1)]);
+    }
+    return out;
+}
+
+// Not CT: the windows and the transfer function come from the series' own intensities
+struct IntensityPresets {
+    std::vector<detail::WindowRow> windows;
+    std::string tf_json, tf_label;
+};
+
+IntensityPresets intensity_presets(const core::Volume& vol) {
+    const auto p = percentiles(vol, {1.0, 60.0, 99.0, 99.5});
+    IntensityPresets r;
+    const double lo = p[0], hi = std::max(p[2], p[0] + 1e-3);
+    r.windows.push_back({"percentile-1-99", hi - lo, 0.5 * (lo + hi),
+                         "1st to 99th percentile of the resampled volume's values"});
+    const double t0 = p[1], t1 = std::max(p[3], p[1] + 1e-3);
+    std::ostringstream tf;
+    tf.precision(9);
+    tf << "{\"name\": \"intensity-ramp\", \"scalar_opacity\": [[" << t0 << ", 0], [" << t1
+       << ", 0.6]], \"color\": [[" << t0 << ", 0.25, 0.25, 0.25], [" << t1 << ", 1, 1, 1]]}";
+    r.tf_json = tf.str();
+    std::ostringstream label;
+    label << "intensity ramp (opacity 0 at the 60th percentile, " << t0
+          << ", to 0.6 at the 99.5th, " << t1 << "; grey)";
+    r.tf_label = label.str();
+    return r;
+}
+
 // The image stages for one imported series; fills `d` as it goes
 void run_pipeline(const ReportOptions& o, dicom::ImportedSeries imported,
                   const dicom::SeriesInfo& info, const fs::path& out, const fs::path& scratch,
@@ -198,8 +262,22 @@ void run_pipeline(const ReportOptions& o, dicom::ImportedSeries imported,
     // Resample onto an orthogonal, patient-aligned grid (de-shear, regularise)
     std::vector<core::Vec3> positions;
     for (const auto& s : info.slices) positions.push_back(s.position);
-    volume::ResampleResult rs =
-        volume::resample_acquired_to_lps(std::move(imported.volume), positions, o.threads);
+    const bool hu = d.unit == "HU";
+    volume::ResampleResult rs = [&] {
+        if (hu)
+            return volume::resample_acquired_to_lps(std::move(imported.volume), positions,
+                                                    o.threads);
+        // Not HU: outside the acquired field of view is 0 (background), not -1024 HU
+        volume::ResampleOptions ro;
+        ro.orientation = volume::Orientation::Lps;
+        ro.threads = o.threads;
+        ro.pad_hu = 0.0;
+        const auto nz = static_cast<std::size_t>(imported.volume.geometry().extent[2]);
+        if (positions.size() == nz && nz > 1)
+            return volume::resample(
+                volume::stack_from_positions(std::move(imported.volume), positions), ro);
+        return volume::resample(imported.volume, ro);
+    }();
     d.resample = rs.transform;
     d.resample_warnings = rs.warnings;
     d.resampled = true;
@@ -212,8 +290,20 @@ void run_pipeline(const ReportOptions& o, dicom::ImportedSeries imported,
         d.region.region == Region::Head
             ? std::vector<std::string>{"brain", "subdural", "stroke", "bone"}
             : std::vector<std::string>{"cardiac", "coronary-cta", "mediastinum", "lung"};
-    for (const std::string& name : names) {
-        const window::WindowPreset& p = presets.get(name);
+    std::vector<detail::WindowRow> rows;
+    IntensityPresets own;
+    if (hu) {
+        for (const std::string& name : names) {
+            const window::WindowPreset& p = presets.get(name);
+            rows.push_back({name, p.width, p.level, p.source});
+        }
+    } else {
+        own = intensity_presets(vol);
+        rows = own.windows;
+    }
+    const std::string unit = hu ? " HU" : "";
+    for (const detail::WindowRow& p : rows) {
+        const std::string& name = p.name;
         const window::VoiWindow w{p.level, p.width, window::VoiFunction::Linear};
         for (const char* view : {"axial", "coronal", "sagittal"}) {
             const window::Mpr mpr(vol, window::parse_view(view), "resampled volume");
@@ -221,18 +311,21 @@ void run_pipeline(const ReportOptions& o, dicom::ImportedSeries imported,
                 o.montage_planes, std::max<std::int64_t>(1, mpr.plane_count())));
             const window::GreyImage g = window::render_montage(mpr, n, w, 255);
             std::ostringstream cap;
-            cap << view << ", " << n << " planes, W " << p.width << " / L " << p.level << " HU, "
-                << mpr.pixel_mm() << " mm pixels (before reduction)";
+            cap << view << ", " << n << " planes, W " << p.width << " / L " << p.level << unit
+                << ", " << mpr.pixel_mm() << " mm pixels (before reduction)";
             d.montages.push_back(make_figure(out, "window-" + name + "-" + view, grey_image(g, 480),
                                              name + " — " + view, cap.str()));
         }
-        d.window_rows.push_back({name, p.width, p.level, p.source});
+        d.window_rows.push_back(p);
     }
     d.timings.emplace_back("window montages", clock.lap());
 
     // Volume renders with both samplers, from scene files written beside the volume
     volume::write_volume(scratch / "volume.nrrd", vol);
-    const std::string tf = d.region.region == Region::Head ? "CT-Bone" : "CT-Cardiac";
+    const std::string tf = !hu                               ? own.tf_json
+                           : d.region.region == Region::Head ? "CT-Bone"
+                                                             : "CT-Cardiac";
+    const std::string tf_label = hu ? tf : own.tf_label;
     render::Renderer renderer(vol);
     std::vector<render::RenderResult> results;
     for (const char* sampler : {"trilinear", "plane"}) {
@@ -251,9 +344,9 @@ void run_pipeline(const ReportOptions& o, dicom::ImportedSeries imported,
     };
     d.render_error = metrics::compare(view(results[0]), view(results[1]));
     d.renders.push_back(make_figure(out, "render-trilinear", rgb_image(results[0]),
-                                    "trilinear sampler", tf + ", step 0.5 mm"));
+                                    "trilinear sampler", tf_label + ", step 0.5 mm"));
     d.renders.push_back(make_figure(out, "render-plane", rgb_image(results[1]), "plane sampler",
-                                    tf + ", step 0.5 mm, plane family most, bilinear"));
+                                    tf_label + ", step 0.5 mm, plane family most, bilinear"));
     double max_abs = 0.0;
     const imageio::Image diff = diff_image(results[0], results[1], max_abs);
     std::ostringstream cap;
@@ -276,7 +369,7 @@ void run_pipeline(const ReportOptions& o, dicom::ImportedSeries imported,
     bc.steps = o.bench_steps;
     bc.threads = {o.threads};
     bc.repeat = o.bench_repeat;
-    bc.reference_divisor = 4;
+    bc.reference_divisor = kBenchReferenceDivisor;
     bc.heatmap_step = o.bench_steps.back();
     d.bench_config = bc;
     d.bench = bench::run_sweep(bc);
@@ -327,6 +420,26 @@ ReportResult make_report(const ReportOptions& o) {
     for (const double s : o.bench_steps)
         if (!(s > 0.0) || !std::isfinite(s))
             throw Error(Errc::Usage, "--bench-steps: every step must be > 0 mm");
+    // Every flag before any work (issue 19): the bench's own checks would name its flags
+    if (o.bench_repeat < 1 || o.bench_repeat > 1000)
+        throw Error(Errc::Usage,
+                    "--bench-repeat must lie in 1..1000, got " + std::to_string(o.bench_repeat));
+    if (o.threads < 0 || o.threads > 1024)
+        throw Error(Errc::Usage, "--threads must lie in 0..1024 (0 = all cores), got " +
+                                     std::to_string(o.threads));
+    if (o.series && *o.series < 0)
+        throw Error(Errc::Usage, "--series must be >= 0, got " + std::to_string(*o.series));
+    if (o.bench) {
+        const double smallest = *std::min_element(o.bench_steps.begin(), o.bench_steps.end());
+        if (smallest < bench::smallest_step(kBenchReferenceDivisor)) {
+            std::ostringstream m;
+            m << "--bench-steps: the smallest step " << smallest << " mm is below "
+              << bench::smallest_step(kBenchReferenceDivisor) << " mm (its reference is the step / "
+              << kBenchReferenceDivisor
+              << ", checked at half that, and the renderer's minimum is 0.0001 mm)";
+            throw Error(Errc::Usage, m.str());
+        }
+    }
     const bool want_pdf = o.pdf || o.dicom_out.has_value();
     if (want_pdf && std::system(("command -v " + o.chromium + " > /dev/null 2>&1").c_str()) != 0)
         throw Error(Errc::Unsupported,
@@ -336,11 +449,26 @@ ReportResult make_report(const ReportOptions& o) {
     std::error_code ec;
     if (!fs::is_directory(o.dicom_dir, ec))
         throw Error(Errc::InputMissing, o.dicom_dir.string() + ": no such folder");
+    // Output folders: never the input or each other, never a stranger's files (issue 19)
+    const fs::path out_path = tidy(o.out_dir);
+    const std::optional<fs::path> dicom_path =
+        o.dicom_out ? std::optional<fs::path>(tidy(*o.dicom_out)) : std::nullopt;
+    detail::check_output_paths(o.dicom_dir, out_path, dicom_path);
+    detail::check_target(out_path, detail::OutputKind::Html, o.force, "--out");
+    if (dicom_path)
+        detail::check_target(*dicom_path, detail::OutputKind::Dicom, o.force, "--dicom-out");
 
-    core::AtomicDirectory out_dir(o.out_dir);
+    // Temporaries: removed on SIGINT/SIGTERM/SIGHUP; those of dead runs swept first
+    detail::SignalCleanup on_signal;
+    detail::sweep_stale_temporaries(out_path, detail::OutputKind::Html);
+    if (dicom_path) detail::sweep_stale_temporaries(*dicom_path, detail::OutputKind::Dicom);
+    detail::sweep_stale_scratch(fs::temp_directory_path());
+    detail::OutputFolder out_dir(out_path, detail::OutputKind::Html, o.force);
+    on_signal.add(out_dir.temp_path());
     const fs::path out = out_dir.temp_path();
     fs::create_directories(out / "scenes");
     ScratchDir scratch;
+    on_signal.add(scratch.path());
     Stopwatch clock, total;
     ReportData d;
     d.show_phi = o.show_phi;
@@ -398,6 +526,16 @@ ReportResult make_report(const ReportOptions& o) {
     if (chosen) {
         const dicom::SeriesInfo& info = series[*chosen];
         d.chosen = *chosen;
+        const std::string& modality = info.meta.modality;
+        if (!modality.empty() && modality != "CT") {
+            // MR (or another non-CT modality): values are not Hounsfield units
+            d.unit.clear();
+            d.modality_note = "Modality " + modality +
+                              ": the values are not Hounsfield units, so no HU window or CT "
+                              "transfer-function preset is used. The window spans the 1st to "
+                              "99th percentile of the volume's values; the volume renders use a "
+                              "grey intensity ramp from the 60th to the 99.5th percentile.";
+        }
         try {
             d.source = dicom::read_source_study(info.slices.front().file);
             d.key = pseudonym_key(d.source.study_uid);
@@ -427,7 +565,10 @@ ReportResult make_report(const ReportOptions& o) {
             d.timings.emplace_back("import", clock.lap());
             run_pipeline(o, std::move(imported), series[*chosen], out, scratch.path(), d, clock);
         } catch (const Error& e) {
-            if (e.code() == Errc::WriteFailed || e.code() == Errc::Internal) throw;
+            // A usage error writes nothing (the flags were checked above; this is a backstop)
+            if (e.code() == Errc::WriteFailed || e.code() == Errc::Internal ||
+                e.code() == Errc::Usage)
+                throw;
             failure = Error(e.code(), scrub(e.what(), o.dicom_dir));
         }
     }
@@ -445,9 +586,10 @@ ReportResult make_report(const ReportOptions& o) {
     for (const auto& s : d.scenes) res.outputs.push_back(s.first);
 
     // DICOM outputs into the source study (only for a complete report)
-    std::optional<core::AtomicDirectory> dicom_dir;
-    if (o.dicom_out && !failure) {
-        dicom_dir.emplace(*o.dicom_out);
+    std::optional<detail::OutputFolder> dicom_dir;
+    if (dicom_path && !failure) {
+        dicom_dir.emplace(*dicom_path, detail::OutputKind::Dicom, o.force);
+        on_signal.add(dicom_dir->temp_path());
         dicom::DerivedOptions dopt;
         dopt.copy_patient = o.show_phi;
         dopt.pseudonym = d.key;
@@ -470,6 +612,7 @@ ReportResult make_report(const ReportOptions& o) {
     res.region = d.region.region;
     res.region_explanation = d.region.explanation;
     res.timings = d.timings;
+    detail::write_manifest(out, res.outputs);
     out_dir.commit();
     if (dicom_dir) dicom_dir->commit();
     if (failure) {

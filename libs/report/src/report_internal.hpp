@@ -45,6 +45,8 @@ struct ReportData {
     std::optional<std::size_t> chosen;
     dicom::SourceStudy source;
     RegionDecision region;
+    std::string unit = "HU";    ///< of the voxel values: "HU" for CT, empty otherwise
+    std::string modality_note;  ///< non-empty for a series that is not CT (no HU presets)
     std::vector<dicom::Warning> import_warnings;
     std::optional<core::Geometry> input_geometry;
     bool resampled = false;

@@ -109,6 +109,8 @@ std::pair<std::size_t, std::size_t> line_column(std::string_view text, std::size
     return {line, col};
 }
 
+constexpr double kMinZoom = 1e-3, kMaxZoom = 1e3;
+
 CameraSpec parse_camera(const Node& n) {
     n.allow({"view", "azimuth", "elevation", "distance", "zoom", "projection", "fov", "eye",
              "target", "up", "half_height"});
@@ -124,7 +126,9 @@ CameraSpec parse_camera(const Node& n) {
     c.fov_y_deg = n.number("fov", 30.0);
     if (!(c.fov_y_deg > 0.0 && c.fov_y_deg < 180.0)) n.fail("\"camera.fov\" must be in (0, 180)");
     c.zoom = n.number("zoom", 1.0);
-    if (!(c.zoom > 0.0)) n.fail("\"camera.zoom\" must be positive");
+    // Bounded so the zoomed field of view stays inside (0, 180) degrees (and finite)
+    if (!(c.zoom >= kMinZoom && c.zoom <= kMaxZoom))
+        n.fail("\"camera.zoom\" must be in [0.001, 1000], got " + std::to_string(c.zoom));
     c.distance_mm = n.number("distance", 0.0);
     if (c.distance_mm < 0.0) n.fail("\"camera.distance\" must be >= 0");
     const bool lookat = n.has("eye") || n.has("target");
@@ -138,6 +142,17 @@ CameraSpec parse_camera(const Node& n) {
         c.eye = n.vec3("eye", {});
         c.target = n.vec3("target", {});
         c.up = n.vec3("up", {0, 0, 1});
+        const core::Vec3 forward = c.target - c.eye;
+        if (!(core::norm(forward) > 0.0))
+            n.fail("\"camera.eye\" and \"camera.target\" are the same point");
+        if (!(core::norm(core::cross(forward, c.up)) >
+              1e-9 * core::norm(forward) * core::norm(c.up))) {
+            if (n.has("up"))
+                n.fail("\"camera.up\" is parallel to the view direction (target - eye) or zero");
+            // The default +S is parallel to a top-down (or bottom-up) look: anterior up (-P), as
+            // the superior and inferior views use
+            c.up = {0, -1, 0};
+        }
         c.half_height_mm = n.number("half_height", 0.0);
         if (c.half_height_mm < 0.0) n.fail("\"camera.half_height\" must be >= 0");
     } else {

@@ -53,8 +53,17 @@ struct SweepConfig {
     bool plots = true;                      ///< run gnuplot when it is installed
 };
 
-/// Throws Error{Usage} naming the flag: empty lists, steps <= 0 or not finite, repeat < 1, ...
+/// Throws Error{Usage} naming the flag: empty lists, steps <= 0 or not finite, repeat < 1, a
+/// smallest step whose reference (and its check at half the reference step) would fall below the
+/// renderer's 0.0001 mm minimum, ...
 void validate(const SweepConfig& c);
+
+/// The smallest step a sweep accepts with `reference_divisor`: its check render at
+/// step / divisor / 2 must still be >= 0.0001 mm, the renderer's minimum.
+double smallest_step(int reference_divisor) noexcept;
+
+/// Thread counts in first-seen order with repeats removed ("0,0" and "N,0" are one entry).
+std::vector<int> unique_threads(const std::vector<int>& threads);
 
 struct Timing {
     double median = 0.0, min = 0.0, max = 0.0;  ///< seconds of ray casting (RenderResult)

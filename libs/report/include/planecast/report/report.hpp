@@ -39,10 +39,13 @@ struct ReportOptions {
     std::optional<int> series;  ///< scan index of the series to report; default: the largest CT
     bool pdf = false;           ///< report.pdf through headless Chromium (implied by dicom_out)
     bool show_phi = false;      ///< print the patient identity and copy it into DICOM outputs
-    int render_size = 256;      ///< volume renders: width = height (pixels)
-    int montage_planes = 9;     ///< planes per window montage
-    bool bench = true;          ///< run the accuracy/time sweep (planecast::bench)
-    int bench_size = 128;       ///< bench renders: width = height
+    /// Write into an existing non-empty folder that is not a previous report of the same kind:
+    /// files of the same names are replaced, every other file is kept.
+    bool force = false;
+    int render_size = 256;   ///< volume renders: width = height (pixels)
+    int montage_planes = 9;  ///< planes per window montage
+    bool bench = true;       ///< run the accuracy/time sweep (planecast::bench)
+    int bench_size = 128;    ///< bench renders: width = height
     std::vector<double> bench_steps{1.0, 0.5, 0.25};  ///< mm
     int bench_repeat = 3;
     std::string chromium = "chromium";  ///< executable used for the PDF
