@@ -552,6 +552,10 @@ ReportResult make_report(const ReportOptions& o) {
             d.region.region = o.region;
             d.region.explanation = std::string("--region ") + to_string(o.region) + " was given.";
         }
+        if (!d.modality_note.empty())
+            d.region.explanation +=
+                " Not CT: the HU presets are replaced by the series' own "
+                "percentiles.";
     }
 
     // Import, resample, window, render, bench
