@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0 — testing/bench/bench_app_test.cpp: planecast-bench on a
 // 32³ head phantom at 64² pixels: CSV/JSON content, cache hits, resume, bad input, plots.
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -11,7 +12,9 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include <planecast/dicom/write.hpp>
 #include <planecast/phantom/phantom.hpp>
+#include <planecast/phantom/scene.hpp>
 #include <planecast/volume/volume_io.hpp>
 
 namespace {
@@ -165,6 +168,107 @@ TEST_F(BenchApp, PlotsAreWrittenWhenGnuplotIsInstalled) {
             EXPECT_GT(fs::file_size(p), 1000u) << p;
         }
     EXPECT_EQ(slurp(out / "plots" / "error_vs_time-1t.png").substr(1, 3), "PNG");
+}
+
+// Issue 19, point 8: the failing step is the reference one; the message names --steps and the
+// --reference-divisor that makes it, before any work
+TEST_F(BenchApp, StepsBelowTheReferenceMinimumNameTheFlagAndTheDivisor) {
+    std::string err;
+    const fs::path out = s_dir / "o-tiny-step";
+    EXPECT_EQ(run("--scene " + (s_dir / "scene.json").string() + " --out " + out.string() +
+                      " --steps 0.001 --threads 1 --repeat 1",
+                  &err),
+              2);
+    expect_one_line(err, "--steps: the smallest step 0.001 mm");
+    EXPECT_NE(err.find("--reference-divisor 16"), std::string::npos) << err;
+    EXPECT_NE(err.find("use steps >= 0.0032 mm"), std::string::npos) << err;
+    EXPECT_FALSE(fs::exists(out));
+    // A smaller divisor makes the same step fine for the check (validated, not run here)
+    EXPECT_EQ(run("--scene " + (s_dir / "scene.json").string() + " --out " + out.string() +
+                      " --steps 0.001 --reference-divisor 2 --repeat 0",
+                  &err),
+              2);
+    expect_one_line(err, "--repeat");
+}
+
+// Issue 19, point 10: a scene whose volume is a DICOM folder, as planecast-render accepts
+TEST_F(BenchApp, SceneWithADicomFolderVolumeIsBenchmarked) {
+    const auto ph = planecast::phantom::parse_scene(
+        R"({"phantom": "head", "geometry": {"extent": [32, 32, 16], "spacing": [7, 7, 14]},
+            "storage": {"rescale_intercept": -1024}})",
+        "tiny-head", "tiny-head");
+    const fs::path study = s_dir / "dicom-study";
+    fs::create_directories(study);
+    planecast::dicom::write_study(ph, study, 1);
+    std::ofstream(s_dir / "dicom-scene.json")
+        << R"({"volume": "dicom-study", "camera": {"view": "anterior"},
+               "image": {"width": 32, "height": 32}, "transfer_function": "CT-Bone"})";
+    const fs::path out = s_dir / "o-dicom";
+    std::string err;
+    ASSERT_EQ(run("--scene " + (s_dir / "dicom-scene.json").string() + " --out " + out.string() +
+                      " --samplers trilinear --steps 4 --threads 1 --repeat 1 "
+                      "--reference-divisor 2 --no-plots",
+                  &err),
+              0)
+        << err;
+    EXPECT_NE(err.find("imported and resampled"), std::string::npos) << err;
+    const json j = json::parse(slurp(out / "results.json"));
+    EXPECT_EQ(j.at("points").size(), 1u);
+    EXPECT_GT(j.at("volume_voxels").get<long long>(), 0);
+}
+
+// Issue 19, point 13: a cached rerun with another --heatmap-step draws the maps of that step
+// and lists them; the other step's maps are not left behind claiming to be current
+TEST_F(BenchApp, CachedRerunWithAnotherHeatmapStepWritesAndListsItsHeatMaps) {
+    const fs::path out = s_dir / "o-heat";
+    ASSERT_EQ(run(base(out) + " --heatmap-step 4"), 0);
+    auto heat_outputs = [&] {
+        std::vector<std::string> v;
+        const json j = json::parse(slurp(out / "results.json"));
+        for (const auto& o : j.at("outputs"))
+            if (o.get<std::string>().rfind("plots/heat-", 0) == 0)
+                v.push_back(o.get<std::string>());
+        return v;
+    };
+    auto listed = [](const std::vector<std::string>& v, const std::string& name) {
+        return std::find(v.begin(), v.end(), name) != v.end();
+    };
+    const auto first = heat_outputs();
+    EXPECT_TRUE(listed(first, "plots/heat-trilinear-post-4.gp"));
+    ASSERT_TRUE(fs::exists(out / "plots" / "heat-trilinear-post-4.f32"));
+    ASSERT_EQ(run(base(out) + " --heatmap-step 2"), 0);
+    const json again = json::parse(slurp(out / "results.json"));
+    EXPECT_EQ(again.at("points_from_cache").get<int>() + again.at("points_computed").get<int>(), 4);
+    const auto second = heat_outputs();
+    for (const char* curve : {"trilinear-post", "plane-most-post"}) {
+        const std::string stem = std::string("heat-") + curve + "-2";
+        EXPECT_TRUE(listed(second, "plots/" + stem + ".gp")) << stem;
+        EXPECT_TRUE(listed(second, "plots/" + stem + ".f32")) << stem;
+        EXPECT_TRUE(fs::exists(out / "plots" / (stem + ".f32"))) << stem;
+        const std::string old = std::string("heat-") + curve + "-4";
+        EXPECT_FALSE(listed(second, "plots/" + old + ".gp")) << old;
+        for (const char* ext : {".gp", ".f32", ".png", ".svg"})
+            EXPECT_FALSE(fs::exists(out / "plots" / (old + ext))) << old << ext << " left behind";
+    }
+}
+
+// Issue 19, point 13: "--threads 0,0" is one thread setting: one set of points and tables
+TEST_F(BenchApp, RepeatedThreadCountIsOneSetOfPointsAndTables) {
+    const fs::path out = s_dir / "o-threads";
+    ASSERT_EQ(run("--scene " + (s_dir / "scene.json").string() + " --out " + out.string() +
+                  " --samplers trilinear,plane --steps 4,2 --threads 0,0,N --repeat 1 "
+                  "--reference-divisor 4 --no-plots"),
+              0);
+    const json j = json::parse(slurp(out / "results.json"));
+    EXPECT_EQ(j.at("points").size(), 4u);
+    EXPECT_EQ(j.at("equal_error_speedup").size(), 1u);
+    EXPECT_EQ(j.at("config").at("threads"), json::array({0}));
+    const std::string summary = slurp(s_dir / "stdout.txt");
+    std::size_t tables = 0;
+    for (std::size_t p = summary.find("equal-error speed-up"); p != std::string::npos;
+         p = summary.find("equal-error speed-up", p + 1))
+        ++tables;
+    EXPECT_EQ(tables, 1u) << summary;
 }
 
 }  // namespace

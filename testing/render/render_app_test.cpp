@@ -80,5 +80,72 @@ TEST_F(RenderApp, AVolumeFileThatIsNotAGriddedVolumeIsRefused) {
     EXPECT_FALSE(fs::exists(dir / "x.png"));
 }
 
+// Issue 19, point 11: --threads has the range of the scene's "threads" key
+TEST_F(RenderApp, ThreadsFlagBeyondTheSceneKeyRangeIsRefused) {
+    write("s.json", scene());
+    std::string err;
+    for (const char* t : {"100000", "1025", "-2"}) {
+        EXPECT_EQ(run("--scene " + (dir / "s.json").string() + " --out " +
+                          (dir / "x.png").string() + " --threads " + t + " --json",
+                      &err),
+                  2)
+            << t;
+        expect_one_line(err, "--threads: must be in [0, 1024]");
+        EXPECT_FALSE(fs::exists(dir / "x.png")) << t;
+    }
+    // The scene key refuses the same value
+    write("t.json", scene(R"(, "threads": 100000)"));
+    EXPECT_EQ(
+        run("--scene " + (dir / "t.json").string() + " --out " + (dir / "x.png").string(), &err),
+        7);
+    expect_one_line(err, "\"threads\" must be in [0, 1024]");
+    std::string out;
+    ASSERT_EQ(run("--scene " + (dir / "s.json").string() + " --out " + (dir / "x.png").string() +
+                      " --threads 2 --json",
+                  &err, &out),
+              0)
+        << err;
+    EXPECT_NE(out.find("\"threads\": 2,"), std::string::npos) << out;
+}
+
+// Issue 19, point 9: a top-down look-at with the default up renders (anterior up); an up given
+// parallel to the view and an absurd zoom are scene errors (exit 7) naming the file and key
+TEST_F(RenderApp, TopDownLookAtWithTheDefaultUpRendersAndCameraErrorsNameTheKey) {
+    const std::string body = R"({"volume": "vol.nrrd", "transfer_function": "CT-Bone",
+        "image": {"width": 32, "height": 32}, "step": 0.5, "camera": )";
+    write("top.json", body + R"({"eye": [11.5, 11.4, 400], "target": [11.5, 11.4, 0]}})");
+    std::string err;
+    ASSERT_EQ(run("--scene " + (dir / "top.json").string() + " --out " + (dir / "top.png").string(),
+                  &err),
+              0)
+        << err;
+    EXPECT_TRUE(fs::exists(dir / "top.png"));
+    // The same as asking for anterior (-P) up explicitly
+    write("up.json", body + R"({"eye": [11.5, 11.4, 400], "target": [11.5, 11.4, 0],
+                                "up": [0, -1, 0]}})");
+    ASSERT_EQ(
+        run("--scene " + (dir / "up.json").string() + " --out " + (dir / "up.png").string(), &err),
+        0)
+        << err;
+    EXPECT_EQ(bytes(dir / "top.png"), bytes(dir / "up.png"));
+    write("par.json", body + R"({"eye": [0, 0, 400], "target": [0, 0, 0], "up": [0, 0, 2]}})");
+    EXPECT_EQ(
+        run("--scene " + (dir / "par.json").string() + " --out " + (dir / "x.png").string(), &err),
+        7);
+    expect_one_line(err, "par.json");
+    EXPECT_NE(err.find("camera.up"), std::string::npos) << err;
+    write("same.json", body + R"({"eye": [1, 2, 3], "target": [1, 2, 3]}})");
+    EXPECT_EQ(
+        run("--scene " + (dir / "same.json").string() + " --out " + (dir / "x.png").string(), &err),
+        7);
+    expect_one_line(err, "camera.eye");
+    write("zoom.json", body + R"({"view": "anterior", "zoom": 1e-300}})");
+    EXPECT_EQ(
+        run("--scene " + (dir / "zoom.json").string() + " --out " + (dir / "x.png").string(), &err),
+        7);
+    expect_one_line(err, "\"camera.zoom\" must be in [0.001, 1000]");
+    EXPECT_FALSE(fs::exists(dir / "x.png"));
+}
+
 }  // namespace
 }  // namespace planecast_render_app
