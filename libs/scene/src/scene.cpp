@@ -127,8 +127,11 @@ CameraSpec parse_camera(const Node& n) {
     if (!(c.fov_y_deg > 0.0 && c.fov_y_deg < 180.0)) n.fail("\"camera.fov\" must be in (0, 180)");
     c.zoom = n.number("zoom", 1.0);
     // Bounded so the zoomed field of view stays inside (0, 180) degrees (and finite)
-    if (!(c.zoom >= kMinZoom && c.zoom <= kMaxZoom))
-        n.fail("\"camera.zoom\" must be in [0.001, 1000], got " + std::to_string(c.zoom));
+    if (!(c.zoom >= kMinZoom && c.zoom <= kMaxZoom)) {
+        std::ostringstream m;
+        m << "\"camera.zoom\" must be in [0.001, 1000], got " << c.zoom;
+        n.fail(m.str());
+    }
     c.distance_mm = n.number("distance", 0.0);
     if (c.distance_mm < 0.0) n.fail("\"camera.distance\" must be >= 0");
     const bool lookat = n.has("eye") || n.has("target");
