@@ -1,10 +1,11 @@
 # planecast::report — the study report (issue 8): the whole chain in one call, written as a
 # self-contained HTML page (string building only), printed to PDF by headless Chromium.
 planecast_add_module(report
-  SOURCES src/html.cpp src/region.cpp src/page.cpp src/report.cpp
+  SOURCES src/html.cpp src/region.cpp src/page.cpp src/report.cpp src/sidecar.cpp
   DEPS planecast::core
   PRIVATE_DEPS planecast::dicom planecast::volume planecast::window planecast::imageio
                planecast::render planecast::scene planecast::metrics planecast::bench
+               nlohmann_json::nlohmann_json
   TEST_SOURCES test/html_test.cpp test/region_test.cpp)
 
 # Library versions known at configure time (libs/volume and libs/imageio have no getter): read

@@ -436,8 +436,10 @@ ReportResult make_report(const ReportOptions& o) {
     // The HTML, then the PDF printed from it
     d.timings.emplace_back("total before HTML", total.lap());
     write_text(out / "report.html", detail::build_html(d));
+    write_text(out / "report.json", detail::build_json(d));
     ReportResult res;
     res.outputs.push_back("report.html");
+    res.outputs.push_back("report.json");
     if (want_pdf) res.outputs.push_back(run_pdf(o, out, scratch.path()));
     for (const auto& f : d.montages) res.outputs.push_back(f.file);
     for (const auto& f : d.renders) res.outputs.push_back(f.file);

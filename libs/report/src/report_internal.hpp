@@ -68,4 +68,8 @@ struct ReportData {
 /// The self-contained page (inline CSS, images as data URIs, one inline load-check script).
 std::string build_html(const ReportData& d);
 
+/// report.json: the de-identified machine-readable sidecar (key, series, warnings, errors,
+/// timings) that planecast-cohort's summary reads.
+std::string build_json(const ReportData& d);
+
 }  // namespace planecast::report::detail

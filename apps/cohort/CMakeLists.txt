@@ -1,0 +1,1 @@
+planecast_add_app(planecast-cohort SOURCES main.cpp DEPS planecast::cohort)

@@ -1,0 +1,228 @@
+// SPDX-License-Identifier: Apache-2.0 — libs/cohort/src/run.cpp: the two engines. Local: a
+// bounded pool of `planecast-cohort task` processes. Slurm: one job array (one study per array
+// task) plus a group job that writes the summary, through sbatch/squeue only (SPEC §11).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <planecast/cohort/cohort.hpp>
+#include <planecast/core/error.hpp>
+#include <planecast/core/parallel.hpp>
+
+#include "cohort_internal.hpp"
+
+namespace planecast::cohort {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double since(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// The progress line: done/failed/left, rate, ETA (stderr, only when it is a terminal)
+void progress(const RunResult& r, int left, double seconds) {
+    if (!::isatty(2) || std::getenv("PLANECAST_QUIET")) return;
+    const double rate = seconds > 0.0 ? 60.0 * (r.ok + r.failed) / seconds : 0.0;
+    const double eta = rate > 0.0 ? 60.0 * left / rate : 0.0;
+    std::fprintf(stderr, "\rcohort: %d done, %d failed, %d left, %.1f studies/min, ETA %.0f s   ",
+                 r.ok, r.failed, left, rate, eta);
+    if (left == 0) std::fputc('\n', stderr);
+    std::fflush(stderr);
+}
+
+void count(RunResult& r, const fs::path& out, const Task& t) {
+    const auto s = read_status(out, t.key);
+    if (s && s->exit_code == 0 && s->content_key == t.content_key)
+        ++r.ok;
+    else
+        ++r.failed;
+}
+
+RunResult run_local(const fs::path& out, const Plan& plan, const std::vector<int>& todo,
+                    const RunOptions& o) {
+    RunResult r;
+    const auto t0 = Clock::now();
+    const int jobs = std::max(1, o.jobs > 0 ? o.jobs : core::default_thread_count());
+    // Each report gets its share of the cores, unless asked otherwise
+    const int threads = o.report_threads > 0
+                            ? o.report_threads
+                            : std::max(1, core::default_thread_count() / jobs);
+    const std::map<std::string, std::string> env{{"PLANECAST_THREADS", std::to_string(threads)},
+                                                 {"PLANECAST_QUIET", "1"}};
+    std::map<int, int> running;  // pid → plan index
+    std::size_t next = 0;
+    while (next < todo.size() || !running.empty()) {
+        while (next < todo.size() && static_cast<int>(running.size()) < jobs) {
+            const Task& t = plan.tasks[static_cast<std::size_t>(todo[next])];
+            fs::create_directories(out / "studies" / t.key);
+            const int pid = detail::spawn({o.self_exe.string(), "task", out.string(),
+                                           std::to_string(t.index), "--engine", "local"},
+                                          out / "studies" / t.key / "task.log", env);
+            running[pid] = t.index;
+            ++next;
+        }
+        int status = 0;
+        const int pid = ::waitpid(-1, &status, 0);
+        if (pid < 0) break;
+        const auto it = running.find(pid);
+        if (it == running.end()) continue;
+        const Task& t = plan.tasks[static_cast<std::size_t>(it->second)];
+        running.erase(it);
+        count(r, out, t);
+        r.ran_keys.push_back(t.key);
+        progress(r, static_cast<int>(todo.size() - next + running.size()), since(t0));
+    }
+    r.ran = static_cast<int>(todo.size());
+    r.seconds = since(t0);
+    return r;
+}
+
+// A job id from `sbatch --parsable` ("123" or "123;cluster")
+std::string submit(const std::vector<std::string>& argv) {
+    std::string output;
+    const int rc = detail::capture(argv, output);
+    std::string id = output.substr(0, output.find_first_of(";\r\n"));
+    if (rc != 0 || id.empty() || id.find_first_not_of("0123456789") != std::string::npos) {
+        std::string line = output.substr(0, output.find('\n'));
+        throw Error(Errc::Unsupported, "sbatch failed (exit " + std::to_string(rc) + "): " + line);
+    }
+    return id;
+}
+
+std::string quote(const fs::path& p) {
+    std::string q = "'";
+    for (const char c : p.string()) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+RunResult run_slurm(const fs::path& out, const Plan& plan, const std::vector<int>& todo,
+                    const RunOptions& o) {
+    RunResult r;
+    const auto t0 = Clock::now();
+    // A numbered folder per submission: the task list, the two job scripts, the logs
+    fs::path dir;
+    for (int n = 1;; ++n) {
+        char name[32];
+        std::snprintf(name, sizeof name, "run-%04d", n);
+        dir = out / "slurm" / name;
+        std::error_code ec;
+        if (fs::create_directories(dir, ec)) break;
+        if (ec) throw Error(Errc::WriteFailed, dir.string() + ": " + ec.message());
+    }
+    std::ostringstream list;
+    for (const int i : todo) list << i << '\n';
+    detail::write_atomic(dir / "tasks.txt", list.str());
+    const fs::path abs_out = fs::absolute(out);
+    detail::write_atomic(
+        dir / "task.sh",
+        "#!/bin/sh\n"
+        "# planecast-cohort array task: line SLURM_ARRAY_TASK_ID+1 of tasks.txt is its plan "
+        "index\nset -eu\n"
+        "i=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " +
+            quote(dir / "tasks.txt") + ")\nexec " + quote(o.self_exe) + " task " +
+            quote(abs_out) + " \"$i\" --engine slurm\n");
+    detail::write_atomic(dir / "summary.sh", "#!/bin/sh\n# planecast-cohort group step\nexec " +
+                                                 quote(o.self_exe) + " summary " +
+                                                 quote(abs_out) + "\n");
+
+    // The array, at most K tasks at once, then the group job after it, whatever its outcome
+    const int k = std::max(1, o.jobs > 0 ? o.jobs : 64);
+    std::vector<std::string> array{"sbatch", "--parsable", "--job-name=planecast-cohort",
+                                   "--array=0-" + std::to_string(todo.size() - 1) + "%" +
+                                       std::to_string(k),
+                                   "--output=" + (dir / "task-%a.log").string(),
+                                   "--chdir=" + abs_out.string()};
+    if (!o.partition.empty()) array.push_back("--partition=" + o.partition);
+    if (!o.time.empty()) array.push_back("--time=" + o.time);
+    if (!o.mem.empty()) array.push_back("--mem=" + o.mem);
+    if (o.report_threads > 0)
+        array.push_back("--export=ALL,PLANECAST_THREADS=" + std::to_string(o.report_threads));
+    array.push_back((dir / "task.sh").string());
+    r.array_job = submit(array);
+    std::vector<std::string> group{"sbatch", "--parsable", "--job-name=planecast-cohort-summary",
+                                   "--dependency=afterany:" + r.array_job,
+                                   "--output=" + (dir / "summary.log").string(),
+                                   "--chdir=" + abs_out.string()};
+    if (!o.partition.empty()) group.push_back("--partition=" + o.partition);
+    group.push_back((dir / "summary.sh").string());
+    r.group_job = submit(group);
+    detail::write_atomic(dir / "jobs.json",
+                         nlohmann::ordered_json{{"array_job", r.array_job},
+                                                {"group_job", r.group_job},
+                                                {"tasks", todo}}
+                                 .dump(2) +
+                             "\n");
+    r.ran = static_cast<int>(todo.size());
+    if (!o.wait) return r;
+
+    // Wait: squeue lists the jobs until they leave the queue
+    const std::string jobs = r.array_job + "," + r.group_job;
+    for (;;) {
+        std::string output;
+        const int rc = detail::capture({"squeue", "--noheader", "--jobs=" + jobs,
+                                        "--states=PENDING,RUNNING,SUSPENDED,COMPLETING,"
+                                        "CONFIGURING",
+                                        "--format=%i"},
+                                       output);
+        if (rc != 0 || output.find_first_not_of(" \r\n") == std::string::npos) break;
+        if (o.timeout_seconds > 0 && since(t0) > o.timeout_seconds)
+            throw Error(Errc::Internal, "jobs " + jobs + " still queued after " +
+                                            std::to_string(o.timeout_seconds) + " s");
+        std::this_thread::sleep_for(std::chrono::duration<double>(o.poll_seconds));
+        progress(r, 0, since(t0));
+    }
+    for (const int i : todo) {
+        count(r, out, plan.tasks[static_cast<std::size_t>(i)]);
+        r.ran_keys.push_back(plan.tasks[static_cast<std::size_t>(i)].key);
+    }
+    RunResult all;
+    for (const auto& t : plan.tasks) count(all, out, t);
+    r.cohort_ok = all.ok;
+    r.cohort_failed = all.failed;
+    r.seconds = since(t0);
+    return r;
+}
+
+}  // namespace
+
+RunResult run(const fs::path& out, const RunOptions& o) {
+    if (o.engine != "local" && o.engine != "slurm")
+        throw Error(Errc::Usage, "--engine: \"" + o.engine + "\" (local or slurm)");
+    Plan plan = read_plan(out);
+    // Inputs touched since the plan: new content keys (a new or removed file needs `plan`)
+    bool changed = false;
+    for (auto& t : plan.tasks) {
+        const std::string key = detail::content_key(t.files, plan.report_args, &t.bytes);
+        changed |= key != t.content_key;
+        t.content_key = key;
+    }
+    if (changed) write_plan(plan, out);
+    std::vector<int> todo;
+    for (const auto& t : plan.tasks)
+        if (needs_run(out, t, o.retry_failed)) todo.push_back(t.index);
+    RunResult r;
+    if (!todo.empty()) r = o.engine == "local" ? run_local(out, plan, todo, o)
+                                               : run_slurm(out, plan, todo, o);
+    r.tasks = static_cast<int>(plan.tasks.size());
+    r.skipped = r.tasks - static_cast<int>(todo.size());
+    // The group step: the local engine (and a Slurm run with nothing to do) writes it here
+    if (o.engine == "local" || todo.empty()) {
+        const SummaryResult s = write_summary(out);
+        r.cohort_ok = s.ok;
+        r.cohort_failed = s.failed;
+    }
+    return r;
+}
+
+}  // namespace planecast::cohort
