@@ -27,9 +27,10 @@ std::vector<std::string> split(const std::string& text) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    CLI::App cli{"Run planecast-report over a cohort, one task per study, on this machine or on "
-                 "a Slurm cluster; resumable; a de-identified cohort summary. Research use only.",
-                 "planecast-cohort"};
+    CLI::App cli{
+        "Run planecast-report over a cohort, one task per study, on this machine or on "
+        "a Slurm cluster; resumable; a de-identified cohort summary. Research use only.",
+        "planecast-cohort"};
     cli.require_subcommand(1);
     std::string input, out, report_args;
     auto* plan = cli.add_subcommand("plan", "find the studies and write OUT/plan.json + plan.csv");

@@ -28,13 +28,12 @@ void check_in_chromium(const fs::path& out, const fs::path& dir) {
         "'--host-resolver-rules=MAP * ~NOTFOUND' --enable-logging=stderr --v=0 "
         "--virtual-time-budget=3000 --user-data-dir=$(mktemp -d) ";
     const std::string url = "'file://" + fs::absolute(out / "cohort.html").string() + "'";
-    ASSERT_EQ(run(common + "--dump-dom " + url + " 2> '" + (dir / "chromium-dom.err").string() +
-                      "'",
-                  dir / "chromium-dom.html"),
-              0);
+    ASSERT_EQ(
+        run(common + "--dump-dom " + url + " 2> '" + (dir / "chromium-dom.err").string() + "'",
+            dir / "chromium-dom.html"),
+        0);
     const std::string dom = slurp(dir / "chromium-dom.html");
     EXPECT_NE(dom.find("Cohort summary"), std::string::npos);
-    EXPECT_EQ(std::count(dom.begin(), dom.end(), '\n') > 0 || !dom.empty(), true);
     EXPECT_EQ(slurp(dir / "chromium-dom.err").find("net::ERR_"), std::string::npos);
     const fs::path shot = dir / "screenshot.png";
     ASSERT_EQ(run(common + "--window-size=1400,1400 --screenshot='" + shot.string() + "' " + url,
@@ -74,13 +73,13 @@ TEST(CohortLocal, PlanRunResumeTouchSummaryAndNoPhi) {
     }
     ASSERT_EQ(plan["ignored"].size(), 1u);
     EXPECT_NE(plan["ignored"][0]["file"].get<std::string>().find("README.txt"), std::string::npos);
-    EXPECT_EQ(std::count(slurp(out / "plan.csv").begin(), slurp(out / "plan.csv").end(), '\n'),
-              15);
+    const std::string plan_csv = slurp(out / "plan.csv");
+    EXPECT_EQ(std::count(plan_csv.begin(), plan_csv.end(), '\n'), 15);
 
     // Run: every good study reported, the corrupt and the non-image one failed with a reason;
     // exit 1 says "the run worked, some studies failed"
-    ASSERT_EQ(run(kCohort + " run '" + out.string() + "' --engine local --jobs 2", dir / "run1.log"),
-              1)
+    ASSERT_EQ(
+        run(kCohort + " run '" + out.string() + "' --engine local --jobs 2", dir / "run1.log"), 1)
         << slurp(dir / "run1.log");
     EXPECT_NE(slurp(dir / "run1.log").find("run: 14 tasks, 0 skipped, 14 ran: 12 ok, 2 failed"),
               std::string::npos)
@@ -90,9 +89,10 @@ TEST(CohortLocal, PlanRunResumeTouchSummaryAndNoPhi) {
     for (const auto& s : studies) {
         const json st = json::parse(slurp(out / "studies" / key[s.name] / "status.json"));
         EXPECT_EQ(st["exit_code"].get<int>() == 0, s.good) << s.name << ": " << st.dump();
-        EXPECT_TRUE(fs::exists(out / "studies" / key[s.name] / "report" / "report.html"))
-            << s.name;
-        if (s.good) EXPECT_EQ(st["error"], "") << s.name;
+        EXPECT_TRUE(fs::exists(out / "studies" / key[s.name] / "report" / "report.html")) << s.name;
+        if (s.good) {
+            EXPECT_EQ(st["error"], "") << s.name;
+        }
     }
     const json corrupt = json::parse(slurp(out / "studies" / key["corrupt"] / "status.json"));
     EXPECT_EQ(corrupt["exit_code"], 4) << corrupt.dump();
@@ -128,7 +128,6 @@ TEST(CohortLocal, PlanRunResumeTouchSummaryAndNoPhi) {
     const std::string html = slurp(out / "cohort.html");
     EXPECT_NE(html.find("<a href=\"studies/" + key["s01"] + "/report/report.html\">"),
               std::string::npos);
-    EXPECT_EQ(std::count(html.begin(), html.end(), '<' ) > 0, true);
     EXPECT_EQ(html.find(root.string()), std::string::npos);  // no input path in the page
 
     // A second run does nothing (no task, no status rewritten)

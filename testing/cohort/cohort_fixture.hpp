@@ -30,9 +30,8 @@ inline const std::string kCohort = (kBin / "planecast-cohort").string();
 inline const std::string kReportArgs = "--size 32 --planes 3 --no-bench";
 
 // Canary strings: patient name, ID, birth date, accession, institution, study date and time
-inline const std::vector<std::string> kCanaries{"ZQXCANARYNAME", "ZQXID4711", "19230817",
-                                                "ZQXACC0815",    "ZQXINSTITUT", "20190923",
-                                                "235959"};
+inline const std::vector<std::string> kCanaries{
+    "ZQXCANARYNAME", "ZQXID4711", "19230817", "ZQXACC0815", "ZQXINSTITUT", "20190923", "235959"};
 
 inline std::string slurp(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
@@ -61,21 +60,24 @@ inline std::vector<std::string> write_scene(const fs::path& dir, int seed,
                                             const std::string& extra = {},
                                             const char* phantom = "head", int extent = 32) {
     const double mm = 250.0 / extent;
-    const std::string text = "{\"phantom\": \"" + std::string(phantom) +
-                             "\", \"seed\": " + std::to_string(seed) +
-                             ", \"geometry\": {\"extent\": [" + std::to_string(extent) + ", " +
-                             std::to_string(extent) + ", 10], \"spacing\": [" +
-                             std::to_string(mm) + ", " + std::to_string(mm) +
-                             ", 12]}, \"storage\": {\"rescale_intercept\": -1024}, \"series\": "
-                             "{\"number\": " +
-                             std::to_string(seed) + "}" + (extra.empty() ? "" : ", " + extra) +
-                             "}";
+    const std::string text =
+        "{\"phantom\": \"" + std::string(phantom) + "\", \"seed\": " + std::to_string(seed) +
+        ", \"geometry\": {\"extent\": [" + std::to_string(extent) + ", " + std::to_string(extent) +
+        ", 10], \"spacing\": [" + std::to_string(mm) + ", " + std::to_string(mm) +
+        ", 12]}, \"storage\": {\"rescale_intercept\": -1024}, \"series\": "
+        "{\"number\": " +
+        std::to_string(seed) + "}" + (extra.empty() ? "" : ", " + extra) + "}";
     const auto scene =
         planecast::phantom::parse_scene(text, "scene " + std::to_string(seed), "cohort");
     fs::create_directories(dir);
-    const auto summary = planecast::dicom::write_study(scene, dir, 1);
-    std::vector<std::string> names;
-    for (const auto& f : summary.files) names.push_back((dir / f.name).string());
+    std::vector<fs::path> before;
+    for (const auto& e : fs::directory_iterator(dir)) before.push_back(e.path());
+    planecast::dicom::write_study(scene, dir, 1);
+    std::vector<std::string> names;  // the files this study added to the folder
+    for (const auto& e : fs::directory_iterator(dir))
+        if (std::find(before.begin(), before.end(), e.path()) == before.end())
+            names.push_back(e.path().string());
+    std::sort(names.begin(), names.end());
     return names;
 }
 
@@ -98,11 +100,13 @@ inline std::vector<Study> make_cohort(const fs::path& root) {
         if (i == 2) extra = "\"acquisition\": {\"tilt_deg\": 15}";
         if (i == 3) extra = "\"acquisition\": {\"missing_slices\": [4]}";
         if (i == 4)
-            extra = "\"acquisition\": {\"slice_offsets_mm\": [0, 12, 24, 36, 50, 62, 74, 86, 98, "
-                    "110]}";
+            extra =
+                "\"acquisition\": {\"slice_offsets_mm\": [0, 12, 24, 36, 50, 62, 74, 86, 98, "
+                "110]}";
         char name[16];
         std::snprintf(name, sizeof name, "s%02d", i);
-        s.push_back({name, write_scene(root / "site-a" / name, i, extra, i % 2 ? "head" : "heart")});
+        s.push_back(
+            {name, write_scene(root / "site-a" / name, i, extra, i % 2 ? "head" : "heart")});
     }
     for (int i = 7; i <= 8; ++i)
         s.push_back({"s0" + std::to_string(i),
@@ -135,9 +139,8 @@ inline std::vector<Study> make_cohort(const fs::path& root) {
     // A non-image study: only its Basic Text SR is left
     {
         Study sr{"non-image", {}, false};
-        for (const auto& f :
-             write_scene(root / "site-c" / "report-only", 13,
-                         "\"extras\": {\"structured_report\": true}")) {
+        for (const auto& f : write_scene(root / "site-c" / "report-only", 13,
+                                         "\"extras\": {\"structured_report\": true}")) {
             if (fs::path(f).filename().string().rfind("CT", 0) == 0)
                 fs::remove(f);
             else
@@ -162,7 +165,8 @@ inline int task_of(const nlohmann::json& plan, const std::string& file) {
 
 inline std::string key_of(const nlohmann::json& plan, const Study& s) {
     const int i = task_of(plan, s.files.front());
-    return i < 0 ? std::string() : plan["tasks"][static_cast<std::size_t>(i)]["key"].get<std::string>();
+    return i < 0 ? std::string()
+                 : plan["tasks"][static_cast<std::size_t>(i)]["key"].get<std::string>();
 }
 
 // Every file under `dir` (names and contents) must be free of the canaries

@@ -8,7 +8,9 @@
 #include <mutex>
 #include <set>
 #include <sstream>
+#include <string_view>
 
+#include "cohort_internal.hpp"
 #include <nlohmann/json.hpp>
 
 #include <planecast/cohort/cohort.hpp>
@@ -16,8 +18,6 @@
 #include <planecast/core/parallel.hpp>
 #include <planecast/dicom/derived.hpp>
 #include <planecast/report/html.hpp>
-
-#include "cohort_internal.hpp"
 
 namespace planecast::cohort {
 
@@ -39,8 +39,8 @@ std::vector<fs::path> read_manifest(const fs::path& manifest) {
         if (first.size() >= 2 && first.front() == '"' && first.back() == '"')
             first = first.substr(1, first.size() - 2);
         if (first.empty() || first[0] == '#' || (line_no == 1 && first == "folder")) continue;
-        fs::path p = fs::path(first).is_absolute() ? fs::path(first)
-                                                   : manifest.parent_path() / first;
+        fs::path p =
+            fs::path(first).is_absolute() ? fs::path(first) : manifest.parent_path() / first;
         std::error_code ec;
         if (!fs::is_directory(p, ec))
             throw Error(Errc::BadInput, manifest.string() + ":" + std::to_string(line_no) + ": " +
@@ -49,6 +49,13 @@ std::vector<fs::path> read_manifest(const fs::path& manifest) {
     }
     if (folders.empty()) throw Error(Errc::BadInput, manifest.string() + ": lists no folder");
     return folders;
+}
+
+// "DICM" at byte 128: a DICOM file (PS3.10 7.1), whether or not the rest can be read
+bool has_dicm_preamble(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    char buf[132] = {};
+    return in.read(buf, sizeof buf) && std::string_view(buf + 128, 4) == "DICM";
 }
 
 std::int64_t mtime_ns(const fs::path& p) {
@@ -123,7 +130,18 @@ Plan make_plan(const fs::path& input, const std::vector<std::string>& report_arg
     });
 
     // Group by StudyInstanceUID: a study split over folders is one task, a folder holding two
-    // studies gives two
+    // studies gives two. An unreadable DICOM file (DICM preamble, bad header) joins the study of
+    // its folder when the folder holds exactly one; otherwise the folder's unreadable files are
+    // a task of their own, which fails with the report's reason (never silently dropped).
+    std::map<fs::path, std::set<std::string>> folder_studies;
+    for (std::size_t i = 0; i < files.size(); ++i)
+        if (!study[i].empty()) folder_studies[files[i].parent_path()].insert(study[i]);
+    for (std::size_t i = 0; i < files.size(); ++i) {
+        if (!study[i].empty() || !has_dicm_preamble(files[i])) continue;
+        const auto& in_folder = folder_studies[files[i].parent_path()];
+        study[i] = in_folder.size() == 1 ? *in_folder.begin()
+                                         : "unreadable:" + files[i].parent_path().string();
+    }
     std::map<std::string, Task> by_key;
     for (std::size_t i = 0; i < files.size(); ++i) {
         if (study[i].empty()) {
@@ -159,8 +177,11 @@ void write_plan(const Plan& plan, const fs::path& out) {
     std::ostringstream csv;
     csv << "index,key,content_key,files,bytes,modalities,folders\n";
     for (const auto& t : plan.tasks) {
-        ordered_json tj{{"index", t.index},     {"key", t.key},           {"content_key", t.content_key},
-                        {"bytes", t.bytes},     {"modalities", t.modalities}};
+        ordered_json tj{{"index", t.index},
+                        {"key", t.key},
+                        {"content_key", t.content_key},
+                        {"bytes", t.bytes},
+                        {"modalities", t.modalities}};
         tj["folders"] = ordered_json::array();
         std::string folders;
         for (const auto& f : t.folders) {

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <thread>
 
+#include "cohort_internal.hpp"
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -16,8 +17,6 @@
 #include <planecast/cohort/cohort.hpp>
 #include <planecast/core/error.hpp>
 #include <planecast/core/parallel.hpp>
-
-#include "cohort_internal.hpp"
 
 namespace planecast::cohort {
 
@@ -55,9 +54,8 @@ RunResult run_local(const fs::path& out, const Plan& plan, const std::vector<int
     const auto t0 = Clock::now();
     const int jobs = std::max(1, o.jobs > 0 ? o.jobs : core::default_thread_count());
     // Each report gets its share of the cores, unless asked otherwise
-    const int threads = o.report_threads > 0
-                            ? o.report_threads
-                            : std::max(1, core::default_thread_count() / jobs);
+    const int threads =
+        o.report_threads > 0 ? o.report_threads : std::max(1, core::default_thread_count() / jobs);
     const std::map<std::string, std::string> env{{"PLANECAST_THREADS", std::to_string(threads)},
                                                  {"PLANECAST_QUIET", "1"}};
     std::map<int, int> running;  // pid → plan index
@@ -130,19 +128,21 @@ RunResult run_slurm(const fs::path& out, const Plan& plan, const std::vector<int
         "# planecast-cohort array task: line SLURM_ARRAY_TASK_ID+1 of tasks.txt is its plan "
         "index\nset -eu\n"
         "i=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " +
-            quote(dir / "tasks.txt") + ")\nexec " + quote(o.self_exe) + " task " +
-            quote(abs_out) + " \"$i\" --engine slurm\n");
+            quote(dir / "tasks.txt") + ")\nexec " + quote(o.self_exe) + " task " + quote(abs_out) +
+            " \"$i\" --engine slurm\n");
     detail::write_atomic(dir / "summary.sh", "#!/bin/sh\n# planecast-cohort group step\nexec " +
-                                                 quote(o.self_exe) + " summary " +
-                                                 quote(abs_out) + "\n");
+                                                 quote(o.self_exe) + " summary " + quote(abs_out) +
+                                                 "\n");
 
     // The array, at most K tasks at once, then the group job after it, whatever its outcome
     const int k = std::max(1, o.jobs > 0 ? o.jobs : 64);
-    std::vector<std::string> array{"sbatch", "--parsable", "--job-name=planecast-cohort",
-                                   "--array=0-" + std::to_string(todo.size() - 1) + "%" +
-                                       std::to_string(k),
-                                   "--output=" + (dir / "task-%a.log").string(),
-                                   "--chdir=" + abs_out.string()};
+    std::vector<std::string> array{
+        "sbatch",
+        "--parsable",
+        "--job-name=planecast-cohort",
+        "--array=0-" + std::to_string(todo.size() - 1) + "%" + std::to_string(k),
+        "--output=" + (dir / "task-%a.log").string(),
+        "--chdir=" + abs_out.string()};
     if (!o.partition.empty()) array.push_back("--partition=" + o.partition);
     if (!o.time.empty()) array.push_back("--time=" + o.time);
     if (!o.mem.empty()) array.push_back("--mem=" + o.mem);
@@ -150,19 +150,20 @@ RunResult run_slurm(const fs::path& out, const Plan& plan, const std::vector<int
         array.push_back("--export=ALL,PLANECAST_THREADS=" + std::to_string(o.report_threads));
     array.push_back((dir / "task.sh").string());
     r.array_job = submit(array);
-    std::vector<std::string> group{"sbatch", "--parsable", "--job-name=planecast-cohort-summary",
+    std::vector<std::string> group{"sbatch",
+                                   "--parsable",
+                                   "--job-name=planecast-cohort-summary",
                                    "--dependency=afterany:" + r.array_job,
                                    "--output=" + (dir / "summary.log").string(),
                                    "--chdir=" + abs_out.string()};
     if (!o.partition.empty()) group.push_back("--partition=" + o.partition);
     group.push_back((dir / "summary.sh").string());
     r.group_job = submit(group);
-    detail::write_atomic(dir / "jobs.json",
-                         nlohmann::ordered_json{{"array_job", r.array_job},
-                                                {"group_job", r.group_job},
-                                                {"tasks", todo}}
-                                 .dump(2) +
-                             "\n");
+    detail::write_atomic(dir / "jobs.json", nlohmann::ordered_json{{"array_job", r.array_job},
+                                                                   {"group_job", r.group_job},
+                                                                   {"tasks", todo}}
+                                                    .dump(2) +
+                                                "\n");
     r.ran = static_cast<int>(todo.size());
     if (!o.wait) return r;
 
@@ -212,8 +213,8 @@ RunResult run(const fs::path& out, const RunOptions& o) {
     for (const auto& t : plan.tasks)
         if (needs_run(out, t, o.retry_failed)) todo.push_back(t.index);
     RunResult r;
-    if (!todo.empty()) r = o.engine == "local" ? run_local(out, plan, todo, o)
-                                               : run_slurm(out, plan, todo, o);
+    if (!todo.empty())
+        r = o.engine == "local" ? run_local(out, plan, todo, o) : run_slurm(out, plan, todo, o);
     r.tasks = static_cast<int>(plan.tasks.size());
     r.skipped = r.tasks - static_cast<int>(todo.size());
     // The group step: the local engine (and a Slurm run with nothing to do) writes it here

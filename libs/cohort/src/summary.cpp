@@ -7,13 +7,12 @@
 #include <map>
 #include <sstream>
 
+#include "cohort_internal.hpp"
 #include <nlohmann/json.hpp>
 
 #include <planecast/cohort/cohort.hpp>
 #include <planecast/core/error.hpp>
 #include <planecast/report/html.hpp>
-
-#include "cohort_internal.hpp"
 
 namespace planecast::cohort {
 
@@ -99,8 +98,8 @@ constexpr int kW = 420, kH = 260, kL = 56, kR = 12, kT = 14, kB = 44;
 
 std::string svg_open(const std::string& title) {
     std::ostringstream o;
-    o << "<figure><svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << kW << "\" height=\""
-      << kH << "\" viewBox=\"0 0 " << kW << ' ' << kH << "\" role=\"img\" aria-label=\""
+    o << "<figure><svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << kW << "\" height=\"" << kH
+      << "\" viewBox=\"0 0 " << kW << ' ' << kH << "\" role=\"img\" aria-label=\""
       << report::escape_html(title) << "\">"
       << "<rect x=\"" << kL << "\" y=\"" << kT << "\" width=\"" << kW - kL - kR << "\" height=\""
       << kH - kT - kB << "\" fill=\"#fafafa\" stroke=\"#999\"/>";
@@ -114,8 +113,8 @@ std::string svg_close(const std::string& title, const std::string& xlabel,
       << "\" text-anchor=\"middle\" font-size=\"12\">" << report::escape_html(xlabel)
       << "</text><text x=\"12\" y=\"" << (kT + kH - kB) / 2 << "\" transform=\"rotate(-90 12 "
       << (kT + kH - kB) / 2 << ")\" text-anchor=\"middle\" font-size=\"12\">"
-      << report::escape_html(ylabel) << "</text></svg><figcaption>"
-      << report::escape_html(title) << "</figcaption></figure>";
+      << report::escape_html(ylabel) << "</text></svg><figcaption>" << report::escape_html(title)
+      << "</figcaption></figure>";
     return o.str();
 }
 
@@ -148,8 +147,8 @@ std::string scatter(const std::vector<std::pair<double, double>>& pts, const std
     return o.str();
 }
 
-std::string bars(const std::vector<std::pair<std::string, double>>& items,
-                 const std::string& title, const std::string& xlabel, const std::string& ylabel) {
+std::string bars(const std::vector<std::pair<std::string, double>>& items, const std::string& title,
+                 const std::string& xlabel, const std::string& ylabel) {
     std::ostringstream o;
     o << svg_open(title);
     double ymax = 1.0;
@@ -217,15 +216,17 @@ SummaryResult write_summary(const fs::path& out) {
     for (const auto& r : rows) {
         std::string kind_list;
         for (const auto& [k, n] : r.warning_kinds)
-            kind_list.append(kind_list.empty() ? "" : ";").append(k).append("=").append(
-                std::to_string(n));
+            kind_list.append(kind_list.empty() ? "" : ";")
+                .append(k)
+                .append("=")
+                .append(std::to_string(n));
         csv << r.key << ',' << r.status << ',' << r.exit_code << ',' << detail::csv_field(r.error)
-            << ',' << r.series_found << ',' << r.region << ',' << r.modality << ','
-            << r.orientation << ',' << r.slices << ',' << fmt(r.tilt_deg, 4) << ',' << r.gaps
-            << ',' << (r.irregular ? "yes" : "no") << ',' << r.warnings << ','
-            << detail::csv_field(kind_list) << ',' << fmt(r.rmse, 6) << ',' << fmt(r.psnr, 5)
-            << ',' << fmt(r.ssim, 5) << ',' << fmt(r.seconds, 4) << ',' << r.files << ','
-            << r.folders << ',' << r.link << '\n';
+            << ',' << r.series_found << ',' << r.region << ',' << r.modality << ',' << r.orientation
+            << ',' << r.slices << ',' << fmt(r.tilt_deg, 4) << ',' << r.gaps << ','
+            << (r.irregular ? "yes" : "no") << ',' << r.warnings << ','
+            << detail::csv_field(kind_list) << ',' << fmt(r.rmse, 6) << ',' << fmt(r.psnr, 5) << ','
+            << fmt(r.ssim, 5) << ',' << fmt(r.seconds, 4) << ',' << r.files << ',' << r.folders
+            << ',' << r.link << '\n';
         j["rows"].push_back({{"key", r.key},
                              {"status", r.status},
                              {"exit_code", r.exit_code},
@@ -255,9 +256,10 @@ SummaryResult write_summary(const fs::path& out) {
     h << "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\">"
          "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; "
          "style-src 'unsafe-inline'; img-src data:\"><title>planecast cohort</title><style>"
-      << css() << "</style></head><body><p class=\"notice\">Research use only — not for "
-                  "diagnosis. Studies are named by pseudonymous keys; no patient attribute, UID "
-                  "or input path appears in this page.</p><h1>Cohort summary</h1><p>"
+      << css()
+      << "</style></head><body><p class=\"notice\">Research use only — not for "
+         "diagnosis. Studies are named by pseudonymous keys; no patient attribute, UID "
+         "or input path appears in this page.</p><h1>Cohort summary</h1><p>"
       << res.studies << " studies: " << res.ok << " ok, " << res.failed << " failed, "
       << res.pending << " not run yet (or changed since); " << plan.ignored.size()
       << " files were not DICOM or named no study (listed in plan.json).</p>";
@@ -278,8 +280,8 @@ SummaryResult write_summary(const fs::path& out) {
       << scatter(time_vs_slices, "Time per study against slices (studies that succeeded)",
                  "slices in the reported series", "seconds (planecast-report)")
       << bars(kind_bars, "Warning counts (studies with each kind)", "warning kind", "studies")
-      << bars(hist, "Error distribution: plane vs trilinear render at 0.5 mm",
-              "RMSE (bin centre)", "studies");
+      << bars(hist, "Error distribution: plane vs trilinear render at 0.5 mm", "RMSE (bin centre)",
+              "studies");
     h << "<h2>Studies</h2><table><tr><th>study</th><th>status</th><th>exit</th><th>series</th>"
          "<th>region</th><th>series reported</th><th>slices</th><th>tilt °</th><th>gaps</th>"
          "<th>warnings</th><th>RMSE plane/tri</th><th>PSNR dB</th><th>SSIM</th><th>s</th>"
@@ -287,21 +289,21 @@ SummaryResult write_summary(const fs::path& out) {
     for (const auto& r : rows) {
         std::string kind_list;
         for (const auto& [k, n] : r.warning_kinds)
-            kind_list.append(kind_list.empty() ? "" : ", ").append(k).append(
-                n > 1 ? " ×" + std::to_string(n) : std::string());
+            kind_list.append(kind_list.empty() ? "" : ", ")
+                .append(k)
+                .append(n > 1 ? " ×" + std::to_string(n) : std::string());
         h << "<tr><td>"
           << (r.link.empty() ? escape_html(r.key)
                              : "<a href=\"" + r.link + "\">" + escape_html(r.key) + "</a>")
           << "</td><td class=\"" << r.status << "\">" << r.status << "</td><td>" << r.exit_code
           << "</td><td>" << r.series_found << "</td><td>" << escape_html(r.region) << "</td><td>"
           << escape_html(r.modality) << (r.orientation.empty() ? "" : " ")
-          << escape_html(r.orientation)
-          << "</td><td>" << r.slices << "</td><td>" << fmt(r.tilt_deg) << "</td><td>" << r.gaps
-          << (r.irregular ? " (irregular)" : "") << "</td><td>" << r.warnings
-          << (kind_list.empty() ? "" : ": ") << escape_html(kind_list) << "</td><td>"
-          << fmt(r.rmse) << "</td><td>" << fmt(r.psnr) << "</td><td>" << fmt(r.ssim)
-          << "</td><td>" << fmt(r.seconds) << "</td><td>" << r.files << " / " << r.folders
-          << "</td><td>" << escape_html(r.error) << "</td></tr>";
+          << escape_html(r.orientation) << "</td><td>" << r.slices << "</td><td>" << fmt(r.tilt_deg)
+          << "</td><td>" << r.gaps << (r.irregular ? " (irregular)" : "") << "</td><td>"
+          << r.warnings << (kind_list.empty() ? "" : ": ") << escape_html(kind_list) << "</td><td>"
+          << fmt(r.rmse) << "</td><td>" << fmt(r.psnr) << "</td><td>" << fmt(r.ssim) << "</td><td>"
+          << fmt(r.seconds) << "</td><td>" << r.files << " / " << r.folders << "</td><td>"
+          << escape_html(r.error) << "</td></tr>";
     }
     h << "</table><p class=\"notice\">Research use only — not for diagnosis.</p></body></html>\n";
 

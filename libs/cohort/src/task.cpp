@@ -3,13 +3,12 @@
 #include <chrono>
 #include <string>
 
+#include "cohort_internal.hpp"
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include <planecast/cohort/cohort.hpp>
 #include <planecast/core/error.hpp>
-
-#include "cohort_internal.hpp"
 
 namespace planecast::cohort {
 
@@ -20,7 +19,7 @@ namespace {
 // Removes `prefix` (a folder, with or without its slash) wherever it occurs in `text`
 std::string scrub(std::string text, const std::string& prefix) {
     for (const std::string& p : {prefix + "/", prefix}) {
-        if (p.size() < 2) continue;
+        if (p.size() < 2 || p == "//") continue;
         for (std::size_t at = text.find(p); at != std::string::npos; at = text.find(p, at))
             text.replace(at, p.size(), "");
     }
@@ -32,7 +31,8 @@ std::string last_line(const std::string& log) {
     std::size_t end = log.find_last_not_of("\r\n \t");
     if (end == std::string::npos) return {};
     const std::size_t begin = log.rfind('\n', end);
-    return log.substr(begin == std::string::npos ? 0 : begin + 1, end + 1 - (begin == std::string::npos ? 0 : begin + 1));
+    return log.substr(begin == std::string::npos ? 0 : begin + 1,
+                      end + 1 - (begin == std::string::npos ? 0 : begin + 1));
 }
 
 // Leftovers of a run that was killed: temporaries of the report folder and of our own files
@@ -119,8 +119,12 @@ Status run_task(const fs::path& out, int index, const fs::path& report_exe,
         s.error = e.what();
     }
     s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const std::string log =
-        scrub(scrub(detail::slurp(log_tmp), stage.string()), fs::absolute(out).string());
+    // The report names its input folder: here the staging folder, which stands for the study
+    std::string log = scrub(detail::slurp(log_tmp), stage.string() + "/");
+    for (std::size_t at = log.find(stage.string()); at != std::string::npos;
+         at = log.find(stage.string(), at))
+        log.replace(at, stage.string().size(), task.key);
+    log = scrub(log, fs::absolute(out).string());
     fs::remove(log_tmp, ec);
     fs::remove_all(stage, ec);
     if (s.exit_code < 0)

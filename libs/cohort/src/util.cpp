@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "cohort_internal.hpp"
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -14,8 +15,6 @@
 
 #include <planecast/core/atomic_file.hpp>
 #include <planecast/core/error.hpp>
-
-#include "cohort_internal.hpp"
 
 extern char** environ;
 

@@ -2,6 +2,7 @@
 // attributes a derived object needs from its source file, and the DCMTK version string.
 #include <string>
 
+#include "read_internal.hpp"
 #include <dcmtk/config/osconfig.h>
 #include <dcmtk/dcmdata/dcdeftag.h>
 #include <dcmtk/dcmdata/dcfilefo.h>
@@ -24,7 +25,9 @@ std::string get(DcmItem& item, const DcmTagKey& tag) {
 }  // namespace
 
 SourceStudy read_source_study(const std::filesystem::path& file) {
-    // Header only: elements longer than 4 KiB (pixel data) stay on disk
+    // Header only: elements longer than 4 KiB (pixel data) stay on disk; DCMTK's own log stays
+    // quiet (the error names the file; planecast-cohort reads whole folders of headers)
+    detail::quiet_dcmtk_log();
     DcmFileFormat ff;
     const OFCondition c =
         ff.loadFile(file.c_str(), EXS_Unknown, EGL_noChange, 4096, ERM_autoDetect);

@@ -5,9 +5,8 @@
 #include <cmath>
 #include <map>
 
-#include <nlohmann/json.hpp>
-
 #include "report_internal.hpp"
+#include <nlohmann/json.hpp>
 
 namespace planecast::report::detail {
 
@@ -48,13 +47,10 @@ std::string build_json(const ReportData& d) {
     j["files_skipped"] = d.scan.skipped.size();
     if (d.chosen) {
         const auto& s = d.series[*d.chosen];
-        j["series"] = {{"index", s.index},
-                       {"modality", s.meta.modality},
-                       {"orientation", s.orientation},
-                       {"rows", s.rows},
-                       {"columns", s.columns},
-                       {"slices", s.slices.size()},
-                       {"files", s.files}};
+        j["series"] = {
+            {"index", s.index}, {"modality", s.meta.modality}, {"orientation", s.orientation},
+            {"rows", s.rows},   {"columns", s.columns},        {"slices", s.slices.size()},
+            {"files", s.files}};
     } else {
         j["series"] = nullptr;
     }

@@ -51,8 +51,8 @@ Plan read_plan(const std::filesystem::path& out);
 /// The result of one task, OUT/studies/KEY/status.json (written atomically by run_task).
 struct Status {
     std::string key, content_key;
-    int exit_code = -1;   ///< planecast-report's exit code; -1: killed by a signal
-    std::string error;    ///< one line (empty on success)
+    int exit_code = -1;    ///< planecast-report's exit code; -1: killed by a signal
+    std::string error;     ///< one line (empty on success)
     double seconds = 0.0;  ///< wall time of planecast-report
     std::string engine;    ///< "local" or "slurm"
 };
@@ -73,13 +73,13 @@ struct RunOptions {
     std::string engine = "local";  ///< "local" or "slurm"
     int jobs = 0;                  ///< concurrent tasks (0: core::default_thread_count())
     bool retry_failed = false;
-    bool wait = false;                    ///< slurm: wait for the array and the summary job
-    std::string partition, time, mem;     ///< slurm: sbatch --partition/--time/--mem
-    std::filesystem::path self_exe;       ///< planecast-cohort (the local pool and job script)
-    std::filesystem::path report_exe;     ///< planecast-report
-    int report_threads = 0;               ///< PLANECAST_THREADS of each task (0: unset)
-    double poll_seconds = 2.0;            ///< slurm --wait: squeue polling interval
-    double timeout_seconds = 0.0;         ///< slurm --wait: give up after (0: never)
+    bool wait = false;                 ///< slurm: wait for the array and the summary job
+    std::string partition, time, mem;  ///< slurm: sbatch --partition/--time/--mem
+    std::filesystem::path self_exe;    ///< planecast-cohort (the local pool and job script)
+    std::filesystem::path report_exe;  ///< planecast-report
+    int report_threads = 0;            ///< PLANECAST_THREADS of each task (0: unset)
+    double poll_seconds = 2.0;         ///< slurm --wait: squeue polling interval
+    double timeout_seconds = 0.0;      ///< slurm --wait: give up after (0: never)
 };
 
 struct RunResult {
