@@ -184,7 +184,8 @@ inline void expect_no_canary(const fs::path& dir) {
 // cohort.json rows by key, without what depends on the machine or the engine (timings)
 inline std::map<std::string, nlohmann::json> comparable_rows(const fs::path& out) {
     std::map<std::string, nlohmann::json> rows;
-    for (auto row : nlohmann::json::parse(slurp(out / "cohort.json"))["rows"]) {
+    const auto summary = nlohmann::json::parse(slurp(out / "cohort.json"));
+    for (auto row : summary["rows"]) {
         row.erase("seconds");
         rows[row["key"].get<std::string>()] = row;
     }
