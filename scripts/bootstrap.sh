@@ -14,6 +14,7 @@ packages=(
   clang-format                            # formatting check (hygiene test)
   gnuplot-nox                             # plots of planecast-bench (libs/bench)
   chromium poppler-utils                  # planecast-report: headless PDF/screenshot, pdftoppm/pdftotext
+  slurm-wlm munge                         # planecast-cohort --engine slurm; its test runs a loopback cluster
 )
 
 missing=()

@@ -57,7 +57,7 @@ int pid_from(const fs::path& file) {
 // munged + slurmctld + slurmd on loopback, all state under `dir`; stopped by the destructor
 class SlurmCluster {
 public:
-    explicit SlurmCluster(const fs::path& dir) : m_dir(dir) {
+    explicit SlurmCluster(const fs::path& dir, int max_array = 1001) : m_dir(dir) {
         fs::create_directories(dir / "munge");
         fs::create_directories(dir / "state");
         fs::create_directories(dir / "spool");
@@ -94,6 +94,8 @@ public:
             << "JobAcctGatherType=jobacct_gather/none\nAccountingStorageType="
                "accounting_storage/none\nJobCompType=jobcomp/none\nMpiDefault=none\n"
             << "SchedulerType=sched/builtin\nReturnToService=2\nMinJobAge=600\n"
+            // A small MaxArraySize, so that a 6-study cohort is sharded into two arrays
+            << "MaxArraySize=" << max_array << "\n"
             << "NodeName=localhost NodeAddr=127.0.0.1 CPUs=2 RealMemory=2000 State=UNKNOWN\n"
             << "PartitionName=debug Nodes=localhost Default=YES MaxTime=INFINITE State=UP\n";
         const std::string conf = (dir / "slurm.conf").string();
@@ -155,7 +157,7 @@ TEST(CohortSlurm, ArrayAndGroupJobMatchLocalAndCancelledTaskRerunsAlone) {
     for (const char* tool : {"munged", "mungekey", "slurmctld", "slurmd", "sbatch", "squeue"})
         if (!have(tool)) GTEST_SKIP() << tool << " is not installed (Debian slurm-wlm, munge)";
     const fs::path dir = fresh_dir("slurm");
-    SlurmCluster cluster(dir / "cluster");
+    SlurmCluster cluster(dir / "cluster", 4);
     ASSERT_TRUE(cluster.ok()) << cluster.error();
 
     // A small cohort: five good studies (one tilted, one in two folders) and a corrupt one
@@ -191,6 +193,9 @@ TEST(CohortSlurm, ArrayAndGroupJobMatchLocalAndCancelledTaskRerunsAlone) {
               std::string::npos)
         << slurp(dir / "sub.log");
     ASSERT_EQ(jobs["tasks"].size(), studies.size());
+    ASSERT_EQ(jobs["array_jobs"].size(), 2u);  // MaxArraySize=4: tasks 0-3, then 4-5
+    const std::string all_jobs =
+        array + "," + jobs["array_jobs"][1].get<std::string>() + "," + group;
     const int cancelled_index = jobs["tasks"][1].get<int>();
     bool cancelled = false;
     for (int i = 0; i < 300 && !cancelled; ++i) {
@@ -202,14 +207,16 @@ TEST(CohortSlurm, ArrayAndGroupJobMatchLocalAndCancelledTaskRerunsAlone) {
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
     ASSERT_TRUE(cancelled) << "array task 1 was never seen running: " << slurp(dir / "scancel.log");
-    ASSERT_TRUE(wait_jobs(array + "," + group, 180)) << "jobs still queued after 180 s";
+    ASSERT_TRUE(wait_jobs(all_jobs, 180)) << "jobs still queued after 180 s";
 
     // The array ran through sbatch; the group job (afterany) wrote the summary anyway
     const std::string states = output_of("scontrol -o show job " + array);
     EXPECT_NE(states.find("JobName=planecast-cohort"), std::string::npos) << states;
     EXPECT_NE(states.find("ArrayTaskId=1 "), std::string::npos) << states;
     EXPECT_NE(states.find("JobState=CANCELLED"), std::string::npos) << states;
-    EXPECT_NE(output_of("scontrol -o show job " + group).find("Dependency="), std::string::npos);
+    EXPECT_NE(output_of("scontrol -o show job " + jobs["array_jobs"][1].get<std::string>())
+                  .find("JobState=COMPLETED"),
+              std::string::npos);
     ASSERT_TRUE(fs::exists(out / "cohort.json"))
         << slurp(out / "slurm" / "run-0001" / "summary.log");
     const json first = json::parse(slurp(out / "cohort.json"));
@@ -249,4 +256,41 @@ TEST(CohortSlurm, ArrayAndGroupJobMatchLocalAndCancelledTaskRerunsAlone) {
     const auto a = comparable_rows(out), b = comparable_rows(out_local);
     ASSERT_EQ(a.size(), studies.size());
     for (const auto& [key, row] : a) EXPECT_EQ(row, b.at(key)) << key;
+}
+
+// The benchmark of docs/cohort.md (only with PLANECAST_COHORT_BENCH=N studies set): N small
+// phantoms, the local engine and the Slurm engine with 2 tasks at once, studies per minute and
+// the per-task overhead (wall × 2 / N minus the mean planecast-report time).
+TEST(CohortSlurm, Benchmark) {
+    const char* n_text = std::getenv("PLANECAST_COHORT_BENCH");
+    if (!n_text) GTEST_SKIP() << "set PLANECAST_COHORT_BENCH=100 to run the benchmark";
+    const int n = std::atoi(n_text);
+    const fs::path dir = fresh_dir("bench");
+    SlurmCluster cluster(dir / "cluster");
+    ASSERT_TRUE(cluster.ok()) << cluster.error();
+    const fs::path root = dir / "root";
+    for (int i = 0; i < n; ++i)
+        write_scene(root / std::string("s").append(std::to_string(1000 + i)), 100 + i);
+    for (const char* engine : {"local", "slurm"}) {
+        const fs::path out = dir / engine;
+        ASSERT_EQ(run(kCohort + " plan '" + root.string() + "' --out '" + out.string() +
+                          "' --report-args '" + kReportArgs + "'",
+                      dir / "plan.log"),
+                  0);
+        const auto t0 = std::chrono::steady_clock::now();
+        ASSERT_EQ(run(kCohort + " run '" + out.string() + "' --engine " + engine +
+                          " --jobs 2 --wait --wait-timeout 1800",
+                      dir / (std::string(engine) + ".log")),
+                  0)
+            << slurp(dir / (std::string(engine) + ".log"));
+        const double wall =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        double report = 0.0;
+        const json summary = json::parse(slurp(out / "cohort.json"));
+        for (const auto& row : summary["rows"]) report += row["seconds"].get<double>();
+        std::printf(
+            "%s: %d studies in %.1f s = %.1f studies/min; mean report %.2f s; "
+            "per-task overhead %.2f s\n",
+            engine, n, wall, 60.0 * n / wall, report / n, wall * 2.0 / n - report / n);
+    }
 }

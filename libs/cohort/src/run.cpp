@@ -98,6 +98,17 @@ std::string submit(const std::vector<std::string>& argv) {
     return id;
 }
 
+// MaxArraySize of the cluster (`scontrol show config`; Slurm's default 1001 when unknown)
+std::size_t max_array_size() {
+    std::string text;
+    if (detail::capture({"scontrol", "show", "config"}, text) != 0) return 1001;
+    const std::size_t at = text.find("MaxArraySize");
+    if (at == std::string::npos) return 1001;
+    const std::size_t eq = text.find('=', at);
+    const long v = eq == std::string::npos ? 0 : std::strtol(text.c_str() + eq + 1, nullptr, 10);
+    return v > 0 ? static_cast<std::size_t>(v) : 1001;
+}
+
 std::string quote(const fs::path& p) {
     std::string q = "'";
     for (const char c : p.string()) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
@@ -118,48 +129,62 @@ RunResult run_slurm(const fs::path& out, const Plan& plan, const std::vector<int
         if (fs::create_directories(dir, ec)) break;
         if (ec) throw Error(Errc::WriteFailed, dir.string() + ": " + ec.message());
     }
-    std::ostringstream list;
-    for (const int i : todo) list << i << '\n';
-    detail::write_atomic(dir / "tasks.txt", list.str());
+    // Arrays of at most MaxArraySize tasks (the cluster's limit, default 1001): line
+    // SLURM_ARRAY_TASK_ID+1 of the array's task list is the plan index it runs
+    const std::size_t shard = std::max<std::size_t>(1, max_array_size());
     const fs::path abs_out = fs::absolute(out);
-    detail::write_atomic(
-        dir / "task.sh",
-        "#!/bin/sh\n"
-        "# planecast-cohort array task: line SLURM_ARRAY_TASK_ID+1 of tasks.txt is its plan "
-        "index\nset -eu\n"
-        "i=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " +
-            quote(dir / "tasks.txt") + ")\nexec " + quote(o.self_exe) + " task " + quote(abs_out) +
-            " \"$i\" --engine slurm\n");
+    detail::write_atomic(dir / "task.sh",
+                         "#!/bin/sh\n"
+                         "# planecast-cohort array task: line SLURM_ARRAY_TASK_ID+1 of the task "
+                         "list \"$1\" is its plan index\nset -eu\n"
+                         "i=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" \"$1\")\nexec " +
+                             quote(o.self_exe) + " task " + quote(abs_out) +
+                             " \"$i\" --engine slurm\n");
     detail::write_atomic(dir / "summary.sh", "#!/bin/sh\n# planecast-cohort group step\nexec " +
                                                  quote(o.self_exe) + " summary " + quote(abs_out) +
                                                  "\n");
 
-    // The array, at most K tasks at once, then the group job after it, whatever its outcome
+    // The arrays, at most K tasks at once each, then the group job after them, whatever their
+    // outcome
     const int k = std::max(1, o.jobs > 0 ? o.jobs : 64);
-    std::vector<std::string> array{
-        "sbatch",
-        "--parsable",
-        "--job-name=planecast-cohort",
-        "--array=0-" + std::to_string(todo.size() - 1) + "%" + std::to_string(k),
-        "--output=" + (dir / "task-%a.log").string(),
-        "--chdir=" + abs_out.string()};
-    if (!o.partition.empty()) array.push_back("--partition=" + o.partition);
-    if (!o.time.empty()) array.push_back("--time=" + o.time);
-    if (!o.mem.empty()) array.push_back("--mem=" + o.mem);
-    if (o.report_threads > 0)
-        array.push_back("--export=ALL,PLANECAST_THREADS=" + std::to_string(o.report_threads));
-    array.push_back((dir / "task.sh").string());
-    r.array_job = submit(array);
+    std::vector<std::string> arrays;
+    std::string dependency = "afterany";
+    for (std::size_t first = 0, n = 0; first < todo.size(); first += shard, ++n) {
+        const std::size_t count = std::min(shard, todo.size() - first);
+        char name[32];
+        std::snprintf(name, sizeof name, "tasks-%04zu.txt", n + 1);
+        std::ostringstream list;
+        for (std::size_t i = first; i < first + count; ++i) list << todo[i] << '\n';
+        detail::write_atomic(dir / name, list.str());
+        std::vector<std::string> array{
+            "sbatch",
+            "--parsable",
+            "--job-name=planecast-cohort",
+            "--array=0-" + std::to_string(count - 1) + "%" + std::to_string(k),
+            "--output=" + (dir / ("task-" + std::to_string(n + 1) + "-%a.log")).string(),
+            "--chdir=" + abs_out.string()};
+        if (!o.partition.empty()) array.push_back("--partition=" + o.partition);
+        if (!o.time.empty()) array.push_back("--time=" + o.time);
+        if (!o.mem.empty()) array.push_back("--mem=" + o.mem);
+        if (o.report_threads > 0)
+            array.push_back("--export=ALL,PLANECAST_THREADS=" + std::to_string(o.report_threads));
+        array.push_back((dir / "task.sh").string());
+        array.push_back((dir / name).string());
+        arrays.push_back(submit(array));
+        dependency += ":" + arrays.back();
+    }
+    r.array_job = arrays.front();
     std::vector<std::string> group{"sbatch",
                                    "--parsable",
                                    "--job-name=planecast-cohort-summary",
-                                   "--dependency=afterany:" + r.array_job,
+                                   "--dependency=" + dependency,
                                    "--output=" + (dir / "summary.log").string(),
                                    "--chdir=" + abs_out.string()};
     if (!o.partition.empty()) group.push_back("--partition=" + o.partition);
     group.push_back((dir / "summary.sh").string());
     r.group_job = submit(group);
     detail::write_atomic(dir / "jobs.json", nlohmann::ordered_json{{"array_job", r.array_job},
+                                                                   {"array_jobs", arrays},
                                                                    {"group_job", r.group_job},
                                                                    {"tasks", todo}}
                                                     .dump(2) +
@@ -168,7 +193,8 @@ RunResult run_slurm(const fs::path& out, const Plan& plan, const std::vector<int
     if (!o.wait) return r;
 
     // Wait: squeue lists the jobs until they leave the queue
-    const std::string jobs = r.array_job + "," + r.group_job;
+    std::string jobs = r.group_job;
+    for (const auto& a : arrays) jobs += "," + a;
     for (;;) {
         std::string output;
         const int rc = detail::capture({"squeue", "--noheader", "--jobs=" + jobs,
