@@ -166,8 +166,10 @@ RunResult run_slurm(const fs::path& out, const Plan& plan, const std::vector<int
         if (!o.partition.empty()) array.push_back("--partition=" + o.partition);
         if (!o.time.empty()) array.push_back("--time=" + o.time);
         if (!o.mem.empty()) array.push_back("--mem=" + o.mem);
-        if (o.report_threads > 0)
+        if (o.report_threads > 0) {
+            array.push_back("--cpus-per-task=" + std::to_string(o.report_threads));
             array.push_back("--export=ALL,PLANECAST_THREADS=" + std::to_string(o.report_threads));
+        }
         array.push_back((dir / "task.sh").string());
         array.push_back((dir / name).string());
         arrays.push_back(submit(array));
