@@ -15,6 +15,7 @@ packages=(
   clang libclang-rt-14-dev                # libFuzzer targets (scripts/fuzz.sh)
   gnuplot-nox                             # plots of planecast-bench (libs/bench)
   chromium poppler-utils                  # planecast-report: headless PDF/screenshot, pdftoppm/pdftotext
+  slurm-wlm munge                         # planecast-cohort --engine slurm; its test runs a loopback cluster
 )
 
 missing=()

@@ -72,7 +72,7 @@ const std::regex& dicom_name() {
 // Files the HTML report writes (names relative to its folder)
 bool html_name(const std::string& rel) {
     static const std::regex re(
-        "report\\.html|report\\.pdf|\\.planecast-report|images/[A-Za-z0-9._-]+\\.png|"
+        "report\\.html|report\\.json|report\\.pdf|\\.planecast-report|images/[A-Za-z0-9._-]+\\.png|"
         "scenes/[A-Za-z0-9._-]+\\.json");
     return std::regex_match(rel, re);
 }
