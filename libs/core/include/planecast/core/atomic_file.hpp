@@ -5,11 +5,14 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace planecast::core {
 
 /// One output file. Write to temp_path(); commit() renames it to the final path. If commit()
-/// is never called (an exception unwinds), the destructor removes the temporary.
+/// is never called (an exception unwinds), the destructor removes the temporary. The temporary
+/// name is shortened (the end of the name and the extension kept) so it never exceeds the
+/// folder's NAME_MAX: every name legal for the target is legal for its temporary.
 class AtomicOutput {
 public:
     explicit AtomicOutput(std::filesystem::path final_path);
@@ -24,6 +27,12 @@ public:
     const std::filesystem::path& final_path() const noexcept { return m_final; }
     /// Renames temp → final; throws Error{WriteFailed} naming the file on failure.
     void commit();
+    /// Commits several outputs of one run so they appear together or not at all: every target is
+    /// checked first (an existing folder refuses them all), existing targets are moved aside,
+    /// then each temporary is renamed; if one rename fails, the ones already renamed are removed
+    /// and the previous files restored. Null entries (unset optional outputs) are skipped.
+    /// Throws Error{WriteFailed} naming the file.
+    static void commit_all(const std::vector<AtomicOutput*>& outputs);
 
 private:
     std::filesystem::path m_final;
