@@ -6,7 +6,9 @@
 #include <string>
 
 #include <planecast/app/app.hpp>
+#include <planecast/app/outputs.hpp>
 #include <planecast/core/atomic_file.hpp>
+#include <planecast/core/output_paths.hpp>
 #include <planecast/dicom/report_json.hpp>
 #include <planecast/dicom/series.hpp>
 #include <planecast/volume/volume_io.hpp>
@@ -30,6 +32,12 @@ int main(int argc, char** argv) {
     cli.add_option("--sidecar", sidecar, "JSON sidecar (default: OUT with .json)");
     cli.add_option("--threads", threads, "decoding threads (0 = all cores)");
     return planecast::app::run(cli, argc, argv, [&] {
+        // Outputs checked before anything is read: never an input, never each other
+        const std::string ext = planecast::app::volume_extension(out);
+        std::string side = sidecar;
+        if (side.empty()) side = out.substr(0, out.size() - ext.size()) + ".json";
+        planecast::core::check_output_paths({dir}, {{out, "--out"}, {side, "--sidecar"}});
+
         dicom::ScanReport report;
         const auto all = dicom::scan(dir, report, {threads});
         const auto& series = dicom::select_series(all, report, dir, which);
@@ -37,29 +45,18 @@ int main(int argc, char** argv) {
         options.threads = threads;
         const auto imported = dicom::import_series(series, options);
 
-        // Sidecar first, then the volume; both atomic, so a failure leaves neither partial
-        std::string side = sidecar;
-        if (side.empty()) {
-            side = out;
-            for (const char* ext : {".nii.gz", ".nrrd", ".nii", ".mha"}) {
-                const std::string e(ext);
-                if (side.size() > e.size() &&
-                    side.compare(side.size() - e.size(), e.size(), e) == 0) {
-                    side.resize(side.size() - e.size());
-                    break;
-                }
-            }
-            side += ".json";
-        }
-        planecast::core::AtomicOutput side_out(side);
+        // Both to temporaries, then committed together: a failure leaves neither
+        planecast::core::AtomicOutput side_out(side), vol_out(out, ext);
         {
             std::ofstream f(side_out.temp_path());
             f << dicom::sidecar_json(imported);
             f.close();
             if (!f) throw Error(Errc::WriteFailed, side + ": could not be written");
         }
-        planecast::volume::write_volume(out, imported.volume);
-        side_out.commit();
+        planecast::app::write_temporary(vol_out, [&](const std::filesystem::path& t) {
+            planecast::volume::write_volume(t, imported.volume);
+        });
+        planecast::core::AtomicOutput::commit_all({&vol_out, &side_out});
         for (const auto& w : imported.warnings)
             std::fprintf(stderr, "planecast-import: warning: %s: %s\n", dicom::to_string(w.kind),
                          w.message.c_str());

@@ -10,6 +10,7 @@
 #include <planecast/app/app.hpp>
 #include <planecast/core/atomic_file.hpp>
 #include <planecast/core/error.hpp>
+#include <planecast/core/output_paths.hpp>
 #include <planecast/dicom/write.hpp>
 #include <planecast/phantom/scene.hpp>
 
@@ -82,6 +83,7 @@ int main(int argc, char** argv) {
         const planecast::phantom::Scene scene = planecast::phantom::read_scene(o.scene);
         fs::path out = fs::path(o.out).lexically_normal();
         if (out.filename().empty()) out = out.parent_path();  // "study/" names "study"
+        planecast::core::check_output_paths({o.scene}, {{out, "--out", true}});
         check_target(out, o.force);
         planecast::core::AtomicDirectory dir(out);
         const auto summary = planecast::dicom::write_study(scene, dir.temp_path(), o.threads);

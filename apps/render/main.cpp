@@ -8,6 +8,7 @@
 
 #include <planecast/app/app.hpp>
 #include <planecast/core/error.hpp>
+#include <planecast/core/output_paths.hpp>
 #include <planecast/imageio/image.hpp>
 #include <planecast/render/render.hpp>
 #include <planecast/scene/scene.hpp>
@@ -133,6 +134,7 @@ int main(int argc, char** argv) {
         std::transform(ext.begin(), ext.end(), ext.begin(),
                        [](unsigned char c) { return std::tolower(c); });
         if (ext != ".png" && ext != ".exr") bad(out_path + ": output must end in .png or .exr");
+        planecast::core::check_output_paths({sp, sc.volume}, {{out_path, "--out"}});
         // Volume: a gridded volume file, or a DICOM folder imported and resampled on the fly
         const planecast::core::Volume vol =
             planecast::scene::load_scene_volume(sc.volume, s.threads, sc.notes);

@@ -10,7 +10,9 @@
 #include <nlohmann/json.hpp>
 
 #include <planecast/app/app.hpp>
+#include <planecast/app/outputs.hpp>
 #include <planecast/core/atomic_file.hpp>
+#include <planecast/core/output_paths.hpp>
 #include <planecast/volume/resample.hpp>
 #include <planecast/volume/volume_io.hpp>
 
@@ -99,9 +101,9 @@ int main(int argc, char** argv) {
         o.padding_value = padding_value;
         if (threads < 0) throw Error(Errc::Usage, "--threads must be >= 0");
         o.threads = threads;
-        std::error_code ec;
-        if (fs::equivalent(in, out, ec))
-            throw Error(Errc::Usage, out + ": is the input; inputs are never modified");
+        const std::string ext = planecast::app::volume_extension(out);
+        planecast::core::check_output_paths({in, offsets},
+                                            {{out, "--out"}, {sidecar, "--sidecar"}});
 
         // Read, plan (refuses an oversized grid before allocating), resample
         volume::Stack stack = load_stack(in, offsets);
@@ -113,8 +115,9 @@ int main(int argc, char** argv) {
         }
         const std::string transform = volume::to_json(r);
 
-        // Sidecar to its temporary first, then the volume; both renamed only on success
+        // Both to temporaries, then committed together: a failure leaves neither
         std::optional<planecast::core::AtomicOutput> side_out;
+        planecast::core::AtomicOutput vol_out(out, ext);
         if (!sidecar.empty()) {
             side_out.emplace(sidecar);
             std::ofstream f(side_out->temp_path());
@@ -122,8 +125,9 @@ int main(int argc, char** argv) {
             f.close();
             if (!f) throw Error(Errc::WriteFailed, sidecar + ": could not be written");
         }
-        volume::write_volume(out, r.volume);
-        if (side_out) side_out->commit();
+        planecast::app::write_temporary(
+            vol_out, [&](const fs::path& t) { volume::write_volume(t, r.volume); });
+        planecast::core::AtomicOutput::commit_all({&vol_out, side_out ? &*side_out : nullptr});
         for (const auto& w : r.warnings)
             std::fprintf(stderr, "planecast-resample: warning: %s\n", w.c_str());
         if (json) std::printf("%s\n", transform.c_str());

@@ -11,8 +11,10 @@
 #include <nlohmann/json.hpp>
 
 #include <planecast/app/app.hpp>
+#include <planecast/core/output_paths.hpp>
 #include <planecast/dicom/series.hpp>
 #include <planecast/imageio/image.hpp>
+#include <planecast/volume/resample.hpp>
 #include <planecast/volume/volume_io.hpp>
 #include <planecast/window/mpr.hpp>
 #include <planecast/window/presets.hpp>
@@ -48,6 +50,28 @@ Input read_input(const std::string& in, const std::string& which, int threads) {
     dicom::ImportOptions options;
     options.threads = threads;
     auto imported = dicom::import_series(*pick, options);
+    // An irregular stack (missing slice, varying spacing) is resampled at the slices' true
+    // positions, as planecast-resample and planecast-render do, so every view and every mm
+    // address is where the patient is (issue 18)
+    std::vector<planecast::core::Vec3> positions;
+    for (const auto& s : pick->slices) positions.push_back(s.position);
+    const auto& g = imported.volume.geometry();
+    bool irregular = false;
+    for (std::size_t k = 0; k < positions.size() && positions.size() == std::size_t(g.extent[2]);
+         ++k)
+        irregular =
+            irregular || planecast::core::norm(positions[k] - g.origin -
+                                               g.direction.column(2) * (double(k) * g.spacing[2])) >
+                             0.01 * g.spacing[2];
+    if (irregular) {
+        auto rs = planecast::volume::resample_acquired_to_lps(std::move(imported.volume), positions,
+                                                              threads);
+        std::fprintf(stderr,
+                     "planecast-window: note: %s: irregular slice positions: resampled to LPS "
+                     "at the true positions (planes index the resampled grid)\n",
+                     in.c_str());
+        imported.volume = std::move(rs.volume);
+    }
     out.volume = std::move(imported.volume);
     out.centers = imported.meta.window_centers;
     out.widths = imported.meta.window_widths;
@@ -145,6 +169,7 @@ int main(int argc, char** argv) {
         // Validate every option before reading any input
         if (in.empty()) throw Error(Errc::Usage, "IN is required (see --help)");
         if (out.empty()) throw Error(Errc::Usage, "--out is required (see --help)");
+        planecast::core::check_output_paths({in, presets_file}, {{out, "--out"}});
         if (bits != 8 && bits != 16)
             throw Error(Errc::Usage, "--bits " + std::to_string(bits) + ": must be 8 or 16");
         if (cli.count("--montage") > 0 && montage < 1)

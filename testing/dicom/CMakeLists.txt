@@ -1,11 +1,14 @@
 # End-to-end tests of planecast-scan / planecast-import (exit codes, atomic outputs, no PHI).
 find_package(DCMTK REQUIRED CONFIG)  # imported targets are directory-scoped
 if(PLANECAST_BUILD_TESTS AND TARGET planecast-import AND TARGET planecast-scan)
-  planecast_add_test(planecast_dicom_app_tests LABEL fast SOURCES import_app_test.cpp
-                     DEPS planecast::dicom DCMTK::dcmdata)
+  planecast_add_test(planecast_dicom_app_tests LABEL fast SOURCES import_app_test.cpp issue18_test.cpp
+                     DEPS planecast::dicom planecast::imageio DCMTK::dcmdata nlohmann_json::nlohmann_json)
   target_include_directories(planecast_dicom_app_tests PRIVATE ${PROJECT_SOURCE_DIR}/libs/dicom/test)
   target_compile_definitions(planecast_dicom_app_tests PRIVATE
     PLANECAST_IMPORT_EXE="$<TARGET_FILE:planecast-import>"
     PLANECAST_SCAN_EXE="$<TARGET_FILE:planecast-scan>")
   add_dependencies(planecast_dicom_app_tests planecast-import planecast-scan)
+  if(TARGET planecast-window)
+    add_dependencies(planecast_dicom_app_tests planecast-window)
+  endif()
 endif()

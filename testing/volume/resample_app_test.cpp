@@ -152,3 +152,76 @@ TEST_F(ResampleApp, FailedWriteLeavesNoPartialFile) {
     EXPECT_EQ(r.code, 2);
     EXPECT_TRUE(nothing_written());
 }
+
+// Issue 18 regressions: outputs never overwrite inputs or each other; outputs of one run appear
+// together or not at all; a pad int16 cannot hold promotes the output; long names.
+TEST_F(ResampleApp, Issue18_P01_NeverOverwritesItsInputOrOneOutputWithAnother) {
+    const std::string before = [&] {
+        std::ifstream f(in(), std::ios::binary);
+        std::stringstream s;
+        s << f.rdbuf();
+        return s.str();
+    }();
+    fs::create_symlink(in(), m_dir / "link.json");
+    AppRun r = run(in() + " --out " + out() + " --sidecar " + in());
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_TRUE(one_line(r.err)) << r.err;
+    r = run(in() + " --out " + out() + " --sidecar " + (m_dir / "link.json").string());
+    EXPECT_EQ(r.code, 2) << r.err;
+    r = run(in() + " --out " + out("x.nrrd") + " --sidecar " + out("x.nrrd"));
+    EXPECT_EQ(r.code, 2) << r.err;
+    r = run(in() + " --out " + out() + " --sidecar " + out("a.json") + " --slice-offsets " +
+            out("a.json"));
+    EXPECT_EQ(r.code, 2) << r.err << " (the offsets file named as the sidecar)";
+    fs::remove(m_dir / "link.json");
+    EXPECT_TRUE(nothing_written());
+    std::ifstream f(in(), std::ios::binary);
+    std::stringstream now;
+    now << f.rdbuf();
+    EXPECT_EQ(now.str(), before);
+}
+
+TEST_F(ResampleApp, Issue18_P03_FailedSidecarLeavesNoVolume) {
+    fs::create_directories(m_dir / "side");
+    const AppRun r = run(in() + " --out " + out() + " --sidecar " + (m_dir / "side").string());
+    EXPECT_EQ(r.code, 6) << r.err;
+    EXPECT_FALSE(fs::exists(out())) << "volume left behind";
+    fs::remove(m_dir / "side");
+    EXPECT_TRUE(nothing_written());
+}
+
+TEST_F(ResampleApp, Issue18_P04_PadOutsideInt16PromotesAndRecordsWhatWasWritten) {
+    for (const char* pad : {"40000", "0.5"}) {
+        const AppRun r = run(in() + " --out " + out() + " --sidecar " + out("t.json") +
+                             " --orient lps --interp linear --pad " + pad);
+        ASSERT_EQ(r.code, 0) << r.err;
+        EXPECT_NE(r.err.find("promoted to float32"), std::string::npos) << r.err;
+        const auto v = planecast::volume::read_volume(out());
+        ASSERT_EQ(v.type(), planecast::core::VoxelType::Float32);
+        std::ifstream f(out("t.json"));
+        const auto j = nlohmann::json::parse(f);
+        const double recorded = j.at("pad_hu").get<double>();
+        EXPECT_EQ(recorded, std::stod(pad));
+        // The de-sheared grid has voxels outside the acquired stack: they hold the pad exactly
+        std::size_t padded = 0;
+        for (float x : v.float32()) padded += x == static_cast<float>(recorded);
+        EXPECT_GT(padded, 0u) << "pad " << pad << " never written as recorded";
+        fs::remove(out());
+        fs::remove(out("t.json"));
+    }
+}
+
+TEST_F(ResampleApp, Issue18_P05_WritesLegalLongFileNames) {
+    for (std::size_t len : {std::size_t(240), std::size_t(255)}) {
+        const std::string name = std::string(len - 5, 'r') + ".nrrd";
+        const std::string side = std::string(len - 5, 's') + ".json";
+        const AppRun r = run(in() + " --out " + (m_dir / name).string() + " --sidecar " +
+                             (m_dir / side).string() + " --interp nearest");
+        EXPECT_EQ(r.code, 0) << r.err;
+        EXPECT_TRUE(fs::exists(m_dir / name));
+        EXPECT_TRUE(fs::exists(m_dir / side));
+        fs::remove(m_dir / name);
+        fs::remove(m_dir / side);
+    }
+    EXPECT_TRUE(nothing_written());
+}

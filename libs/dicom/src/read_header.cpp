@@ -336,6 +336,8 @@ FileHeader read_file_header(const fs::path& file) {
     }
     if (auto pad = get_int(ds, DCM_PixelPaddingValue)) h.pixel_padding = *pad;
     if (h.pixel_padding) m.pixel_padding_value = static_cast<double>(*h.pixel_padding);
+    if (auto lim = get_int(ds, DCM_PixelPaddingRangeLimit); lim && h.pixel_padding)
+        m.pixel_padding_range_limit = static_cast<double>(*lim);
     h.spacing_between_slices = get_double(ds, DCM_SpacingBetweenSlices);
     h.gantry_tilt_deg = get_double(ds, DCM_GantryDetectorTilt);
 

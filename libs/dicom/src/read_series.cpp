@@ -39,7 +39,14 @@ bool decode_into(const SeriesInfo& s, core::Volume& vol, const ImportOptions& op
     const bool as_int = vol.type() == core::VoxelType::Int16;
     const std::int64_t nx = s.columns, ny = s.rows;
     const std::size_t slice_px = static_cast<std::size_t>(nx * ny);
+    // Padding: PixelPaddingValue alone, or the whole range up to PixelPaddingRangeLimit
     const auto padding = s.meta.pixel_padding_value;
+    std::int32_t pad_lo = 0, pad_hi = 0;
+    if (padding) {
+        const double lim = s.meta.pixel_padding_range_limit.value_or(*padding);
+        pad_lo = static_cast<std::int32_t>(std::min(*padding, lim));
+        pad_hi = static_cast<std::int32_t>(std::max(*padding, lim));
+    }
     std::atomic<bool> fits{true};
     std::atomic<std::int64_t> junk_words{0};
     const double float_max = static_cast<double>(std::numeric_limits<float>::max());
@@ -82,7 +89,7 @@ bool decode_into(const SeriesInfo& s, core::Volume& vol, const ImportOptions& op
                         const std::size_t dst = base + static_cast<std::size_t>(y * nx);
                         for (std::int64_t x = 0; x < nx; ++x) {
                             const std::int32_t raw = src[x];
-                            const bool pad = padding && raw == static_cast<std::int32_t>(*padding);
+                            const bool pad = padding && raw >= pad_lo && raw <= pad_hi;
                             if (as_int) {
                                 const std::int64_t hu =
                                     pad ? std::llround(opt.padding_hu) : islope * raw + iinter;
@@ -118,6 +125,12 @@ ImportedSeries import_series(const SeriesInfo& s, const ImportOptions& opt) {
     if (s.slices.empty()) throw Error(Errc::BadDicom, s.series_uid + ": series has no slices");
     const std::string first = s.slices.front().file.string();
     if (!s.unsupported.empty()) throw Error(Errc::Unsupported, first + ": " + s.unsupported);
+    // One rule for every bad slice, found by the scan (truncated, short PixelData) or while
+    // decoding (corrupt RLE/JPEG): the series is refused naming the file, never imported with
+    // the slice silently dropped and the rest placed on a regular grid (issue 18)
+    for (const auto& w : s.warnings)
+        if (w.kind == WarningKind::BadSlice)
+            throw Error(Errc::BadDicom, w.message + " (a slice of the series; nothing imported)");
     try {
         core::validate(s.geometry, first);
     } catch (const Error& e) {

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "read_internal.hpp"
+#include <sys/stat.h>
 
 #include <planecast/core/parallel.hpp>
 
@@ -32,8 +33,27 @@ std::string fmt(const Vec3& v) {
     return "(" + fmt(v.x, 6) + ", " + fmt(v.y, 6) + ", " + fmt(v.z, 6) + ")";
 }
 
+// The walk visits each folder and counts each file once, identified by device + inode, so
+// symlink loops (`self -> .`, `up -> ..`) and links to files already seen add nothing; it
+// stops at kMaxWalkDepth levels and kMaxWalkFiles files (issue 18).
+constexpr int kMaxWalkDepth = 32;
+constexpr std::size_t kMaxWalkFiles = 1000000;
+using FileId = std::pair<std::uint64_t, std::uint64_t>;
+
+struct Walk {
+    std::set<FileId> seen;  // folders and files already listed
+    bool truncated = false;
+};
+
+std::optional<FileId> file_id(const fs::path& p) {
+    struct ::stat st {};
+    if (::stat(p.c_str(), &st) != 0) return std::nullopt;
+    return FileId{static_cast<std::uint64_t>(st.st_dev), static_cast<std::uint64_t>(st.st_ino)};
+}
+
 // Collect regular files below `dir`; unreadable sub-folders become skipped entries.
-void list_files(const fs::path& dir, std::vector<fs::path>& out, ScanReport& report, int depth) {
+void list_files(const fs::path& dir, std::vector<fs::path>& out, ScanReport& report, int depth,
+                Walk& walk) {
     std::error_code ec;
     fs::directory_iterator it(dir, ec);
     if (ec) {
@@ -44,6 +64,7 @@ void list_files(const fs::path& dir, std::vector<fs::path>& out, ScanReport& rep
             {dir, "cannot list folder (" + ec.message() + ")", Errc::InputMissing});
         return;
     }
+    if (const auto id = file_id(dir)) walk.seen.insert(*id);
     std::vector<fs::path> entries;
     for (; it != fs::directory_iterator(); it.increment(ec)) {
         if (ec) break;
@@ -53,10 +74,19 @@ void list_files(const fs::path& dir, std::vector<fs::path>& out, ScanReport& rep
     for (const auto& p : entries) {
         std::error_code sec;
         const auto st = fs::status(p, sec);
+        if (!fs::is_directory(st) && !fs::is_regular_file(st)) continue;
+        const auto id = file_id(p);
+        if (id && !walk.seen.insert(*id).second) continue;  // a loop or a second link
         if (fs::is_directory(st)) {
-            if (depth < 32) list_files(p, out, report, depth + 1);
-        } else if (fs::is_regular_file(st)) {
+            if (depth < kMaxWalkDepth) list_files(p, out, report, depth + 1, walk);
+        } else if (out.size() < kMaxWalkFiles) {
             out.push_back(p);
+        } else if (!walk.truncated) {
+            walk.truncated = true;
+            report.skipped.push_back({p,
+                                      "more than " + std::to_string(kMaxWalkFiles) +
+                                          " files below the folder; the rest are not read",
+                                      Errc::LimitExceeded});
         }
     }
 }
@@ -234,6 +264,22 @@ SeriesInfo build_series(const std::vector<Item>& items) {
         const Vec3 span = s.slices.back().position - s.slices.front().position;
         step = irregular ? core::normalized(span) * median(length)
                          : span / static_cast<double>(count - 1);
+        // Every slice on the line through the first and last (the k axis of the volume):
+        // beyond 0.1 pixel (stack_from_positions' rule) the stack cannot be represented
+        const Vec3 u = core::normalized(span);
+        const double tol = 0.1 * std::min(ps[0], ps[1]);
+        for (const auto& sl : s.slices) {
+            const Vec3 d = sl.position - s.slices.front().position;
+            const double off = core::norm(d - u * core::dot(d, u));
+            if (!(off > tol)) continue;
+            const std::string what = sl.file.string() + ": slice at " + fmt(sl.position) +
+                                     " lies " + fmt(off) + " mm (" +
+                                     fmt(off / std::min(ps[0], ps[1]), 3) +
+                                     " pixels) off the stack's slice axis";
+            s.warnings.push_back({WarningKind::OffAxisSlice, what, off, 1, sl.position});
+            if (s.unsupported.empty())
+                s.unsupported = what + "; the stack cannot be represented as one volume";
+        }
         const double cosang = std::min(1.0, std::abs(core::dot(core::normalized(step), n)));
         const double tilt = std::acos(cosang) * 180.0 / kPi;
         if (tilt > 0.01) {
@@ -246,7 +292,13 @@ SeriesInfo build_series(const std::vector<Item>& items) {
     if (h0.pixel_padding)
         s.warnings.push_back({WarningKind::PixelPadding,
                               "PixelPaddingValue " + std::to_string(*h0.pixel_padding) +
-                                  " present: padded voxels are mapped to the padding HU",
+                                  (h0.meta.pixel_padding_range_limit
+                                       ? " with PixelPaddingRangeLimit " +
+                                             fmt(*h0.meta.pixel_padding_range_limit, 10) +
+                                             " present: the whole stored range is padding, "
+                                             "mapped to the padding HU"
+                                       : std::string(" present: padded voxels are mapped to "
+                                                     "the padding HU")),
                               static_cast<double>(*h0.pixel_padding), 0, std::nullopt});
 
     // Geometry: i along a row (row cosine), j down a column, k the slice offset
@@ -330,6 +382,8 @@ const char* to_string(WarningKind k) noexcept {
             return "single_slice";
         case WarningKind::JunkHighBits:
             return "junk_high_bits";
+        case WarningKind::OffAxisSlice:
+            return "off_axis_slice";
     }
     return "unknown";
 }
@@ -409,8 +463,10 @@ std::vector<SeriesInfo> assemble_series(std::vector<FileHeader> headers, ScanRep
         }
         if (h.skip != SkipKind::None) {
             const bool loc = h.skip == SkipKind::Localizer;
+            // Valid DICOM planecast does not import (a localizer, a structured report, a
+            // DICOMDIR): Unsupported, the reason naming the file (issue 18)
             report.skipped.push_back(
-                {h.file, h.skip_reason, loc ? Errc::Unsupported : Errc::BadDicom});
+                {h.file, h.file.string() + ": " + h.skip_reason, Errc::Unsupported});
             report.notes.push_back(
                 {loc ? WarningKind::LocalizerSkipped : WarningKind::NonImageSkipped,
                  h.file.filename().string() + ": skipped, " + h.skip_reason});
@@ -482,10 +538,19 @@ std::vector<SeriesInfo> assemble_series(std::vector<FileHeader> headers, ScanRep
             else
                 found->push_back(it);
         }
-        std::size_t largest = 0;
-        for (const auto& st : stacks) largest = std::max(largest, st.size());
+        std::size_t largest = 0, biggest = 0;
+        for (std::size_t n = 0; n < stacks.size(); ++n)
+            if (stacks[n].size() > largest) largest = stacks[n].size(), biggest = n;
+        // A localizer is a small stack whose *orientation* differs from the largest stack's;
+        // one that differs only in size or PixelSpacing is a mixed acquisition (docs/dicom.md)
+        auto same_orientation = [](const Item& a, const Item& b) {
+            for (int i = 0; i < 6; ++i)
+                if (!near((*a.fh.orientation)[i], (*b.fh.orientation)[i], 1e-3)) return false;
+            return true;
+        };
         for (auto& st : stacks) {
-            if (stacks.size() > 1 && st.size() <= 2 && largest >= 3) {
+            if (stacks.size() > 1 && st.size() <= 2 && largest >= 3 &&
+                !same_orientation(st.front(), stacks[biggest].front())) {
                 for (const auto& it : st) {
                     report.skipped.push_back({it.header->file,
                                               "localizer (orientation inconsistent with the stack)",
@@ -551,9 +616,10 @@ std::vector<SeriesInfo> scan(const fs::path& dir, ScanReport& report, const Scan
     if (!fs::exists(dir, ec))
         throw Error(Errc::InputMissing, dir.string() + ": no such file or folder");
     std::vector<fs::path> files;
-    if (fs::is_directory(dir, ec))
-        list_files(dir, files, report, 0);
-    else
+    if (fs::is_directory(dir, ec)) {
+        Walk walk;
+        list_files(dir, files, report, 0, walk);
+    } else
         files.push_back(dir);
     report.files_seen += static_cast<std::int64_t>(files.size());
 

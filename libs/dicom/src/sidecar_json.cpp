@@ -56,6 +56,7 @@ json meta_json(const SeriesMetadata& m) {
     put(j, "slice_thickness_mm", m.slice_thickness_mm);
     put(j, "series_number", m.series_number);
     put(j, "pixel_padding_value", m.pixel_padding_value);
+    put(j, "pixel_padding_range_limit", m.pixel_padding_range_limit);
     return j;
 }
 

@@ -155,11 +155,22 @@ void put_u16(DcmItem& item, const DcmTagKey& tag, std::uint16_t value) {
                     std::string("cannot set ") + DcmTag(tag).getTagName() + ": " + c.text());
 }
 
+bool needs_utf8(const phantom::Identity& id) {
+    for (const std::string* s : {&id.patient_name, &id.patient_id, &id.sex, &id.birth_date,
+                                 &id.study_date, &id.study_time, &id.accession, &id.institution,
+                                 &id.study_description, &id.study_id, &id.series_description})
+        for (unsigned char c : *s)
+            if (c >= 0x80) return true;
+    return false;
+}
+
 void put_common(DcmItem& ds, const phantom::Scene& scene, const SeriesIds& series,
                 const char* sop_class_uid, const std::string& sop_instance_uid) {
     const phantom::Identity& id = scene.identity;
     // SOP Common (PS3.3 C.12.1)
-    put(ds, DCM_SpecificCharacterSet, "ISO_IR 100");
+    // ISO_IR 100 (Latin-1) unless a text holds non-ASCII bytes: scene text is UTF-8, so that
+    // text is labelled ISO_IR 192 (UTF-8), never as Latin-1 (issue 18)
+    put(ds, DCM_SpecificCharacterSet, needs_utf8(id) ? "ISO_IR 192" : "ISO_IR 100");
     put(ds, DCM_SOPClassUID, sop_class_uid);
     put(ds, DCM_SOPInstanceUID, sop_instance_uid);
     put(ds, DCM_InstanceCreationDate, id.study_date);

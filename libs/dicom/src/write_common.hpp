@@ -44,6 +44,8 @@ void require(const OFCondition& c, const std::filesystem::path& file, const char
 void put(DcmItem& item, const DcmTagKey& tag, const std::string& value);
 void put_u16(DcmItem& item, const DcmTagKey& tag, std::uint16_t value);
 
+/// True when a text of the identity holds non-ASCII (UTF-8) bytes: written as ISO_IR 192.
+bool needs_utf8(const phantom::Identity& id);
 /// Patient, General Study, General Series (Modality CT), Frame of Reference, General Equipment
 /// and SOP Common attributes shared by every object of the study.
 void put_common(DcmItem& ds, const phantom::Scene& scene, const SeriesIds& series,

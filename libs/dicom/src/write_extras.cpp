@@ -63,7 +63,7 @@ WrittenSeries write_report(const phantom::Scene& scene, const std::filesystem::p
     const int number = scene.identity.series_number + 200;
     const std::filesystem::path path = dir / image_file_name("SR", number, 1);
     DSRDocument doc(DSRTypes::DT_BasicTextSR);
-    doc.setSpecificCharacterSetType(DSRTypes::CS_Latin1);
+    doc.setSpecificCharacterSetType(needs_utf8(id) ? DSRTypes::CS_UTF8 : DSRTypes::CS_Latin1);
     doc.setPatientName(id.patient_name.c_str());
     doc.setPatientID(id.patient_id.c_str());
     doc.setPatientBirthDate(id.birth_date.c_str());

@@ -76,7 +76,14 @@ TEST(BadInput, TruncatedSliceIsReportedAndTheOthersListed) {
         named = named ||
                 (w.kind == WarningKind::BadSlice && w.message.find("cut.dcm") != std::string::npos);
     EXPECT_TRUE(named) << "the series names its bad slice";
-    EXPECT_NO_THROW(import_series(series[0]));
+    // Issue 18: the import refuses the series naming the bad slice, as for a corrupt RLE slice
+    try {
+        (void)import_series(series[0]);
+        ADD_FAILURE() << "a series with a truncated slice imported";
+    } catch (const planecast::Error& e) {
+        EXPECT_EQ(e.code(), Errc::BadDicom);
+        expect_one_line_naming(e.what(), "cut.dcm");
+    }
 }
 
 TEST(BadInput, ShortPixelDataIsRefusedNamingTheFile) {

@@ -278,3 +278,36 @@ TEST(StoredValue, RoundsAndClampsToTheStorage) {
 }
 
 }  // namespace
+
+// Issue 18 point 15: UTF-8 text in the scene is labelled ISO_IR 192 (never Latin-1), and an
+// impossible date is refused before anything is written.
+TEST(Issue18, P15_PhantomWritesUtf8AsIsoIr192AndRefusesInvalidDates) {
+    TempDir dir("utf8");
+    const std::string name = "\xC3\x98lsen^Zo\xC3\xAB";  // Ølsen^Zoë in UTF-8
+    const Scene s = scene(R"("patient": {"name": ")" + name + R"("})");
+    const auto summary = write_study(s, dir.path());
+    DcmFileFormat ff;
+    ASSERT_TRUE(ff.loadFile((dir.path() / summary.files[0].name).c_str()).good());
+    DcmDataset& ds = *ff.getDataset();
+    EXPECT_EQ(planecast::test::get_str(ds, DCM_SpecificCharacterSet), "ISO_IR 192");
+    EXPECT_EQ(planecast::test::get_str(ds, DCM_PatientName), name);
+    // Plain ASCII keeps Latin-1 (ISO_IR 100), as before
+    TempDir plain("ascii");
+    const auto s2 = write_study(scene(R"("patient": {"name": "PLAIN^NAME"})"), plain.path());
+    DcmFileFormat f2;
+    ASSERT_TRUE(f2.loadFile((plain.path() / s2.files[0].name).c_str()).good());
+    EXPECT_EQ(planecast::test::get_str(*f2.getDataset(), DCM_SpecificCharacterSet), "ISO_IR 100");
+    for (const char* bad :
+         {R"("study": {"date": "2024-13-45"})", R"("study": {"date": "20241345"})",
+          R"("patient": {"birth_date": "20230229"})"}) {
+        try {
+            (void)scene(bad);
+            ADD_FAILURE() << bad << " accepted";
+        } catch (const planecast::Error& e) {
+            EXPECT_EQ(e.code(), planecast::Errc::BadInput) << e.what();
+            EXPECT_NE(std::string(e.what()).find("not a valid date"), std::string::npos)
+                << e.what();
+        }
+    }
+    EXPECT_NO_THROW((void)scene(R"("patient": {"birth_date": "20240229"})"));
+}

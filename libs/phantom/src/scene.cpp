@@ -305,6 +305,23 @@ Scene parse_scene(std::string_view json_text, const std::string& what, std::stri
         id.study_description = s.string("description", id.study_description);
         id.study_id = s.string("id", id.study_id);
     }
+    // Dates are written as DA (YYYYMMDD, PS3.5 6.2): refuse what dciodvfy would (issue 18)
+    auto check_date = [&](const Node& node, const char* key, const std::string& v) {
+        if (v.empty()) return;
+        bool ok = v.size() == 8 && v.find_first_not_of("0123456789") == std::string::npos;
+        if (ok) {
+            const int y = std::stoi(v.substr(0, 4)), m = std::stoi(v.substr(4, 2)),
+                      d = std::stoi(v.substr(6, 2));
+            static const int days[] = {31, 29, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+            const bool leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
+            ok = m >= 1 && m <= 12 && d >= 1 && d <= days[m - 1] && (m != 2 || d <= 28 || leap);
+        }
+        if (!ok)
+            node.fail(std::string("\"") + key + "\" \"" + v +
+                      "\" is not a valid date (YYYYMMDD, e.g. 20240131)");
+    };
+    if (root.has("patient")) check_date(root.child("patient"), "patient.birth_date", id.birth_date);
+    if (root.has("study")) check_date(root.child("study"), "study.date", id.study_date);
     if (root.has("series")) {
         const Node s = root.child("series");
         s.allow({"number", "description"});

@@ -231,8 +231,10 @@ Plan make_plan(const Volume& vol, const std::vector<double>& offsets, const Resa
                         "output grid would have more than 1e9 samples along axis " +
                             std::to_string(a) + " at " + fmt(spacing[a], 4) +
                             " mm; use a coarser spacing");
-        // ceil with a tolerance, so a grid that already fits is not widened by rounding
-        out.extent[a] = static_cast<std::int64_t>(std::ceil(cells - 1e-6)) + 1;
+        // ceil with a tolerance of 1/100 voxel, so a grid that already fits is not widened by
+        // rounding nor by a near-aligned input (a 2.7e-5 direction component spreads the box by
+        // ~0.002 voxel): the same extent for every output orientation (issue 18)
+        out.extent[a] = static_cast<std::int64_t>(std::ceil(cells - 0.01)) + 1;
         voxels *= static_cast<double>(out.extent[a]);
     }
     if (voxels > static_cast<double>(core::kMaxVoxels))
@@ -464,9 +466,28 @@ ResampleResult resample_impl(const Volume& vol, const std::vector<double>& offse
             fmt(gap.to_mm) + " mm on the slice normal), " + fmt(gap.gap_mm / gap.median_mm, 2) +
             "x the median " + fmt(gap.median_mm) + " mm: filled by interpolation");
 
+    // A pad an int16 output cannot hold (40000, 0.5) promotes the output to float32, so the
+    // value recorded in the transform is the value written (issue 18)
+    const bool promote_pad =
+        vol.type() == core::VoxelType::Int16 &&
+        !(opt.pad_hu == std::round(opt.pad_hu) && opt.pad_hu >= -32768.0 && opt.pad_hu <= 32767.0);
+    auto note_promotion = [&] {
+        t.float_output = true;
+        r.warnings.push_back("pad " + fmt(opt.pad_hu) +
+                             " HU is not an int16 value: output promoted to float32");
+    };
+
     // Identity: no interpolation at all, so the output is bit-identical
     if (plan.identity) {
         t.engine = "copy";
+        if (promote_pad && opt.padding_value) {
+            Volume f = Volume::make_float(vol.geometry());
+            std::transform(vol.int16().begin(), vol.int16().end(), f.float32().begin(),
+                           [](std::int16_t x) { return float(x); });
+            note_promotion();
+            r.volume = apply_identity(std::move(f), opt);
+            return r;
+        }
         r.volume = apply_identity(movable ? std::move(*movable) : vol, opt);
         return r;
     }
@@ -476,8 +497,9 @@ ResampleResult resample_impl(const Volume& vol, const std::vector<double>& offse
     if (opt.interpolator == Interpolator::Nearest || opt.interpolator == Interpolator::Linear) {
         const bool nearest = opt.interpolator == Interpolator::Nearest;
         t.engine = nearest ? "planecast-nearest" : "planecast-linear";
-        r.volume =
-            resample_exact(m, plan.output, nearest, false, opt.pad_hu, opt.padding_value, threads);
+        if (promote_pad) note_promotion();
+        r.volume = resample_exact(m, plan.output, nearest, promote_pad, opt.pad_hu,
+                                  opt.padding_value, threads);
         return r;
     }
 

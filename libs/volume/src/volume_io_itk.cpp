@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0 — libs/volume/src/volume_io_itk.cpp: NRRD / NIfTI / MetaImage
 // reading and writing through ITK's ImageFileReader/Writer (the one ITK IO translation unit).
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <system_error>
 
@@ -13,6 +15,7 @@
 #include <itkMetaImageIO.h>
 #include <itkNiftiImageIO.h>
 #include <itkNrrdImageIO.h>
+#include <nifti1_io.h>
 
 #include <planecast/core/atomic_file.hpp>
 #include <planecast/core/error.hpp>
@@ -87,6 +90,24 @@ core::Volume read_as(const fs::path& path, itk::ImageIOBase* io) {
     return v;
 }
 
+// nifti1.h: "If the scl_slope field is nonzero, then each voxel value in the dataset should be
+// scaled"; ITK 5.2 turns a zero slope into 1 and still adds scl_inter. Returns scl_inter when the
+// header has scl_slope == 0 and scl_inter != 0 (ITK's scaling must be undone), with the stored
+// data type (issue 18).
+struct NiftiUnscaled {
+    double intercept = 0.0;
+    int datatype = 0;
+};
+std::optional<NiftiUnscaled> nifti_zero_slope(const fs::path& path) {
+    nifti_image* nim = nifti_image_read(path.c_str(), 0);
+    if (!nim) return std::nullopt;
+    std::optional<NiftiUnscaled> r;
+    if (nim->scl_slope == 0.0 && nim->scl_inter != 0.0 && std::isfinite(nim->scl_inter))
+        r = NiftiUnscaled{nim->scl_inter, nim->datatype};
+    nifti_image_free(nim);
+    return r;
+}
+
 template <class T>
 void write_as(const fs::path& temp, itk::ImageIOBase* io, const core::Volume& volume) {
     using Image = itk::Image<T, 3>;
@@ -156,6 +177,17 @@ core::Volume read_volume(const fs::path& path) {
         if (voxels > core::kMaxVoxels)
             throw Error(Errc::LimitExceeded,
                         path.string() + ": more than 2^31 voxels, refused before reading");
+        if (dynamic_cast<itk::NiftiImageIO*>(io.GetPointer()))
+            if (const auto unscaled = nifti_zero_slope(path)) {
+                core::Volume v = read_as<float>(path, io);
+                const auto inter = static_cast<float>(unscaled->intercept);
+                for (float& x : v.float32()) x -= inter;  // exact for stored integers < 2^24
+                if (unscaled->datatype != NIFTI_TYPE_INT16) return v;
+                core::Volume s = core::Volume::make_int16(v.geometry());
+                std::transform(v.float32().begin(), v.float32().end(), s.int16().begin(),
+                               [](float x) { return static_cast<std::int16_t>(std::lround(x)); });
+                return s;
+            }
         if (io->GetComponentType() == itk::IOComponentEnum::SHORT)
             return read_as<std::int16_t>(path, io);
         return read_as<float>(path, io);

@@ -248,3 +248,25 @@ TEST(Resample, SidecarJsonRecordsTheTransform) {
     EXPECT_EQ(j["output"]["extent"][2], r.volume.geometry().extent[2]);
     EXPECT_EQ(j["output_index_to_input_index"].size(), 3u);
 }
+
+// Issue 18 point 11: one rounding rule for every orientation. A 64x64x32 grid whose direction
+// has a 2.7e-5 component (a real enhanced MR) resamples to the same extent in LPS and RAS.
+TEST(Issue18, P11_GridSizeDoesNotDependOnLpsOrRas) {
+    Geometry g;
+    g.extent = {64, 64, 32};
+    g.spacing = {4.0, 4.0, 4.0};
+    g.origin = {-126.0, -110.0, -60.0};
+    const double e = 2.7e-5;
+    g.direction = planecast::core::Mat3{{1.0, -e, 0.0, e, 1.0, 0.0, 0.0, 0.0, 1.0}};
+    Volume v = Volume::make_int16(g);
+    for (std::size_t n = 0; n < v.size(); ++n) v.int16()[n] = static_cast<std::int16_t>(n % 300);
+    ResampleOptions lps, ras;
+    lps.orientation = Orientation::Lps;
+    ras.orientation = Orientation::Ras;
+    const ResampleResult a = resample(v, lps), b = resample(v, ras);
+    EXPECT_EQ(a.volume.geometry().extent, b.volume.geometry().extent)
+        << "lps " << a.volume.geometry().extent[0] << "x" << a.volume.geometry().extent[1] << "x"
+        << a.volume.geometry().extent[2] << " vs ras " << b.volume.geometry().extent[0] << "x"
+        << b.volume.geometry().extent[1] << "x" << b.volume.geometry().extent[2];
+    EXPECT_EQ(b.volume.geometry().extent, g.extent);
+}

@@ -224,3 +224,26 @@ TEST(VolumeIo, WritesNiftiSformInRas) {
     EXPECT_NEAR(srow[8], c0.z, 1e-5);
     fs::remove_all(dir);
 }
+
+// Issue 18 point 9: nifti1.h applies scl_slope/scl_inter only when scl_slope is nonzero; a
+// header with scl_slope 0 and scl_inter 5 reads as the stored int16 values, unscaled.
+TEST(Issue18, P09_NiftiZeroSlopeIgnoresIntercept) {
+    const fs::path d = temp_dir();
+    Geometry g;
+    g.extent = {4, 3, 2};
+    Volume v = Volume::make_int16(g);
+    for (std::size_t n = 0; n < v.size(); ++n) v.int16()[n] = static_cast<std::int16_t>(n * 7);
+    planecast::volume::write_volume(d / "z.nii", v);
+    {
+        // NIfTI-1: scl_slope (float32) at byte 112, scl_inter at 116
+        std::fstream f(d / "z.nii", std::ios::in | std::ios::out | std::ios::binary);
+        const float slope = 0.0f, inter = 5.0f;
+        f.seekp(112);
+        f.write(reinterpret_cast<const char*>(&slope), 4);
+        f.write(reinterpret_cast<const char*>(&inter), 4);
+    }
+    const Volume r = planecast::volume::read_volume(d / "z.nii");
+    ASSERT_EQ(r.type(), planecast::core::VoxelType::Int16) << "no promotion to float";
+    for (std::size_t n = 0; n < v.size(); ++n) ASSERT_EQ(r.int16()[n], v.int16()[n]) << n;
+    fs::remove_all(d);
+}

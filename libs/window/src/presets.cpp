@@ -40,7 +40,7 @@ void WindowPresets::add_json(std::string_view text, std::string_view source) {
     Json j;
     try {
         j = Json::parse(text);
-    } catch (const Json::parse_error& e) {
+    } catch (const Json::exception& e) {  // parse_error, or out_of_range for 1e400
         throw Error(Errc::BadInput, src + ": not valid JSON: " + e.what());
     }
     if (!j.is_object() || !j.contains("presets"))

@@ -92,3 +92,13 @@ TEST(WindowPresets, UserJsonErrorsNameTheKey) {
         planecast::Error);
     EXPECT_DOUBLE_EQ(q.get("brain").width, 80.0);
 }
+
+// Issue 18 point 13: a number JSON cannot hold as a double (1e400) is a bad presets file naming
+// the file (Errc::BadInput, exit 7), not an internal error.
+TEST(Issue18, P13_PresetNumberOutOfRangeIsBadInputNamingTheFile) {
+    const pw::WindowPresets p;
+    const std::string what =
+        error_of(p, R"({"presets": [{"name": "x", "width": 1e400, "level": 40}]})");
+    EXPECT_NE(what.find("user.json"), std::string::npos) << what;
+    EXPECT_EQ(what.find("internal"), std::string::npos) << what;
+}

@@ -32,6 +32,7 @@ enum class WarningKind {
     Mosaic,             ///< Siemens mosaic de-mosaiced (count = tiles) or not supported
     SingleSlice,        ///< one slice: slice spacing from SliceThickness (or 1 mm)
     JunkHighBits,       ///< bits set outside BitsStored were masked off; count = samples
+    OffAxisSlice,       ///< a slice > 0.1 pixel off the stack's line; value = mm; not importable
 };
 const char* to_string(WarningKind k) noexcept;
 
@@ -77,6 +78,9 @@ struct SeriesMetadata {
     std::vector<std::string> transfer_syntaxes;           ///< UIDs seen in the series
     int bits_allocated = 16, bits_stored = 16, pixel_representation = 0;
     std::optional<double> pixel_padding_value;
+    /// PixelPaddingRangeLimit: with it, every stored value between it and PixelPaddingValue
+    /// (inclusive) is padding (PS3.3 C.7.5.1.1.2).
+    std::optional<double> pixel_padding_range_limit;
 };
 
 /// One 2-D image of a series: a frame of a file, or a tile of a Siemens mosaic.
