@@ -9,6 +9,7 @@
 #include <planecast/core/atomic_file.hpp>
 #include <planecast/dicom/report_json.hpp>
 #include <planecast/dicom/series.hpp>
+#include <planecast/volume/resample.hpp>
 #include <planecast/volume/volume_io.hpp>
 
 namespace {
@@ -29,12 +30,20 @@ int main(int argc, char** argv) {
     cli.add_option("--out", out, "output volume: .nrrd, .nii, .nii.gz or .mha")->required();
     cli.add_option("--sidecar", sidecar, "JSON sidecar (default: OUT with .json)");
     cli.add_option("--threads", threads, "decoding threads (0 = all cores)");
+    std::string philips = "display";
+    cli.add_option("--philips-scaling", philips,
+                   "Philips MR values: display (public rescale, default) or float (private "
+                   "MRScaleSlope, dcm2niix's default); recorded in the sidecar")
+        ->check(CLI::IsMember({"display", "float"}))
+        ->capture_default_str();
     return planecast::app::run(cli, argc, argv, [&] {
         dicom::ScanReport report;
         const auto all = dicom::scan(dir, report, {threads});
         const auto& series = dicom::select_series(all, report, dir, which);
         dicom::ImportOptions options;
         options.threads = threads;
+        options.philips_scaling =
+            philips == "float" ? dicom::PhilipsScaling::Float : dicom::PhilipsScaling::Display;
         const auto imported = dicom::import_series(series, options);
 
         // Sidecar first, then the volume; both atomic, so a failure leaves neither partial
@@ -58,11 +67,22 @@ int main(int argc, char** argv) {
             f.close();
             if (!f) throw Error(Errc::WriteFailed, side + ": could not be written");
         }
-        planecast::volume::write_volume(out, imported.volume);
+        // The true slice positions travel in the file (NRRD/MHA; NIfTI refuses an uneven stack)
+        const auto offsets = planecast::volume::slice_offsets_from_positions(
+            imported.volume.geometry(), imported.slice_positions);
+        planecast::volume::write_volume(out, imported.volume, offsets);
         side_out.commit();
         for (const auto& w : imported.warnings)
             std::fprintf(stderr, "planecast-import: warning: %s: %s\n", dicom::to_string(w.kind),
                          w.message.c_str());
+        const bool nifti = out.size() > 4 && (out.compare(out.size() - 4, 4, ".nii") == 0 ||
+                                              out.compare(out.size() - 3, 3, ".gz") == 0);
+        if (nifti && !imported.volume.geometry().is_orthonormal(1e-6))
+            std::fprintf(stderr,
+                         "planecast-import: warning: %s: sheared (gantry-tilt) grid in NIfTI: the "
+                         "sform holds the sheared affine, the qform only the closest orthogonal "
+                         "frame (tools that read the qform see the slices unsheared)\n",
+                         out.c_str());
         return 0;
     });
 }

@@ -53,6 +53,9 @@ int main(int argc, char** argv) {
     cli.add_flag("--show-phi", o.show_phi,
                  "show the patient identity in the report and copy it into the DICOM outputs");
     cli.add_option("--series", series, "scan index of the series to report (default: largest CT)");
+    cli.add_option("--study", o.study,
+                   "the study to report when the folder holds several: KEY (PC-...) or "
+                   "StudyInstanceUID");
     cli.add_option("--size", o.render_size, "volume render size in pixels")->capture_default_str();
     cli.add_option("--planes", o.montage_planes, "planes per window montage")
         ->capture_default_str();

@@ -21,12 +21,17 @@ using planecast::Error;
 namespace fs = std::filesystem;
 namespace volume = planecast::volume;
 
-// --slice-offsets FILE.json: [o0, o1, ...] or {"slice_offsets_mm": [...]} (mm along the
+// Offsets stored in the file (planecast-import of an uneven stack) unless --slice-offsets
+// FILE.json gives them: [o0, o1, ...] or {"slice_offsets_mm": [...]} (mm along the
 // volume's k axis), or {"slice_positions_lps_mm": [[x,y,z], ...]} (each slice's first voxel).
 volume::Stack load_stack(const std::string& in, const std::string& offsets_file) {
     volume::Stack stack;
-    stack.volume = volume::read_volume(in);
-    if (offsets_file.empty()) return stack;
+    auto file = volume::read_volume_file(in);
+    stack.volume = std::move(file.volume);
+    if (offsets_file.empty()) {
+        stack.slice_offsets_mm = std::move(file.slice_offsets_mm);
+        return stack;
+    }
     std::ifstream f(offsets_file);
     if (!f) throw Error(Errc::InputMissing, offsets_file + ": cannot open for reading");
     nlohmann::json j;
@@ -74,7 +79,8 @@ int main(int argc, char** argv) {
     cli.add_option("--padding-value", padding_value,
                    "input voxels equal to this HU are excluded from interpolation");
     cli.add_option("--slice-offsets", offsets,
-                   "JSON per-slice offsets (mm along k) or positions, for irregular stacks");
+                   "JSON per-slice offsets (mm along k) or positions (an import sidecar), "
+                   "instead of those the file carries");
     cli.add_option("--threads", threads, "threads (0 = all cores)")->capture_default_str();
     cli.add_option("--sidecar", sidecar, "JSON sidecar recording the transform (default: none)");
     cli.add_flag("--json", json, "print the transform as JSON on stdout");

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0 — apps/window/main.cpp: planecast-window IN --out IMAGE
 // (--preset NAME | --window W,L | --file-window [INDEX]) [view options]: a windowed 2-D plane or
 // montage of a volume file or a DICOM series folder. Flags and exit codes: docs/window.md.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -30,6 +31,8 @@ using planecast::Error;
 struct Input {
     planecast::core::Volume volume;
     std::vector<double> centers, widths;  // the file's own windows (DICOM only)
+    std::vector<std::vector<double>> slice_centers, slice_widths;  // each slice's own
+    std::vector<planecast::core::Vec3> slice_positions;
     bool dicom = false;
 };
 
@@ -51,6 +54,9 @@ Input read_input(const std::string& in, const std::string& which, int threads) {
     out.volume = std::move(imported.volume);
     out.centers = imported.meta.window_centers;
     out.widths = imported.meta.window_widths;
+    out.slice_centers = std::move(imported.slice_window_centers);
+    out.slice_widths = std::move(imported.slice_window_widths);
+    out.slice_positions = std::move(imported.slice_positions);
     out.dicom = true;
     return out;
 }
@@ -97,6 +103,19 @@ void print_list(const pw::WindowPresets& presets, bool json) {
     std::printf("\ntransfer-function presets (planecast-render):");
     for (const auto& n : pw::tf_preset_names()) std::printf(" %s", n.c_str());
     std::printf("\n");
+}
+
+// The acquired slice that plane `index` of `mpr` is (normal within 0.5° of the slices', plane
+// within a quarter slice of one), or -1 (another orientation, or between slices).
+int acquired_slice(const Input& in, const pw::Mpr& mpr, double index) {
+    const auto& d = in.volume.geometry().direction;
+    const auto n = planecast::core::normalized(planecast::core::cross(d.column(0), d.column(1)));
+    if (std::abs(planecast::core::dot(n, mpr.normal())) < std::cos(0.5 * M_PI / 180.0)) return -1;
+    const double tol = 0.25 * in.volume.geometry().spacing[2], at = mpr.plane_mm(index);
+    for (std::size_t k = 0; k < in.slice_positions.size(); ++k)
+        if (std::abs(planecast::core::dot(in.slice_positions[k], mpr.normal()) - at) <= tol)
+            return static_cast<int>(k);
+    return -1;
 }
 
 }  // namespace
@@ -157,7 +176,8 @@ int main(int argc, char** argv) {
         const pw::SliceSelect slice = pw::parse_slice(slice_text);
         const bool from_file = o_file->count() > 0;
         pw::VoiWindow window;
-        std::string window_label;
+        std::string window_label, window_note;
+        std::size_t file_index = 0;
         if (o_preset->count() > 0) {
             const auto& p = presets.get(preset);
             window = {p.level, p.width, *func};
@@ -190,9 +210,41 @@ int main(int argc, char** argv) {
                                 std::to_string(n - 1));
             window = {input.centers[index], input.widths[index], *func};
             window_label = in + ": file window " + std::to_string(index);
-            pw::check_window(window, window_label);
+            file_index = index;
         }
         const pw::Mpr mpr(input.volume, view, in);
+        if (from_file) {
+            // One acquired slice: its own file's window, as every viewer shows it; a montage or
+            // another plane: the first slice's, and said so when the slices differ
+            const int k = montage > 0 ? -1 : acquired_slice(input, mpr, mpr.resolve(slice));
+            const auto own = [&](std::size_t s) {
+                return s < input.slice_centers.size() &&
+                       file_index <
+                           std::min(input.slice_centers[s].size(), input.slice_widths[s].size());
+            };
+            bool differ = false;
+            for (std::size_t s = 0; s < input.slice_centers.size(); ++s)
+                differ =
+                    differ ||
+                    (own(s) && own(0) &&
+                     (input.slice_centers[s][file_index] != input.slice_centers[0][file_index] ||
+                      input.slice_widths[s][file_index] != input.slice_widths[0][file_index]));
+            const std::size_t use = k >= 0 && own(static_cast<std::size_t>(k)) ? std::size_t(k) : 0;
+            if (own(use))
+                window = {input.slice_centers[use][file_index], input.slice_widths[use][file_index],
+                          *func};
+            window_label = in + ": file window " + std::to_string(file_index) + " of slice " +
+                           std::to_string(use);
+            pw::check_window(window, window_label);
+            window_note =
+                "file-window=" + std::to_string(file_index) + "@slice" + std::to_string(use);
+            if (differ && k < 0)
+                std::fprintf(stderr,
+                             "planecast-window: note: slices store different windows; this %s "
+                             "uses slice %zu's file window %zu (W=%g L=%g)\n",
+                             montage > 0 ? "montage" : "plane", use, file_index, window.width,
+                             window.center);
+        }
         const std::uint32_t out_max = bits == 8 ? 255u : 65535u;
         pw::GreyImage grey;
         std::string where;
@@ -216,10 +268,11 @@ int main(int argc, char** argv) {
             else
                 image.u16[i] = grey.pixels[i];
         }
-        char params[256];
-        std::snprintf(params, sizeof params, "view=%s %s W=%g L=%g function=%s pixel=%gmm",
+        char params[320];
+        std::snprintf(params, sizeof params, "view=%s %s W=%g L=%g function=%s pixel=%gmm%s%s",
                       pw::to_string(view).c_str(), where.c_str(), window.width, window.center,
-                      pw::to_string(window.function), mpr.pixel_mm());
+                      pw::to_string(window.function), mpr.pixel_mm(),
+                      window_note.empty() ? "" : " ", window_note.c_str());
         image.metadata.emplace_back("planecast:window", params);
         planecast::imageio::write_image(out, image);
         return 0;

@@ -405,3 +405,63 @@ TEST(ReportEndToEnd, EveryCtSeriesOfTheSharedSetGetsAReport) {
     }
     EXPECT_GE(done, 1);
 }
+
+// Issue 11 point 6: a report covers exactly one study. Two phantom studies (two patients) in one
+// folder are refused with one line per study unless --study picks one; the scan table groups.
+TEST(ReportEndToEnd, TwoStudiesInOneFolderAreRefusedUnlessStudyPicksOne) {
+    const fs::path dir = fresh_dir("two-studies");
+    const fs::path folder = dir / "folder";
+    const fs::path a = write_phantom("heart-small", dir / "a");
+    const fs::path b = write_phantom("head-small", dir / "b",
+                                     R"("patient": {"name": "OTHER^PATIENT", "id": "OTHER-ID"})");
+    fs::create_directories(folder);
+    fs::rename(a, folder / "a");
+    fs::rename(b, folder / "b");
+
+    ASSERT_EQ(run(report_cmd(folder, dir / "out", "--no-bench"), dir / "refused.txt"), 2);
+    const std::string refused = slurp(dir / "refused.txt");
+    std::printf("[ studies  ] refused:\n%s", refused.c_str());
+    EXPECT_NE(refused.find("holds 2 studies; a report covers one: choose it with --study KEY|UID"),
+              std::string::npos)
+        << refused;
+    const std::regex line_re("\n  (PC-[0-9a-f]{12}): 1 series, CT");
+    std::vector<std::string> keys;
+    for (auto it = std::sregex_iterator(refused.begin(), refused.end(), line_re);
+         it != std::sregex_iterator(); ++it)
+        keys.push_back((*it)[1].str());
+    ASSERT_EQ(keys.size(), 2u) << refused;
+    EXPECT_FALSE(fs::exists(dir / "out"));
+
+    // --study KEY: that study only (its series in the table, its key on the page)
+    for (const auto& key : keys) {
+        const fs::path out = dir / ("out-" + key);
+        ASSERT_EQ(run(report_cmd(folder, out, "--no-bench --study " + key),
+                      dir / ("log-" + key + ".txt")),
+                  0)
+            << slurp(dir / ("log-" + key + ".txt"));
+        const std::string html = slurp(out / "report.html");
+        EXPECT_NE(html.find(key), std::string::npos) << key;
+        for (const auto& other : keys)
+            if (other != key) {
+                EXPECT_EQ(html.find(other), std::string::npos) << other << " shown";
+            }
+        EXPECT_EQ(html.find("OTHER^PATIENT"), std::string::npos);
+    }
+    EXPECT_EQ(run(report_cmd(folder, dir / "out-none", "--no-bench --study PC-000000000000"),
+                  dir / "none.txt"),
+              2);
+    EXPECT_NE(slurp(dir / "none.txt").find("--study PC-000000000000: no such study here"),
+              std::string::npos);
+
+    // planecast-scan's table: one heading line per study, each with its series under it
+    ASSERT_EQ(
+        run((kBin / "planecast-scan").string() + " '" + folder.string() + "'", dir / "scan.txt"),
+        0);
+    const std::string table = slurp(dir / "scan.txt");
+    std::printf("[ studies  ] planecast-scan:\n%s", table.c_str());
+    const std::regex heading("\nstudy [0-9.]+: 1 series\n");
+    EXPECT_EQ(std::distance(std::sregex_iterator(table.begin(), table.end(), heading),
+                            std::sregex_iterator()),
+              2)
+        << table;
+}

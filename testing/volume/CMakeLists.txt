@@ -17,3 +17,13 @@ if(TARGET planecast-resample)
     DEPS planecast::volume nlohmann_json::nlohmann_json)
   add_dependencies(planecast_volume_app_tests planecast-resample)
 endif()
+# The documented two-step chain import → file → resample, as processes (issue 11 point 1).
+if(TARGET planecast_dicom AND TARGET planecast-import AND TARGET planecast-resample)
+  planecast_add_test(planecast_volume_file_chain_tests LABEL slow
+    SOURCES file_chain_test.cpp
+    DEPS planecast::volume planecast::phantom planecast::dicom nlohmann_json::nlohmann_json)
+  target_compile_definitions(planecast_volume_file_chain_tests PRIVATE
+    PLANECAST_IMPORT_EXE="$<TARGET_FILE:planecast-import>"
+    PLANECAST_RESAMPLE_EXE="$<TARGET_FILE:planecast-resample>")
+  add_dependencies(planecast_volume_file_chain_tests planecast-import planecast-resample)
+endif()

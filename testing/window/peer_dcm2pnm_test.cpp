@@ -2,6 +2,7 @@
 // For every CT series in shared/dicom, planecast-window's axial middle slice equals DCMTK's
 // dcm2pnm on the same slice file: pixel for pixel for LINEAR (file window, 80/40, 1500/-600),
 // within one grey level for SIGMOID — gantry-tilted (sheared) stacks included.
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -11,7 +12,9 @@
 #include <gtest/gtest.h>
 
 #include <planecast/dicom/series.hpp>
+#include <planecast/dicom/write.hpp>
 #include <planecast/imageio/image.hpp>
+#include <planecast/phantom/scene.hpp>
 
 namespace fs = std::filesystem;
 namespace dicom = planecast::dicom;
@@ -193,4 +196,86 @@ TEST(PeerDcm2pnm, AxialMiddleSliceEqualsDcm2pnmForEveryCtSeries) {
     if (fs::is_directory(kShared / "ct_philips_head_tilt_minus18p5")) {
         EXPECT_GE(sheared_compared, 4) << "the gantry-tilted series was not compared";
     }
+}
+
+namespace {
+
+// Grey values of an image, sorted: equal for two images that differ only by flips/transposes
+// (dcm2pnm writes the stored order, planecast the patient-oriented view).
+std::vector<int> sorted_values(const pio::Image& im) {
+    std::vector<int> v(im.u8.begin(), im.u8.end());
+    std::sort(v.begin(), v.end());
+    return v;
+}
+
+// planecast-window --file-window --slice K (view `view`) against dcm2pnm +Wi 1 on slice K's file.
+void expect_own_window(const fs::path& dir, const std::string& view, const fs::path& tmp,
+                       const char* label) {
+    dicom::ScanReport report;
+    const auto all = dicom::scan(dir, report);
+    const auto it = std::max_element(all.begin(), all.end(), [](const auto& a, const auto& b) {
+        return a.slices.size() < b.slices.size();
+    });
+    ASSERT_NE(it, all.end());
+    int differing = 0;
+    for (std::size_t k = 0; k < it->slices.size(); ++k) {
+        const auto& sl = it->slices[k];
+        if (sl.window_widths.empty()) continue;
+        const fs::path ours = tmp / "own.png", theirs = tmp / "own_dcm2pnm.png",
+                       first = tmp / "first.png";
+        ASSERT_EQ(run(quote(kApp) + " " + quote(dir) + " --series " + std::to_string(it->index) +
+                      " --file-window --view " + view + " --slice " + std::to_string(k) +
+                      " --out " + quote(ours)),
+                  0);
+        ASSERT_EQ(run("dcm2pnm +Wi 1 +F " + std::to_string(sl.frame + 1) + " +on " +
+                      quote(sl.file) + " " + quote(theirs) + " > /dev/null 2>&1"),
+                  0);
+        const auto a = pio::read_image(ours), b = pio::read_image(theirs);
+        EXPECT_EQ(sorted_values(a), sorted_values(b)) << label << " slice " << k;
+        // The series' first window would differ where the slice's own differs from it
+        const auto& s0 = it->slices.front();
+        if (sl.window_widths[0] != s0.window_widths[0] ||
+            sl.window_centers[0] != s0.window_centers[0]) {
+            ++differing;
+            char w[96];
+            std::snprintf(w, sizeof w, "%.17g,%.17g", s0.window_widths[0], s0.window_centers[0]);
+            ASSERT_EQ(run(quote(kApp) + " " + quote(dir) + " --series " +
+                          std::to_string(it->index) + " --window " + w + " --view " + view +
+                          " --slice " + std::to_string(k) + " --out " + quote(first)),
+                      0);
+            EXPECT_NE(sorted_values(pio::read_image(first)), sorted_values(b))
+                << label << " slice " << k << ": the first window gives the same image";
+        }
+    }
+    std::printf(
+        "[ peer ] %s: %zu slices, %d with a window other than the first slice's: each "
+        "equals dcm2pnm +Wi 1 on its own file\n",
+        label, it->slices.size(), differing);
+    EXPECT_GT(differing, 0) << label;
+}
+
+}  // namespace
+
+TEST(PeerDcm2pnm, FileWindowOfOneSliceIsThatSlicesOwn) {
+    if (run("command -v dcm2pnm > /dev/null 2>&1") != 0) GTEST_SKIP() << "dcm2pnm not installed";
+    if (run("command -v dcmodify > /dev/null 2>&1") != 0) GTEST_SKIP() << "dcmodify not installed";
+    const fs::path tmp = work_dir() / "own_window";
+    fs::create_directories(tmp / "study");
+    // A phantom study whose slices store WindowWidth 100 or 85 (as the GE series of issue 11)
+    const auto scene = planecast::phantom::parse_scene(
+        R"({"phantom": "head", "geometry": {"extent": [64, 64, 6], "spacing": [3.5, 3.5, 5]},
+            "storage": {"rescale_intercept": -1024}})",
+        "own-window", "own-window");
+    dicom::write_study(scene, tmp / "study", 2);
+    int n = 0;
+    for (const auto& e : fs::directory_iterator(tmp / "study")) {
+        std::string cmd("dcmodify -nb -m '(0028,1051)=");
+        cmd.append(n++ % 3 == 0 ? "85" : "100").append("' -m '(0028,1050)=40' ");
+        cmd.append(quote(e.path())).append(" > /dev/null 2>&1");
+        ASSERT_EQ(run(cmd), 0);
+    }
+    expect_own_window(tmp / "study", "axial", tmp, "phantom");
+    // shared/dicom's series with per-slice windows are J2K (no codec in DCMTK's free dcm2pnm)
+    // or Enhanced MR (dcm2pnm reads no Frame VOI LUT), so the phantom is the peer case here
+    fs::remove_all(tmp);
 }

@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "read_internal.hpp"
+#include "text_utf8.hpp"
 #include <dcmtk/config/osconfig.h>
 #include <dcmtk/dcmdata/dcdeftag.h>
 #include <dcmtk/dcmdata/dcfilefo.h>
@@ -159,6 +160,20 @@ std::string short_class_name(std::string name) {
     return name;
 }
 
+// Philips' private MRScaleSlope (2005,100E, FL; searched into sequences) when finite and > 0.
+std::optional<double> philips_scale_slope(DcmItem& item, bool search_into_sequences) {
+    const DcmTagKey tag(0x2005, 0x100E);
+    Float32 f = 0.0f;
+    Float64 d = 0.0;
+    double v = 0.0;
+    if (item.findAndGetFloat32(tag, f, 0, search_into_sequences).good())
+        v = f;
+    else if (item.findAndGetFloat64(tag, d, 0, search_into_sequences).good())
+        v = d;
+    if (std::isfinite(v) && v > 0.0) return v;
+    return std::nullopt;
+}
+
 // Geometry and rescale of one functional-group item (shared or per frame) into `f`.
 void read_functional_group(DcmItem& group, FrameHeader& f) {
     DcmItem* sub = nullptr;
@@ -172,6 +187,12 @@ void read_functional_group(DcmItem& group, FrameHeader& f) {
     if (group.findAndGetSequenceItem(DCM_PixelValueTransformationSequence, sub, 0).good() && sub) {
         if (auto s = get_double(*sub, DCM_RescaleSlope)) f.slope = *s;
         if (auto i = get_double(*sub, DCM_RescaleIntercept)) f.intercept = *i;
+    }
+    if (auto ss = philips_scale_slope(group, true)) f.philips_scale_slope = ss;
+    if (group.findAndGetSequenceItem(DCM_FrameVOILUTSequence, sub, 0).good() && sub) {
+        auto c = get_doubles(*sub, DCM_WindowCenter), w = get_doubles(*sub, DCM_WindowWidth);
+        if (!c.empty() && !w.empty())
+            f.window_centers = std::move(c), f.window_widths = std::move(w);
     }
     for (const auto& seq : {DCM_MRImageFrameTypeSequence, DCM_CTImageFrameTypeSequence})
         if (group.findAndGetSequenceItem(seq, sub, 0).good() && sub) {
@@ -239,15 +260,18 @@ FileHeader read_file_header(const fs::path& file) {
         throw Error(Errc::BadDicom, name + ": not DICOM (no SOPClassUID, no image tags)");
 
     // Metadata (de-identified by construction: only these tags are read)
+    // Every text value to UTF-8 per SpecificCharacterSet before it reaches any output
     SeriesMetadata& m = h.meta;
-    m.modality = get_string(ds, DCM_Modality);
-    m.description = get_string(ds, DCM_SeriesDescription);
-    m.manufacturer = get_string(ds, DCM_Manufacturer);
-    m.model = get_string(ds, DCM_ManufacturerModelName);
-    m.convolution_kernel = get_string(ds, DCM_ConvolutionKernel);
-    m.body_part = get_string(ds, DCM_BodyPartExamined);
-    m.image_type = get_string(ds, DCM_ImageType);
-    m.photometric = get_string(ds, DCM_PhotometricInterpretation);
+    TextToUtf8 text(get_string(ds, DCM_SpecificCharacterSet));
+    m.modality = text(get_string(ds, DCM_Modality));
+    m.description = text(get_string(ds, DCM_SeriesDescription));
+    m.manufacturer = text(get_string(ds, DCM_Manufacturer));
+    m.model = text(get_string(ds, DCM_ManufacturerModelName));
+    m.convolution_kernel = text(get_string(ds, DCM_ConvolutionKernel));
+    m.body_part = text(get_string(ds, DCM_BodyPartExamined));
+    m.image_type = text(get_string(ds, DCM_ImageType));
+    m.photometric = text(get_string(ds, DCM_PhotometricInterpretation));
+    h.text_problem = text.problem();
     m.sop_class_uid = h.sop_class_uid;
     m.kvp = get_double(ds, DCM_KVP);
     m.slice_thickness_mm = get_double(ds, DCM_SliceThickness);
@@ -371,6 +395,9 @@ FileHeader read_file_header(const fs::path& file) {
     base.pixel_spacing = get_array<2>(ds, DCM_PixelSpacing);
     base.slope = get_double(ds, DCM_RescaleSlope).value_or(1.0);
     base.intercept = get_double(ds, DCM_RescaleIntercept).value_or(0.0);
+    base.philips_scale_slope = philips_scale_slope(ds, false);
+    base.window_centers = m.window_centers;
+    base.window_widths = m.window_widths;
     DcmItem* shared = nullptr;
     if (ds.findAndGetSequenceItem(DCM_SharedFunctionalGroupsSequence, shared, 0).good() && shared) {
         h.enhanced = true;

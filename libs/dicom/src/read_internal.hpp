@@ -21,8 +21,10 @@ struct FrameHeader {
     std::optional<std::array<double, 6>> orientation;    ///< ImageOrientationPatient
     std::optional<std::array<double, 2>> pixel_spacing;  ///< row spacing, column spacing (mm)
     double slope = 1.0, intercept = 0.0;
-    bool slope_invalid = false;  ///< slope was 0 or non-finite
-    std::string frame_type;      ///< enhanced FrameType ("" otherwise)
+    bool slope_invalid = false;                         ///< slope was 0 or non-finite
+    std::string frame_type;                             ///< enhanced FrameType ("" otherwise)
+    std::vector<double> window_centers, window_widths;  ///< this frame's own VOI windows
+    std::optional<double> philips_scale_slope;          ///< (2005,100E) MRScaleSlope, > 0
 };
 
 /// Why a readable file is not part of any series (not an error).
@@ -48,6 +50,7 @@ struct FileHeader {
     std::vector<FrameHeader> frame_headers;     ///< size() == frames
     SkipKind skip = SkipKind::None;
     std::string skip_reason;
+    std::string text_problem;  ///< non-empty: some text could not be converted to UTF-8 (why)
 };
 
 /// An Error raised after the file's SeriesInstanceUID was read (so the series can say so).

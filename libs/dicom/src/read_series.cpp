@@ -109,7 +109,32 @@ bool decode_into(const SeriesInfo& s, core::Volume& vol, const ImportOptions& op
 
 }  // namespace
 
-ImportedSeries import_series(const SeriesInfo& s, const ImportOptions& opt) {
+namespace {
+
+// Philips MR: the private precise-float scale (dcm2niix's default) instead of the public rescale
+// when asked: FP = (stored · RS + RI) / (RS · SS) = stored / SS + RI / (RS · SS).
+bool philips(const SeriesInfo& s) {
+    return s.meta.manufacturer.find("Philips") != std::string::npos ||
+           s.meta.manufacturer.find("PHILIPS") != std::string::npos;
+}
+
+}  // namespace
+
+ImportedSeries import_series(const SeriesInfo& in, const ImportOptions& opt) {
+    const bool has_scale =
+        philips(in) && std::any_of(in.slices.begin(), in.slices.end(),
+                                   [](const SliceRef& sl) { return sl.philips_scale_slope; });
+    SeriesInfo floated;
+    if (has_scale && opt.philips_scaling == PhilipsScaling::Float) {
+        floated = in;
+        for (auto& sl : floated.slices)
+            if (sl.philips_scale_slope && sl.slope != 0.0) {
+                const double ss = *sl.philips_scale_slope;
+                sl.intercept = sl.intercept / (sl.slope * ss);
+                sl.slope = 1.0 / ss;
+            }
+    }
+    const SeriesInfo& s = floated.slices.empty() ? in : floated;
     if (s.kind != SeriesKind::ImageStack) {
         const std::string what =
             s.instance_files.empty() ? s.series_uid : s.instance_files.front().string();
@@ -150,6 +175,13 @@ ImportedSeries import_series(const SeriesInfo& s, const ImportOptions& opt) {
                                 0.0, junk, std::nullopt});
     out.series_uid = s.series_uid;
     out.orientation = s.orientation;
+    if (has_scale) out.philips_scaling = to_string(opt.philips_scaling);
+    out.slice_positions.reserve(s.slices.size());
+    for (const auto& sl : s.slices) {
+        out.slice_positions.push_back(sl.position);
+        out.slice_window_centers.push_back(sl.window_centers);
+        out.slice_window_widths.push_back(sl.window_widths);
+    }
     return out;
 }
 

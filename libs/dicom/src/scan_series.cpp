@@ -21,6 +21,8 @@ using detail::FileHeader;
 using detail::FrameHeader;
 
 constexpr double kPi = 3.14159265358979323846;
+// Largest lateral drift of a stack that is rounding, not shear (see build_series)
+constexpr double kShearToleranceMm = 0.2;
 
 std::string fmt(double v, int precision = 4) {
     std::ostringstream s;
@@ -122,8 +124,9 @@ bool expand_mosaic(const Item& it, SeriesInfo& s, Vec3 r, Vec3 c, Vec3& n, doubl
     s.rows = tr;
     s.columns = tc;
     for (int k = 0; k < count; ++k)
-        s.slices.push_back(
-            {h.file, it.frame, k, corner + n * (k * dz), it.fh.slope, it.fh.intercept});
+        s.slices.push_back({h.file, it.frame, k, corner + n * (k * dz), it.fh.slope,
+                            it.fh.intercept, h.meta.window_centers, h.meta.window_widths,
+                            std::nullopt});
     s.warnings.push_back({WarningKind::Mosaic,
                           "Siemens mosaic de-mosaiced into " + std::to_string(count) +
                               " slices of " + std::to_string(tr) + " x " + std::to_string(tc),
@@ -138,7 +141,9 @@ SeriesInfo build_series(const std::vector<Item>& items) {
     const auto& o = *items.front().fh.orientation;
     const auto& ps = *items.front().fh.pixel_spacing;
     const Vec3 r = core::normalized({o[0], o[1], o[2]});
-    const Vec3 c = core::normalized({o[3], o[4], o[5]});
+    Vec3 c = core::normalized({o[3], o[4], o[5]});
+    // Cosines stored with few decimals are a few 1e-6 off perpendicular: rounding, not geometry
+    if (std::abs(core::dot(r, c)) < 1e-4) c = core::normalized(c - core::dot(c, r) * r);
     Vec3 n = core::normalized(core::cross(r, c));
     s.meta = h0.meta;
     s.meta.frame_type = items.front().fh.frame_type;
@@ -157,6 +162,13 @@ SeriesInfo build_series(const std::vector<Item>& items) {
         invalid_slope = invalid_slope || it.fh.slope_invalid;
     }
     s.files = static_cast<std::int64_t>(files.size());
+    for (const auto& it : items)
+        if (!it.header->text_problem.empty()) {
+            s.warnings.push_back(
+                {WarningKind::TextNotConverted,
+                 it.header->file.filename().string() + ": " + it.header->text_problem});
+            break;
+        }
     if (invalid_slope)
         s.warnings.push_back({WarningKind::InvalidRescale,
                               "RescaleSlope 0 or invalid in at least one slice; slope 1 used"});
@@ -166,14 +178,17 @@ SeriesInfo build_series(const std::vector<Item>& items) {
     const bool mosaic = h0.mosaic && items.size() == 1;
     if (mosaic) {
         if (!expand_mosaic(items.front(), s, r, c, n, mosaic_dz)) {
-            s.slices.push_back({h0.file, 0, -1, *items.front().fh.position, 1.0, 0.0});
+            s.slices.push_back(
+                {h0.file, 0, -1, *items.front().fh.position, 1.0, 0.0, {}, {}, std::nullopt});
         }
     } else {
         if (h0.mosaic)
             s.warnings.push_back({WarningKind::Mosaic, "Siemens mosaic files stacked as 2-D"});
-        for (const auto& it : items)
-            s.slices.push_back(
-                {it.header->file, it.frame, -1, *it.fh.position, it.fh.slope, it.fh.intercept});
+        for (const auto& it : items) {
+            s.slices.push_back({it.header->file, it.frame, -1, *it.fh.position, it.fh.slope,
+                                it.fh.intercept, it.fh.window_centers, it.fh.window_widths,
+                                it.fh.philips_scale_slope});
+        }
     }
 
     // Sort by position on the slice normal (never by InstanceNumber or file name)
@@ -234,6 +249,14 @@ SeriesInfo build_series(const std::vector<Item>& items) {
         const Vec3 span = s.slices.back().position - s.slices.front().position;
         step = irregular ? core::normalized(span) * median(length)
                          : span / static_cast<double>(count - 1);
+        // Shear from the geometry: the last slice's drift off the first slice's normal. Stored
+        // decimals (DS, ≥ 1 decimal in practice) move each position by ≤ 0.05 mm per axis, so
+        // rounding drifts ≤ √3·0.1 ≈ 0.17 mm over any stack; below min(0.2 mm, half a pixel) it is
+        // no shear (and far below a voxel), and the stack axis is the normal itself
+        // (docs/dicom.md).
+        const double lateral = core::norm(span - core::dot(span, n) * n);
+        if (lateral <= std::min(kShearToleranceMm, 0.5 * std::min(ps[0], ps[1])))
+            step = n * (irregular ? med : core::dot(span, n) / static_cast<double>(count - 1));
         const double cosang = std::min(1.0, std::abs(core::dot(core::normalized(step), n)));
         const double tilt = std::acos(cosang) * 180.0 / kPi;
         if (tilt > 0.01) {
@@ -276,6 +299,9 @@ SeriesInfo listed_series(const std::vector<const FileHeader*>& files) {
         s.instance_files.push_back(h->file);
         merge_meta(s.meta, h->meta);
         frames += h->frames;
+        if (!h->text_problem.empty() && s.warnings.empty())
+            s.warnings.push_back({WarningKind::TextNotConverted,
+                                  h->file.filename().string() + ": " + h->text_problem});
     }
     s.files = static_cast<std::int64_t>(files.size());
     if (s.kind == SeriesKind::ColourImages) {
@@ -330,8 +356,14 @@ const char* to_string(WarningKind k) noexcept {
             return "single_slice";
         case WarningKind::JunkHighBits:
             return "junk_high_bits";
+        case WarningKind::TextNotConverted:
+            return "text_not_converted";
     }
     return "unknown";
+}
+
+const char* to_string(PhilipsScaling s) noexcept {
+    return s == PhilipsScaling::Float ? "float" : "display";
 }
 
 const char* to_string(SeriesKind k) noexcept {
@@ -463,7 +495,8 @@ std::vector<SeriesInfo> assemble_series(std::vector<FileHeader> headers, ScanRep
             s.files = 1;
             for (const auto& it : items)
                 s.slices.push_back({h.file, it.frame, -1, Vec3{0, 0, static_cast<double>(it.frame)},
-                                    it.fh.slope, it.fh.intercept});
+                                    it.fh.slope, it.fh.intercept, it.fh.window_centers,
+                                    it.fh.window_widths, it.fh.philips_scale_slope});
             s.geometry.extent = {h.columns, h.rows, static_cast<std::int64_t>(items.size())};
             s.orientation = "unknown";
             s.warnings.push_back({WarningKind::NoGeometry,

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0 — libs/dicom/src/sidecar_json.cpp: scan table, scan JSON and
 // the import sidecar. Only SeriesMetadata fields are written, so no patient tag can leak (no PHI).
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 
@@ -105,7 +106,7 @@ std::string scan_json(const std::vector<SeriesInfo>& series, const ScanReport& r
         j["skipped"].push_back({{"file", k.file.string()}, {"reason", k.reason}});
     j["notes"] = warnings_json(report.notes);
     j["files_seen"] = report.files_seen;
-    return j.dump(2) + "\n";
+    return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
 std::string sidecar_json(const ImportedSeries& im) {
@@ -117,14 +118,20 @@ std::string sidecar_json(const ImportedSeries& im) {
            {"metadata", meta_json(im.meta)},
            {"warnings", warnings_json(im.warnings)},
            {"generator", "planecast-import"}};
-    return j.dump(2) + "\n";
+    // Every slice's true position: planecast-resample --slice-offsets takes this file too
+    json positions = json::array();
+    for (const auto& p : im.slice_positions) positions.push_back(vec(p));
+    j["slice_positions_lps_mm"] = std::move(positions);
+    // Philips MR: which scaling the values carry (display = public rescale, float = private)
+    if (!im.philips_scaling.empty()) j["philips_scaling"] = im.philips_scaling;
+    return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
 std::string scan_table(const std::vector<SeriesInfo>& series, const ScanReport& report) {
     std::ostringstream o;
     o << "index  modality  files  size(cols x rows x slices)  spacing(mm)  orientation  "
          "description | transfer syntaxes | warnings\n";
-    for (const auto& s : series) {
+    const auto row = [&](const SeriesInfo& s) {
         if (s.kind != SeriesKind::ImageStack) {
             // Listed, never imported: what it is, which study, and why not
             o << s.index << "  " << (s.meta.modality.empty() ? "?" : s.meta.modality) << "  "
@@ -146,7 +153,7 @@ std::string scan_table(const std::vector<SeriesInfo>& series, const ScanReport& 
                     break;
                 }
             o << "\n";
-            continue;
+            return;
         }
         const auto& g = s.geometry;
         o << s.index << "  " << (s.meta.modality.empty() ? "?" : s.meta.modality) << "  " << s.files
@@ -159,6 +166,24 @@ std::string scan_table(const std::vector<SeriesInfo>& series, const ScanReport& 
         for (std::size_t i = 0; i < s.warnings.size(); ++i)
             o << (i ? "; " : " ") << to_string(s.warnings[i].kind) << ": " << s.warnings[i].message;
         o << "\n";
+    };
+    // Several studies: the rows grouped under one heading line per study (issue 11)
+    std::vector<std::string> studies;
+    for (const auto& s : series)
+        if (std::find(studies.begin(), studies.end(), s.study_uid) == studies.end())
+            studies.push_back(s.study_uid);
+    if (studies.size() <= 1) {
+        for (const auto& s : series) row(s);
+    } else {
+        for (const auto& uid : studies) {
+            const auto n = std::count_if(series.begin(), series.end(),
+                                         [&](const SeriesInfo& s) { return s.study_uid == uid; });
+            o << "study " << (uid.empty() ? std::string("(no StudyInstanceUID)") : uid) << ": " << n
+              << " series"
+              << "\n";
+            for (const auto& s : series)
+                if (s.study_uid == uid) row(s);
+        }
     }
     for (const auto& k : report.skipped) {
         const std::string f = k.file.string();

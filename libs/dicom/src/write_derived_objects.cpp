@@ -55,7 +55,7 @@ void put_u16(DcmItem& ds, const DcmTagKey& tag, Uint16 value, const fs::path& fi
 void put_common(DcmItem& ds, const SourceStudy& src, const DerivedOptions& o, const char* sop_class,
                 const std::string& sop_uid, const fs::path& file) {
     // SOP Common (C.12.1): the character set only when copied names may need it
-    if (o.copy_patient && !src.character_set.empty())
+    if ((o.copy_patient || src.character_set == "ISO_IR 192") && !src.character_set.empty())
         put(ds, DCM_SpecificCharacterSet, src.character_set, file);
     put(ds, DCM_SOPClassUID, sop_class, file);
     put(ds, DCM_SOPInstanceUID, sop_uid, file);

@@ -2,6 +2,7 @@
 // attributes a derived object needs from its source file, and the DCMTK version string.
 #include <string>
 
+#include "text_utf8.hpp"
 #include <dcmtk/config/osconfig.h>
 #include <dcmtk/dcmdata/dcdeftag.h>
 #include <dcmtk/dcmdata/dcfilefo.h>
@@ -31,24 +32,29 @@ SourceStudy read_source_study(const std::filesystem::path& file) {
     if (c.bad()) throw Error(Errc::BadDicom, file.string() + ": " + c.text());
     DcmDataset& ds = *ff.getDataset();
     SourceStudy s;
+    // Text as UTF-8 (SpecificCharacterSet converted); derived objects then say ISO_IR 192
+    const std::string charset = get(ds, DCM_SpecificCharacterSet);
+    detail::TextToUtf8 text(charset);
+    const auto t = [&](const DcmTagKey& tag) { return text(get(ds, tag)); };
     s.study_uid = get(ds, DCM_StudyInstanceUID);
     s.frame_of_reference_uid = get(ds, DCM_FrameOfReferenceUID);
     s.sop_class_uid = get(ds, DCM_SOPClassUID);
-    s.study_description = get(ds, DCM_StudyDescription);
-    s.series_description = get(ds, DCM_SeriesDescription);
-    s.protocol_name = get(ds, DCM_ProtocolName);
-    s.body_part = get(ds, DCM_BodyPartExamined);
-    s.modality = get(ds, DCM_Modality);
-    s.character_set = get(ds, DCM_SpecificCharacterSet);
-    s.phi_patient_name = get(ds, DCM_PatientName);
-    s.phi_patient_id = get(ds, DCM_PatientID);
-    s.phi_birth_date = get(ds, DCM_PatientBirthDate);
-    s.phi_sex = get(ds, DCM_PatientSex);
-    s.phi_study_date = get(ds, DCM_StudyDate);
-    s.phi_study_time = get(ds, DCM_StudyTime);
-    s.phi_accession = get(ds, DCM_AccessionNumber);
-    s.phi_study_id = get(ds, DCM_StudyID);
-    s.phi_referring = get(ds, DCM_ReferringPhysicianName);
+    s.study_description = t(DCM_StudyDescription);
+    s.series_description = t(DCM_SeriesDescription);
+    s.protocol_name = t(DCM_ProtocolName);
+    s.body_part = t(DCM_BodyPartExamined);
+    s.modality = t(DCM_Modality);
+    s.phi_patient_name = t(DCM_PatientName);
+    s.phi_patient_id = t(DCM_PatientID);
+    s.phi_birth_date = t(DCM_PatientBirthDate);
+    s.phi_sex = t(DCM_PatientSex);
+    s.phi_study_date = t(DCM_StudyDate);
+    s.phi_study_time = t(DCM_StudyTime);
+    s.phi_accession = t(DCM_AccessionNumber);
+    s.phi_study_id = t(DCM_StudyID);
+    s.phi_referring = t(DCM_ReferringPhysicianName);
+    s.character_set = text.non_ascii() ? "ISO_IR 192" : charset;
+    s.text_problem = text.problem();
     if (s.study_uid.empty())
         throw Error(Errc::BadDicom, file.string() + ": no StudyInstanceUID (0020,000D)");
     return s;

@@ -179,7 +179,7 @@ std::string build_html(const ReportData& d) {
     if (d.chosen) {
         const auto& s = d.series[*d.chosen];
         const auto& m = s.meta;
-        h << "<tr><th>reported series</th><td>#" << *d.chosen << ": series number "
+        h << "<tr><th>reported series</th><td>#" << s.index << ": series number "
           << (m.series_number ? std::to_string(*m.series_number) : string("—")) << ", "
           << esc(m.modality) << ", “" << esc(m.description) << "”</td></tr>"
           << "<tr><th>scanner</th><td>" << esc(m.manufacturer) << " " << esc(m.model)

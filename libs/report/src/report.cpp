@@ -179,6 +179,50 @@ std::optional<std::size_t> pick_series(const std::vector<dicom::SeriesInfo>& ser
     return best;
 }
 
+// A report covers exactly one study: the folder's series of the study `wanted` picks (its key
+// or StudyInstanceUID), all of them when there is only one; several studies and no choice, or
+// no such study, is a usage error listing every study on a line of its own.
+std::vector<dicom::SeriesInfo> select_study(std::vector<dicom::SeriesInfo> series,
+                                            const std::string& wanted, const fs::path& dir) {
+    std::vector<std::string> studies;
+    for (const auto& s : series)
+        if (std::find(studies.begin(), studies.end(), s.study_uid) == studies.end())
+            studies.push_back(s.study_uid);
+    const auto match = [&](const std::string& uid) {
+        return uid == wanted || pseudonym_key(uid) == wanted;
+    };
+    if (studies.size() <= 1 && (wanted.empty() || (!studies.empty() && match(studies[0]))))
+        return series;
+    const auto it = std::find_if(studies.begin(), studies.end(), match);
+    if (!wanted.empty() && it != studies.end()) {
+        std::vector<dicom::SeriesInfo> kept;
+        for (auto& s : series)
+            if (s.study_uid == *it) kept.push_back(std::move(s));
+        return kept;
+    }
+    std::string list;
+    for (const auto& uid : studies) {
+        std::vector<std::string> modalities;
+        std::size_t n = 0;
+        for (const auto& s : series) {
+            if (s.study_uid != uid) continue;
+            ++n;
+            const std::string m = s.meta.modality.empty() ? "?" : s.meta.modality;
+            if (std::find(modalities.begin(), modalities.end(), m) == modalities.end())
+                modalities.push_back(m);
+        }
+        list += "\n  " + pseudonym_key(uid) + ": " + std::to_string(n) + " series, ";
+        for (std::size_t i = 0; i < modalities.size(); ++i) list += (i ? "/" : "") + modalities[i];
+    }
+    throw Error(Errc::Usage,
+                dir.string() + ": " +
+                    (wanted.empty() ? "holds " + std::to_string(studies.size()) +
+                                          " studies; a report covers one: choose it with "
+                                          "--study KEY|UID"
+                                    : "--study " + wanted + ": no such study here") +
+                    list);
+}
+
 std::string chromium_version(const std::string& exe) {
     const std::string cmd = exe + " --version 2>/dev/null";
     std::string out;
@@ -193,13 +237,11 @@ std::string chromium_version(const std::string& exe) {
 
 // The image stages for one imported series; fills `d` as it goes
 void run_pipeline(const ReportOptions& o, dicom::ImportedSeries imported,
-                  const dicom::SeriesInfo& info, const fs::path& out, const fs::path& scratch,
+                  const dicom::SeriesInfo& /*info*/, const fs::path& out, const fs::path& scratch,
                   ReportData& d, Stopwatch& clock) {
     // Resample onto an orthogonal, patient-aligned grid (de-shear, regularise)
-    std::vector<core::Vec3> positions;
-    for (const auto& s : info.slices) positions.push_back(s.position);
-    volume::ResampleResult rs =
-        volume::resample_acquired_to_lps(std::move(imported.volume), positions, o.threads);
+    volume::ResampleResult rs = volume::resample_acquired_to_lps(
+        std::move(imported.volume), imported.slice_positions, o.threads);
     d.resample = rs.transform;
     d.resample_warnings = rs.warnings;
     d.resampled = true;
@@ -362,6 +404,7 @@ ReportResult make_report(const ReportOptions& o) {
     } catch (const Error& e) {
         failure = e;
     }
+    if (!failure) series = select_study(std::move(series), o.study, o.dicom_dir);
     for (auto& s : d.scan.skipped) {
         s.reason = scrub(s.reason, o.dicom_dir);
         s.file = s.file.lexically_relative(o.dicom_dir);  // names relative to the input folder
@@ -373,11 +416,14 @@ ReportResult make_report(const ReportOptions& o) {
     std::optional<std::size_t> chosen;
     if (!failure) {
         if (o.series) {
-            if (*o.series < 0 || *o.series >= static_cast<int>(series.size()))
+            // A scan index (the study's series keep their scan indices)
+            for (std::size_t i = 0; i < series.size(); ++i)
+                if (series[i].index == *o.series) chosen = i;
+            if (!chosen)
                 throw Error(Errc::Usage, "--series " + std::to_string(*o.series) +
-                                             ": the scan found " + std::to_string(series.size()) +
-                                             " series (indices from 0)");
-            chosen = static_cast<std::size_t>(*o.series);
+                                             ": the scan found no such series" +
+                                             (o.study.empty() ? "" : " in study " + o.study) +
+                                             " (indices from 0, see planecast-scan)");
         } else {
             chosen = pick_series(series);
         }

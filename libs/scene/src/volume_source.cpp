@@ -55,10 +55,8 @@ core::Volume load_scene_volume(const fs::path& path, int threads, std::vector<st
     dicom::ImportedSeries imported = dicom::import_series(info, io);
 
     // Resample onto an orthogonal, patient-aligned grid (de-shear gantry tilt, regularise gaps)
-    std::vector<core::Vec3> positions;
-    for (const auto& s : info.slices) positions.push_back(s.position);
-    volume::ResampleResult rs =
-        volume::resample_acquired_to_lps(std::move(imported.volume), positions, threads);
+    volume::ResampleResult rs = volume::resample_acquired_to_lps(std::move(imported.volume),
+                                                                 imported.slice_positions, threads);
 
     std::string note = path.string() + ": DICOM series " + std::to_string(info.index) + " (" +
                        std::to_string(info.slices.size()) + " slices";

@@ -578,16 +578,18 @@ std::optional<Spacing> parse_spacing(std::string_view text) noexcept {
     return s;
 }
 
-Stack stack_from_positions(Volume volume, const std::vector<Vec3>& positions) {
-    const Geometry& g = volume.geometry();
+std::vector<double> slice_offsets_from_positions(const Geometry& g,
+                                                 const std::vector<Vec3>& positions) {
     if (static_cast<std::int64_t>(positions.size()) != g.extent[2])
         throw Error(Errc::BadInput, "stack: " + std::to_string(positions.size()) +
                                         " slice positions for " + std::to_string(g.extent[2]) +
                                         " slices");
     const Vec3 c2 = core::normalized(g.direction.column(2));
-    const double tol = 0.1 * std::min(g.spacing[0], g.spacing[1]);
-    Stack s;
-    s.slice_offsets_mm.reserve(positions.size());
+    // Half a pixel: above what rounding of stored positions reaches (docs/dicom.md), below
+    // anything visible
+    const double tol = 0.5 * std::min(g.spacing[0], g.spacing[1]);
+    std::vector<double> offsets;
+    offsets.reserve(positions.size());
     for (std::size_t k = 0; k < positions.size(); ++k) {
         const Vec3 d = positions[k] - g.origin;
         const double o = core::dot(d, c2);
@@ -595,8 +597,14 @@ Stack stack_from_positions(Volume volume, const std::vector<Vec3>& positions) {
             throw Error(Errc::BadInput, "stack: slice " + std::to_string(k) + " lies " +
                                             fmt(core::norm(d - o * c2)) +
                                             " mm off the stack's slice axis");
-        s.slice_offsets_mm.push_back(o);
+        offsets.push_back(o);
     }
+    return offsets;
+}
+
+Stack stack_from_positions(Volume volume, const std::vector<Vec3>& positions) {
+    Stack s;
+    s.slice_offsets_mm = slice_offsets_from_positions(volume.geometry(), positions);
     s.volume = std::move(volume);
     return s;
 }

@@ -1,15 +1,21 @@
 // SPDX-License-Identifier: Apache-2.0 — libs/volume/src/volume_io_itk.cpp: NRRD / NIfTI / MetaImage
 // reading and writing through ITK's ImageFileReader/Writer (the one ITK IO translation unit).
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <fstream>
+#include <optional>
+#include <sstream>
 #include <string>
 #include <system_error>
 
 #include "itk_bridge.hpp"
+#include "nifti_sform.hpp"
 #include <itkImage.h>
 #include <itkImageFileReader.h>
 #include <itkImageFileWriter.h>
+#include <itkMetaDataObject.h>
 #include <itkMetaImageIO.h>
 #include <itkNiftiImageIO.h>
 #include <itkNrrdImageIO.h>
@@ -64,14 +70,22 @@ Extension output_extension(const fs::path& path) {
 }
 
 template <class T>
-core::Volume read_as(const fs::path& path, itk::ImageIOBase* io) {
+core::Volume read_as(const fs::path& path, itk::ImageIOBase* io, std::string* offsets,
+                     const std::optional<core::Geometry>& sform) {
     using Image = itk::Image<T, 3>;
     auto reader = itk::ImageFileReader<Image>::New();
     reader->SetImageIO(io);
     reader->SetFileName(path.string());
     reader->Update();
     const Image* image = reader->GetOutput();
+    if (offsets) {
+        std::string value;
+        if (itk::ExposeMetaData<std::string>(image->GetMetaDataDictionary(), kSliceOffsetsKey,
+                                             value))
+            *offsets = value;
+    }
     core::Geometry g = detail::geometry_of(*image);
+    if (sform && sform->extent == g.extent) g = *sform;  // a sheared NIfTI sform wins
     core::validate(g, path.string());
     core::Volume v = [&] {
         if constexpr (std::is_same_v<T, std::int16_t>)
@@ -88,7 +102,8 @@ core::Volume read_as(const fs::path& path, itk::ImageIOBase* io) {
 }
 
 template <class T>
-void write_as(const fs::path& temp, itk::ImageIOBase* io, const core::Volume& volume) {
+void write_as(const fs::path& temp, itk::ImageIOBase* io, const core::Volume& volume,
+              const std::string& offsets) {
     using Image = itk::Image<T, 3>;
     const T* data = nullptr;
     if constexpr (std::is_same_v<T, std::int16_t>)
@@ -96,6 +111,9 @@ void write_as(const fs::path& temp, itk::ImageIOBase* io, const core::Volume& vo
     else
         data = volume.float32().data();
     typename Image::Pointer image = detail::wrap<T>(volume.geometry(), data);
+    if (!offsets.empty())
+        itk::EncapsulateMetaData<std::string>(image->GetMetaDataDictionary(), kSliceOffsetsKey,
+                                              offsets);
     auto writer = itk::ImageFileWriter<Image>::New();
     writer->SetImageIO(io);
     writer->SetInput(image);
@@ -113,7 +131,9 @@ extern "C" __attribute__((weak)) const char* __lsan_default_suppressions() {
     return "leak:libITKNrrdIO\n";
 }
 
-core::Volume read_volume(const fs::path& path) {
+namespace {
+
+core::Volume read_impl(const fs::path& path, std::string* offsets) {
     // Existence and readability first, so the message says what is wrong with the path
     std::error_code ec;
     if (!fs::exists(path, ec)) throw Error(Errc::InputMissing, path.string() + ": no such file");
@@ -156,37 +176,106 @@ core::Volume read_volume(const fs::path& path) {
         if (voxels > core::kMaxVoxels)
             throw Error(Errc::LimitExceeded,
                         path.string() + ": more than 2^31 voxels, refused before reading");
+        std::optional<core::Geometry> sform;
+        if (dynamic_cast<itk::NiftiImageIO*>(io.GetPointer()))
+            sform = detail::sheared_sform_geometry(path);
         if (io->GetComponentType() == itk::IOComponentEnum::SHORT)
-            return read_as<std::int16_t>(path, io);
-        return read_as<float>(path, io);
+            return read_as<std::int16_t>(path, io, offsets, sform);
+        return read_as<float>(path, io, offsets, sform);
     } catch (const itk::ExceptionObject& e) {
         throw Error(Errc::BadInput, path.string() + ": cannot read volume: " +
                                         detail::one_line(e.GetDescription()));
     }
 }
 
-void write_volume(const fs::path& path, const core::Volume& volume) {
+// Largest distance of a slice from the even grid k · spacing[2], mm.
+double max_offset_deviation(const core::Geometry& g, const std::vector<double>& offsets) {
+    double worst = 0.0;
+    for (std::size_t k = 0; k < offsets.size(); ++k)
+        worst = std::max(worst, std::abs(offsets[k] - static_cast<double>(k) * g.spacing[2]));
+    return worst;
+}
+
+void write_impl(const fs::path& path, const core::Volume& volume,
+                const std::vector<double>& offsets) {
     const Extension ext = output_extension(path);
     core::validate(volume.geometry(), path.string());
-    // ITK 5.2 writes a sheared grid's qform as the nearest rotation and reads the qform back,
-    // so a tilted stack would come back silently rotated (measured: 15° tilt → 7.5° rotation).
-    if (ext.format == Format::Nifti && !volume.geometry().is_orthonormal(1e-6))
-        throw Error(Errc::Unsupported,
-                    path.string() +
-                        ": NIfTI through ITK cannot keep a sheared (gantry-tilt) grid; write "
-                        ".nrrd or .mha, or resample to an orthogonal grid first");
+    std::string offsets_text;
+    if (!offsets.empty()) {
+        const core::Geometry& g = volume.geometry();
+        if (static_cast<std::int64_t>(offsets.size()) != g.extent[2])
+            throw Error(Errc::BadInput, path.string() + ": " + std::to_string(offsets.size()) +
+                                            " slice offsets for " + std::to_string(g.extent[2]) +
+                                            " slices");
+        if (ext.format == Format::Nifti) {
+            if (max_offset_deviation(g, offsets) > 0.1 * g.spacing[2])
+                throw Error(Errc::Unsupported,
+                            path.string() +
+                                ": NIfTI cannot keep an unevenly spaced stack's slice positions; "
+                                "write .nrrd or .mha (they carry them), or planecast-resample "
+                                "the series to a regular grid first");
+        } else if (offsets_needed(g, offsets)) {
+            std::ostringstream text;
+            for (std::size_t k = 0; k < offsets.size(); ++k) {
+                char b[40];
+                std::snprintf(b, sizeof b, "%.17g", offsets[k]);
+                text << (k ? " " : "") << b;
+            }
+            offsets_text = text.str();
+        }
+    }
     core::AtomicOutput out(path, ext.text);
     try {
         auto io = make_io(ext.format);
         if (volume.type() == core::VoxelType::Int16)
-            write_as<std::int16_t>(out.temp_path(), io, volume);
+            write_as<std::int16_t>(out.temp_path(), io, volume, offsets_text);
         else
-            write_as<float>(out.temp_path(), io, volume);
+            write_as<float>(out.temp_path(), io, volume, offsets_text);
+        // ITK 5.2 writes a sheared grid's qform as the nearest rotation and reads the qform back
+        // (measured: 15° tilt → 7.5° rotation); NIfTI's sform holds any affine, so the NIfTI
+        // library sets the sheared sform and the closest orthogonal qform (as dcm2niix does)
+        if (ext.format == Format::Nifti && !volume.geometry().is_orthonormal(1e-6))
+            detail::write_sheared_sform(out.temp_path(), volume.geometry());
     } catch (const itk::ExceptionObject& e) {
         throw Error(Errc::WriteFailed, path.string() + ": cannot write volume: " +
                                            detail::one_line(e.GetDescription()));
     }
     out.commit();
+}
+
+}  // namespace
+
+bool offsets_needed(const core::Geometry& g, const std::vector<double>& offsets) noexcept {
+    return !offsets.empty() && max_offset_deviation(g, offsets) > 1e-3;
+}
+
+core::Volume read_volume(const fs::path& path) { return read_impl(path, nullptr); }
+
+VolumeFile read_volume_file(const fs::path& path) {
+    VolumeFile f;
+    std::string text;
+    f.volume = read_impl(path, &text);
+    if (text.empty()) return f;
+    std::istringstream in(text);
+    double o = 0.0;
+    while (in >> o) {
+        if (!std::isfinite(o)) break;
+        f.slice_offsets_mm.push_back(o);
+    }
+    if (!in.eof() ||
+        static_cast<std::int64_t>(f.slice_offsets_mm.size()) != f.volume.geometry().extent[2])
+        throw Error(Errc::BadInput, path.string() + ": field " + kSliceOffsetsKey +
+                                        " is not one finite offset (mm) per slice");
+    return f;
+}
+
+void write_volume(const fs::path& path, const core::Volume& volume) {
+    write_impl(path, volume, {});
+}
+
+void write_volume(const fs::path& path, const core::Volume& volume,
+                  const std::vector<double>& slice_offsets_mm) {
+    write_impl(path, volume, slice_offsets_mm);
 }
 
 }  // namespace planecast::volume

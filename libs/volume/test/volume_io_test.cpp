@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0 — libs/volume/test/volume_io_test.cpp: NRRD / NIfTI / MHA
 // round trips of voxels and LPS geometry, sheared directions, atomic writes and error messages.
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -189,16 +192,68 @@ TEST(VolumeIo, FailedWriteLeavesNoFile) {
     fs::remove_all(dir);
 }
 
-TEST(VolumeIo, RefusesShearedGridInNiftiRatherThanRotatingIt) {
+TEST(VolumeIo, KeepsShearedGridInNiftiAsSformWithClosestOrthogonalQform) {
+    // Issue 11 point 4: NIfTI's sform holds the sheared affine (RAS), the qform the closest
+    // orthogonal frame; read_volume reads the sform back (ITK alone would read the qform)
     const fs::path dir = temp_dir();
-    try {
-        planecast::volume::write_volume(dir / "s.nii.gz", ramp_int16(sheared_geometry()));
-        FAIL() << "no error";
-    } catch (const Error& e) {
-        EXPECT_EQ(e.code(), Errc::Unsupported);
-        EXPECT_NE(std::string(e.what()).find("s.nii.gz"), std::string::npos);
+    for (const char* ext : {".nii", ".nii.gz"}) {
+        SCOPED_TRACE(ext);
+        const fs::path file = dir / (std::string("s") + ext);
+        const Volume in = ramp_int16(sheared_geometry());
+        planecast::volume::write_volume(file, in);
+        const Volume out = planecast::volume::read_volume(file);
+        expect_same_geometry(in.geometry(), out.geometry(), 1e-5);
+        EXPECT_FALSE(out.geometry().is_orthonormal(1e-3));
+        ASSERT_EQ(out.int16().size(), in.int16().size());
+        EXPECT_TRUE(std::equal(in.int16().begin(), in.int16().end(), out.int16().begin()));
+        if (std::string(ext) != ".nii") continue;
+        // Header bytes: qform_code 252, sform_code 254 (shorts); quatern_b/c/d 256..264;
+        // srow_x/y/z 280..(float[4] each)
+        std::ifstream f(file, std::ios::binary);
+        char h[348];
+        f.read(h, sizeof h);
+        ASSERT_TRUE(f.good());
+        short qcode = 0, scode = 0;
+        float srow[12], quat[3];
+        std::memcpy(&qcode, h + 252, 2);
+        std::memcpy(&scode, h + 254, 2);
+        std::memcpy(quat, h + 256, sizeof quat);
+        std::memcpy(srow, h + 280, sizeof srow);
+        EXPECT_EQ(qcode, 1);
+        EXPECT_EQ(scode, 1);
+        const auto& g = in.geometry();
+        const double ras[3] = {-1, -1, 1};
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c)
+                EXPECT_NEAR(srow[4 * r + c], ras[r] * g.direction(r, c) * g.spacing[c], 1e-5);
+        // The qform is the closest orthogonal frame: its k axis bisects the sheared k axis
+        // and the slice normal (7.5° from each for a 15° shear)
+        float qfac = 1.0f;
+        std::memcpy(&qfac, h + 76, 4);  // pixdim[0]
+        const double b = quat[0], c = quat[1], d = quat[2];
+        const double a = std::sqrt(std::max(0.0, 1.0 - b * b - c * c - d * d));
+        const double q = qfac < 0 ? -1.0 : 1.0;
+        const double k[3] = {q * 2 * (b * d + a * c), q * 2 * (c * d - a * b),
+                             q * (a * a + d * d - c * c - b * b)};
+        double col[3][3];
+        for (int r = 0; r < 3; ++r)
+            for (int cc = 0; cc < 3; ++cc) col[cc][r] = srow[4 * r + cc];
+        const auto unit = [](const double* v) {
+            const double l = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+            return std::array<double, 3>{v[0] / l, v[1] / l, v[2] / l};
+        };
+        const auto k2 = unit(col[2]);
+        const double nrm[3] = {col[0][1] * col[1][2] - col[0][2] * col[1][1],
+                               col[0][2] * col[1][0] - col[0][0] * col[1][2],
+                               col[0][0] * col[1][1] - col[0][1] * col[1][0]};
+        const auto nn = unit(nrm);
+        const auto deg = [&](const std::array<double, 3>& u) {
+            return std::acos(std::min(1.0, std::abs(u[0] * k[0] + u[1] * k[1] + u[2] * k[2]))) *
+                   180.0 / M_PI;
+        };
+        EXPECT_NEAR(deg(k2), 7.5, 0.05);
+        EXPECT_NEAR(deg(nn), 7.5, 0.05);
     }
-    EXPECT_TRUE(fs::is_empty(dir));
     fs::remove_all(dir);
 }
 

@@ -16,7 +16,10 @@ namespace planecast::dicom {
 struct SourceStudy {
     std::string study_uid, frame_of_reference_uid, sop_class_uid;
     std::string study_description, series_description, protocol_name, body_part, modality;
-    std::string character_set;  ///< SpecificCharacterSet of the source (for copied names)
+    /// SpecificCharacterSet of the copied names: the source's, or "ISO_IR 192" when its text
+    /// was converted to UTF-8 (every string here is UTF-8).
+    std::string character_set;
+    std::string text_problem;  ///< non-empty: some text was not convertible (U+FFFD shown)
     std::string phi_patient_name, phi_patient_id, phi_birth_date, phi_sex;
     std::string phi_study_date, phi_study_time, phi_accession, phi_study_id, phi_referring;
 };

@@ -32,6 +32,7 @@ enum class WarningKind {
     Mosaic,             ///< Siemens mosaic de-mosaiced (count = tiles) or not supported
     SingleSlice,        ///< one slice: slice spacing from SliceThickness (or 1 mm)
     JunkHighBits,       ///< bits set outside BitsStored were masked off; count = samples
+    TextNotConverted,   ///< text not convertible to UTF-8 per SpecificCharacterSet: U+FFFD shown
 };
 const char* to_string(WarningKind k) noexcept;
 
@@ -86,6 +87,12 @@ struct SliceRef {
     std::int32_t tile = -1;               ///< mosaic tile index, -1 when not a mosaic
     core::Vec3 position;                  ///< LPS mm of its first pixel
     double slope = 1.0, intercept = 0.0;  ///< rescale to HU / real-world value
+    /// This image's own WindowCenter/WindowWidth values (its file's, or its frame's Frame VOI
+    /// LUT); slices of one series may differ (a viewer shows each with its own).
+    std::vector<double> window_centers, window_widths;
+    /// Philips MR private MRScaleSlope (2005,100E) when present (> 0): the precise-float scale
+    /// ImportOptions::philips_scaling Float applies.
+    std::optional<double> philips_scale_slope;
 };
 
 /// What a series entry of scan() holds. Only ImageStack entries can become a volume; the
@@ -151,11 +158,26 @@ struct ImportedSeries {
     std::vector<Warning> warnings;
     std::string series_uid;
     std::string orientation;
+    /// LPS mm of every slice's voxel (0,0) in k order (ImagePositionPatient): the true positions
+    /// of an unevenly spaced stack, for volume::stack_from_positions() and the sidecar.
+    std::vector<core::Vec3> slice_positions;
+    /// Every slice's own file windows in k order (SliceRef::window_centers / window_widths).
+    std::vector<std::vector<double>> slice_window_centers, slice_window_widths;
+    /// The Philips scaling applied: "display" or "float"; empty when the series has no Philips
+    /// private scale (then the public rescale is the only one).
+    std::string philips_scaling;
 };
+
+/// Philips MR values: Display = the public rescale (RescaleSlope/Intercept, what the scanner
+/// displays; the default), Float = Philips' precise floating-point value (stored · RS + RI) /
+/// (RS · SS) with SS the private MRScaleSlope (2005,100E), as dcm2niix writes by default.
+enum class PhilipsScaling { Display, Float };
+const char* to_string(PhilipsScaling s) noexcept;
 
 struct ImportOptions {
     int threads = 0;              ///< 0 = default
     double padding_hu = -1024.0;  ///< value for PixelPaddingValue voxels
+    PhilipsScaling philips_scaling = PhilipsScaling::Display;
 };
 
 /// Decodes every slice of `series` in parallel. Throws Error{BadDicom} naming the file for

@@ -37,12 +37,15 @@ struct ReportOptions {
     std::optional<std::filesystem::path> dicom_out;  ///< SC + Encapsulated PDF, atomically
     Region region = Region::Auto;
     std::optional<int> series;  ///< scan index of the series to report; default: the largest CT
-    bool pdf = false;           ///< report.pdf through headless Chromium (implied by dicom_out)
-    bool show_phi = false;      ///< print the patient identity and copy it into DICOM outputs
-    int render_size = 256;      ///< volume renders: width = height (pixels)
-    int montage_planes = 9;     ///< planes per window montage
-    bool bench = true;          ///< run the accuracy/time sweep (planecast::bench)
-    int bench_size = 128;       ///< bench renders: width = height
+    /// The study to report when the folder holds several: its pseudonymous key (PC-...) or its
+    /// StudyInstanceUID. A report covers exactly one study; several and none chosen is refused.
+    std::string study;
+    bool pdf = false;        ///< report.pdf through headless Chromium (implied by dicom_out)
+    bool show_phi = false;   ///< print the patient identity and copy it into DICOM outputs
+    int render_size = 256;   ///< volume renders: width = height (pixels)
+    int montage_planes = 9;  ///< planes per window montage
+    bool bench = true;       ///< run the accuracy/time sweep (planecast::bench)
+    int bench_size = 128;    ///< bench renders: width = height
     std::vector<double> bench_steps{1.0, 0.5, 0.25};  ///< mm
     int bench_repeat = 3;
     std::string chromium = "chromium";  ///< executable used for the PDF

@@ -45,8 +45,12 @@ struct Stack {
 
 /// Builds a Stack from the LPS position of every slice's voxel (0,0) (DICOM
 /// ImagePositionPatient, in k order): offsets are the positions projected on direction column 2.
-/// Throws Error{BadInput} when a position is off that line by more than 1 % of the spacing.
+/// Throws Error{BadInput} when a position is off that line by more than half the smallest pixel
+/// spacing (rounding of stored positions stays below that; docs/dicom.md).
 Stack stack_from_positions(core::Volume volume, const std::vector<core::Vec3>& positions);
+/// The offsets alone (same rule and errors), e.g. for write_volume() to keep in the file.
+std::vector<double> slice_offsets_from_positions(const core::Geometry& geometry,
+                                                 const std::vector<core::Vec3>& positions);
 
 struct ResampleOptions {
     Spacing spacing;

@@ -68,6 +68,8 @@ public:
     int height() const noexcept { return m_height; }
     double pixel_mm() const noexcept { return m_pixel_mm; }
     bool on_grid() const noexcept { return m_on_grid; }
+    /// Unit LPS normal of the planes (plane_mm() is measured along it).
+    const core::Vec3& normal() const noexcept { return m_normal; }
 
     /// The plane index for a selection; Error{Usage} naming `what` when outside the volume.
     double resolve(const SliceSelect& s) const;
