@@ -37,8 +37,11 @@ struct ReportOptions {
     std::optional<std::filesystem::path> dicom_out;  ///< SC + Encapsulated PDF, atomically
     Region region = Region::Auto;
     std::optional<int> series;  ///< scan index of the series to report; default: the largest CT
-    bool pdf = false;           ///< report.pdf through headless Chromium (implied by dicom_out)
-    bool show_phi = false;      ///< print the patient identity and copy it into DICOM outputs
+    /// The study to report when the folder holds several: its pseudonymous key (PC-...) or its
+    /// StudyInstanceUID. A report covers exactly one study; several and none chosen is refused.
+    std::string study;
+    bool pdf = false;       ///< report.pdf through headless Chromium (implied by dicom_out)
+    bool show_phi = false;  ///< print the patient identity and copy it into DICOM outputs
     /// Write into an existing non-empty folder that is not a previous report of the same kind:
     /// files of the same names are replaced, every other file is kept.
     bool force = false;
