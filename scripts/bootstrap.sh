@@ -14,6 +14,9 @@ packages=(
   clang-format                            # formatting check (hygiene test)
   gnuplot-nox                             # plots of planecast-bench (libs/bench)
   chromium poppler-utils                  # planecast-report: headless PDF/screenshot, pdftoppm/pdftotext
+  pybind11-dev python3-dev python3-numpy  # the planecast Python module (python/, docs/python.md)
+  python3-pytest python3-nibabel          # its pytest suite and nibabel interop
+  python3-matplotlib python3-pil          # docs/python.md example session; PNG reading in tests
 )
 
 missing=()

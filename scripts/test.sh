@@ -13,7 +13,8 @@ ctest --test-dir "$root/build" --output-on-failure --parallel "$jobs" --timeout 
 
 echo "== build (ASan + UBSan)"
 "$root/scripts/build.sh" "$root/build-asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DPLANECAST_SANITIZE="address;undefined" -DPLANECAST_BUILD_BENCHMARKS=OFF
+  -DPLANECAST_SANITIZE="address;undefined" -DPLANECAST_BUILD_BENCHMARKS=OFF \
+  -DPLANECAST_BUILD_PYTHON=OFF
 echo "== tests (ASan + UBSan, label fast)"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir "$root/build-asan" --output-on-failure --parallel "$jobs" -L fast --timeout 900

@@ -2,7 +2,7 @@
 # OpenImageIO; its CMake package is broken on Debian 12, so pkg-config it (STYLE §2).
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 planecast_add_module(imageio
-  SOURCES src/image.cpp
+  SOURCES src/image.cpp src/render_image.cpp
   DEPS planecast::core
   PRIVATE_DEPS PkgConfig::OIIO
   TEST_SOURCES test/image_test.cpp)

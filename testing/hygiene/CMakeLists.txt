@@ -7,7 +7,7 @@ set_tests_properties(hygiene.PublicHeadersIncludeNoThirdPartyLibrary PROPERTIES 
 find_program(CLANG_FORMAT NAMES clang-format clang-format-14)
 if(CLANG_FORMAT)
   add_test(NAME hygiene.SourcesAreClangFormatted
-           COMMAND sh -c "find libs apps testing data-synthetic -name '*.cpp' -o -name '*.hpp' | xargs ${CLANG_FORMAT} --dry-run --Werror"
+           COMMAND sh -c "find libs apps testing data-synthetic python -name '*.cpp' -o -name '*.hpp' | xargs ${CLANG_FORMAT} --dry-run --Werror"
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(hygiene.SourcesAreClangFormatted PROPERTIES LABELS fast)
 endif()

@@ -1,0 +1,16 @@
+// SPDX-License-Identifier: Apache-2.0 — planecast/imageio/render_image.hpp: a rendered linear,
+// premultiplied float RGBA buffer as the image planecast-render writes (and the Python module).
+#pragma once
+
+#include <span>
+
+#include <planecast/imageio/image.hpp>
+
+namespace planecast::imageio {
+
+/// `rgba` is width·height·4 linear premultiplied floats, top row first. PixelType::U8 gives
+/// un-premultiplied sRGB 8-bit RGBA (for PNG); PixelType::F32 a copy (premultiplied linear, EXR).
+/// Throws Error{Usage} for U16 or a buffer of the wrong size.
+Image render_to_image(std::span<const float> rgba, int width, int height, PixelType type);
+
+}  // namespace planecast::imageio

@@ -1,0 +1,44 @@
+// SPDX-License-Identifier: Apache-2.0 — libs/imageio/src/render_image.cpp: render buffer → Image
+// (moved from apps/render so that the app and the Python module write the same bytes).
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include <planecast/core/error.hpp>
+#include <planecast/imageio/render_image.hpp>
+
+namespace planecast::imageio {
+namespace {
+
+float srgb(float linear) {
+    const float c = std::clamp(linear, 0.0f, 1.0f);
+    return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+}
+
+}  // namespace
+
+Image render_to_image(std::span<const float> rgba, int width, int height, PixelType type) {
+    if (type == PixelType::U16)
+        throw Error(Errc::Usage, "a rendered image is written as 8-bit sRGB or float");
+    const std::size_t n = static_cast<std::size_t>(std::max(width, 0)) *
+                          static_cast<std::size_t>(std::max(height, 0));
+    if (width < 1 || height < 1 || rgba.size() != 4 * n)
+        throw Error(Errc::Usage, "a rendered image needs width x height x 4 floats");
+    const bool png = type == PixelType::U8;
+    Image im = Image::make(width, height, 4, type);
+    for (std::size_t i = 0; i < n; ++i) {
+        const float* p = &rgba[4 * i];
+        if (!png) {
+            std::copy(p, p + 4, &im.f32[4 * i]);
+            continue;
+        }
+        const float a = p[3], inv = a > 0.0f ? 1.0f / a : 0.0f;
+        for (int c = 0; c < 3; ++c)
+            im.u8[4 * i + c] = static_cast<std::uint8_t>(std::lround(255.0f * srgb(p[c] * inv)));
+        im.u8[4 * i + 3] =
+            static_cast<std::uint8_t>(std::lround(255.0f * std::clamp(a, 0.0f, 1.0f)));
+    }
+    return im;
+}
+
+}  // namespace planecast::imageio

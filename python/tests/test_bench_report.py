@@ -1,0 +1,72 @@
+# SPDX-License-Identifier: Apache-2.0 — bench and report through Python against their apps.
+import json
+import os
+
+import pytest
+
+import planecast
+from conftest import WORK, app
+
+
+@pytest.fixture(scope="module")
+def scene(study):
+    d = os.path.join(WORK, "bench")
+    os.makedirs(d, exist_ok=True)
+    vol = os.path.join(d, "v.nrrd")
+    if not os.path.exists(vol):
+        v = planecast.resample(planecast.import_series(study("heart-small")), orient="lps")
+        v.write(vol)
+    path = os.path.join(d, "tiny.json")
+    with open(path, "w") as f:
+        json.dump({"volume": "v.nrrd", "transfer_function": "CT-Bone",
+                   "image": {"width": 40, "height": 40}}, f)
+    return path
+
+
+def errors(results):
+    return [(p["sampler"], p["plane_family"], p["step_mm"], p["threads"], p["error"])
+            for p in results["points"]]
+
+
+def test_bench_equals_planecast_bench(scene, tmp):
+    opts = dict(samplers="trilinear,plane", steps="1,0.5", threads="1", repeat=1)
+    out = os.path.join(tmp, "app")
+    app("bench", "--scene", scene, "--out", out, "--samplers", opts["samplers"], "--steps",
+        opts["steps"], "--threads", opts["threads"], "--repeat", 1, "--no-plots")
+    with open(os.path.join(out, "results.json")) as f:
+        ref = json.load(f)
+    mine = planecast.bench(None, scene, samplers=["trilinear", "plane"], steps=[1, 0.5],
+                           threads=[1], repeat=1, out=os.path.join(tmp, "py"))
+    assert mine["complete"] is True
+    assert len(mine["points"]) == 4
+    assert errors(mine) == errors(ref)
+    assert os.path.exists(os.path.join(tmp, "py", "results.csv"))
+    # a Volume given from Python: the same voxels, the same errors; no output folder kept
+    vol = planecast.read(os.path.join(os.path.dirname(scene), "v.nrrd"))
+    again = planecast.bench(vol, scene, samplers=("trilinear", "plane"), steps=(1, 0.5),
+                            threads=(1,), repeat=1)
+    assert errors(again) == errors(ref)
+    with pytest.raises(planecast.Error) as ei:
+        planecast.bench(None, scene, samplers=["cubic"])
+    r = app("bench", "--scene", scene, "--out", os.path.join(tmp, "x"), "--samplers", "cubic",
+            check=False)
+    assert r.error_line() == "planecast-bench: %s" % ei.value and r.code == ei.value.code
+
+
+def test_report_equals_planecast_report(study, tmp):
+    folder = study("head-small")
+    args = dict(size=48, planes=4, bench=False)
+    res = planecast.report(folder, os.path.join(tmp, "py"), **args)
+    r = app("report", folder, "--out", os.path.join(tmp, "app"), "--size", 48, "--planes", 4,
+            "--no-bench")
+    first = r.stdout.splitlines()[0]
+    assert first == "study %s: region %s (%s)" % (res["key"], res["region"],
+                                                   res["region_explanation"])
+    assert "%d files" % len(res["outputs"]) in r.stdout.splitlines()[1]
+    assert sorted(os.listdir(os.path.join(tmp, "py"))) == sorted(
+        os.listdir(os.path.join(tmp, "app")))
+    assert "report.html" in res["outputs"]
+    with pytest.raises(planecast.Error) as ei:
+        planecast.report(folder, os.path.join(tmp, "bad"), region="knee")
+    r = app("report", folder, "--out", os.path.join(tmp, "bad"), "--region", "knee", check=False)
+    assert r.error_line() == "planecast-report: %s" % ei.value and r.code == ei.value.code
