@@ -32,8 +32,9 @@ def to_nibabel(volume):
     import nibabel
 
     img = nibabel.Nifti1Image(volume.array.transpose(2, 1, 0), volume.affine_ras)
-    img.set_qform(volume.affine_ras, code=1)
-    img.set_sform(volume.affine_ras, code=1)
+    # scanner-based codes, as planecast-import's NIfTI (ITK) has; img.affine stays exact
+    img.set_qform(volume.affine_ras, code=1, update_affine=False)
+    img.set_sform(volume.affine_ras, code=1, update_affine=False)
     return img
 
 

@@ -2,6 +2,7 @@
 # exit code and message (the app prints "planecast-STEP: MESSAGE" and exits with the code).
 import json
 import os
+import re
 
 import pytest
 
@@ -18,7 +19,9 @@ def same_error(excinfo, result, step):
     assert result.code != 0
     assert e.code == result.code
     assert e.kind == KINDS[result.code]
-    assert result.error_line() == "planecast-%s: %s" % (step, e), result.stderr
+    # ITK puts an object address in some messages: the one thing that differs by process
+    norm = lambda t: re.sub(r"\(0x[0-9a-f]+\)", "(0x)", t)  # noqa: E731
+    assert norm(result.error_line()) == norm("planecast-%s: %s" % (step, e)), result.stderr
     assert e.message == str(e)
 
 

@@ -16,11 +16,12 @@ def app_import(folder, out, *extra):
 
 
 def same_geometry(a, b):
+    # a volume file keeps the geometry to the last bit or two (ITK's text/float formats)
     assert a.extent == b.extent
     assert a.dtype == b.dtype
-    np.testing.assert_array_equal(a.spacing, b.spacing)
-    np.testing.assert_array_equal(a.origin, b.origin)
-    np.testing.assert_array_equal(a.direction, b.direction)
+    np.testing.assert_allclose(a.spacing, b.spacing, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(a.origin, b.origin, rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(a.direction, b.direction, rtol=0, atol=1e-12)
 
 
 def test_scan_fields_are_the_apps(study, shared_dicom):
