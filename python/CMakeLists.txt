@@ -12,6 +12,9 @@ set_target_properties(planecast_python PROPERTIES
   OUTPUT_NAME _planecast
   LIBRARY_OUTPUT_DIRECTORY ${_pc_pkg})
 target_include_directories(planecast_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# The libraries' symbols stay inside the module (bound locally, as in an app executable: no
+# PLT/GOT indirection inside the engine) and cannot clash with another extension's.
+target_link_options(planecast_python PRIVATE -Wl,--exclude-libs,ALL)
 target_link_libraries(planecast_python PRIVATE
   planecast::core planecast::dicom planecast::volume planecast::window planecast::imageio
   planecast::render planecast::scene planecast::bench planecast::report planecast::phantom
@@ -37,5 +40,6 @@ if(PLANECAST_BUILD_TESTS)
   set_tests_properties(planecast_python_pytest PROPERTIES
     LABELS "slow;python"
     TIMEOUT 1800
+    FAIL_REGULAR_EXPRESSION "no tests ran"
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PLANECAST_BIN=${PROJECT_BINARY_DIR}/bin;PLANECAST_SOURCE_DIR=${PROJECT_SOURCE_DIR};PLANECAST_SHARED_DIR=${PLANECAST_SHARED_DIR};PLANECAST_BINARY_DIR=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
 endif()

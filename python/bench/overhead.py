@@ -50,7 +50,7 @@ def main():
     vol = planecast.read(vol_path)
     print("%s: %s, scene %s, threads %d, %d rounds x %d renders" %
           (a.study, vol, json.dumps(scene), a.threads, a.rounds, a.repeat))
-    app_s, py_s, py_engine = [], [], []
+    app_s, py_s, py_engine, extra = [], [], [], []
     out = os.path.join(work, "overhead.png")
     for r in range(a.rounds):
         j = json.loads(run([os.path.join(build, "bin", "planecast-render"), "--scene", scene_path,
@@ -64,6 +64,7 @@ def main():
             _, st = planecast.render(vol, scene_path, threads=a.threads)
             walls.append(time.perf_counter() - t0)
             engine.append(st["seconds"])
+            extra.append(walls[-1] - st["seconds"])  # all the call adds to its ray casting
         py_s.append(statistics.median(walls))
         py_engine.append(statistics.median(engine))
         print("round %d: planecast-render ray casting %.4f s | planecast.render whole call "
@@ -72,6 +73,9 @@ def main():
     ma, mp, me = (statistics.median(x) for x in (app_s, py_s, py_engine))
     print("median: planecast-render %.4f s, planecast.render %.4f s (ray casting %.4f s): "
           "overhead %+.2f %%" % (ma, mp, me, 100.0 * (mp / ma - 1.0)))
+    print("planecast.render beyond its own ray casting (scene, renderer set-up, numpy "
+          "wrapping): median %.2f ms = %.3f %% of planecast-render's ray casting" %
+          (1e3 * statistics.median(extra), 100.0 * statistics.median(extra) / ma))
 
 
 if __name__ == "__main__":
