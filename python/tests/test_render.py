@@ -3,6 +3,7 @@
 # released while the engine works; threads= as in the app.
 import json
 import os
+import re
 import threading
 import time
 
@@ -68,7 +69,13 @@ def test_exr_and_dicom_folder_scene(study, tmp):
     ref = os.path.join(tmp, "app.exr")
     app("render", "--scene", scene, "--out", ref, "--threads", 2)
     rgba, stats = planecast.render(None, scene, out=os.path.join(tmp, "py.exr"), threads=2)
-    assert file_bytes(os.path.join(tmp, "py.exr")) == file_bytes(ref)
+    # OpenEXR stamps capDate (the write time) into every file, the app's too: mask it
+    def undated(path):
+        return re.sub(rb"capDate\x00string\x00\x13\x00\x00\x00.{19}", b"capDate", file_bytes(path),
+                      flags=re.S)
+
+    assert undated(os.path.join(tmp, "py.exr")) == undated(ref)
+    assert b"capDate" in undated(ref)
     assert any("series" in n for n in stats["notes"])
 
 
