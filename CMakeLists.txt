@@ -55,6 +55,8 @@ if(PLANECAST_BUILD_PYTHON)
 endif()
 
 add_subdirectory(libs)
+include(cmake/planecast_module_graph.cmake)
+planecast_write_module_graph()
 add_subdirectory(apps)
 add_subdirectory(testing)
 if(PLANECAST_BUILD_PYTHON)

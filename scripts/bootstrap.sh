@@ -12,8 +12,10 @@ packages=(
   dicom3tools dcm2niix                    # dciodvfy and the dcm2niix peer, used by tests
   time                                    # /usr/bin/time for peak-memory figures
   clang-format                            # formatting check (hygiene test)
+  clang libclang-rt-14-dev                # libFuzzer targets (scripts/fuzz.sh)
   gnuplot-nox                             # plots of planecast-bench (libs/bench)
   chromium poppler-utils                  # planecast-report: headless PDF/screenshot, pdftoppm/pdftotext
+  slurm-wlm munge                         # planecast-cohort --engine slurm; its test runs a loopback cluster
   pybind11-dev python3-dev python3-numpy  # the planecast Python module (python/, docs/python.md)
   python3-pytest python3-nibabel          # its pytest suite and nibabel interop
   python3-matplotlib python3-pil          # docs/python.md example session; PNG reading in tests

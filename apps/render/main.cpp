@@ -8,6 +8,7 @@
 
 #include <planecast/app/app.hpp>
 #include <planecast/core/error.hpp>
+#include <planecast/core/output_paths.hpp>
 #include <planecast/imageio/image.hpp>
 #include <planecast/imageio/render_image.hpp>
 #include <planecast/render/render.hpp>
@@ -50,12 +51,14 @@ int main(int argc, char** argv) {
         planecast::scene::Scene sc = planecast::scene::parse_scene(
             planecast::scene::read_scene_file(sp), sp.string(), sp.parent_path());
         render::RenderSettings& s = sc.settings;
+        o.threads_given = cli.count("--threads") > 0;
         planecast::scene::apply_overrides(s, o);
         auto bad = [](const std::string& m) { throw Error(Errc::Usage, m); };
         std::string ext = fs::path(out_path).extension().string();
         std::transform(ext.begin(), ext.end(), ext.begin(),
                        [](unsigned char c) { return std::tolower(c); });
         if (ext != ".png" && ext != ".exr") bad(out_path + ": output must end in .png or .exr");
+        planecast::core::check_output_paths({sp, sc.volume}, {{out_path, "--out"}});
         // Volume: a gridded volume file, or a DICOM folder imported and resampled on the fly
         const planecast::core::Volume vol =
             planecast::scene::load_scene_volume(sc.volume, s.threads, sc.notes);

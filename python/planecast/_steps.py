@@ -170,6 +170,7 @@ def render(volume, scene, out=None, *, sampler=None, plane_interp=None, plane_fa
         o.size = size if isinstance(size, str) else "%dx%d" % tuple(size)
     if threads is not None:
         o.threads = int(threads)
+        o.threads_given = True
     o.repeat = int(repeat)
     if out is not None:
         ext = os.path.splitext(os.fspath(out))[1].lower()

@@ -451,6 +451,7 @@ void bind_steps(py::module_& m) {
         .def_readwrite("mode", &scene::RenderOverrides::mode)
         .def_readwrite("size", &scene::RenderOverrides::size)
         .def_readwrite("threads", &scene::RenderOverrides::threads)
+        .def_readwrite("threads_given", &scene::RenderOverrides::threads_given)
         .def_readwrite("repeat", &scene::RenderOverrides::repeat);
     m.def("_render", &render, "volume"_a.none(true), "text"_a, "source"_a, "base_dir"_a,
           "overrides"_a);

@@ -45,6 +45,8 @@ struct ReportData {
     std::optional<std::size_t> chosen;
     dicom::SourceStudy source;
     RegionDecision region;
+    std::string unit = "HU";    ///< of the voxel values: "HU" for CT, empty otherwise
+    std::string modality_note;  ///< non-empty for a series that is not CT (no HU presets)
     std::vector<dicom::Warning> import_warnings;
     std::optional<core::Geometry> input_geometry;
     bool resampled = false;
@@ -67,5 +69,9 @@ struct ReportData {
 
 /// The self-contained page (inline CSS, images as data URIs, one inline load-check script).
 std::string build_html(const ReportData& d);
+
+/// report.json: the de-identified machine-readable sidecar (key, series, warnings, errors,
+/// timings) that planecast-cohort's summary reads.
+std::string build_json(const ReportData& d);
 
 }  // namespace planecast::report::detail

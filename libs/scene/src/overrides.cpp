@@ -50,7 +50,13 @@ void apply_overrides(render::RenderSettings& s, const RenderOverrides& o) {
             s.step_crossings = false;
         }
     }
-    if (o.threads >= 0) s.threads = o.threads;
+    if (o.threads_given) {
+        // The same range as the scene's "threads" key
+        if (o.threads < 0 || o.threads > 1024)
+            bad("--threads: must be in [0, 1024] (0 = all cores), got " +
+                std::to_string(o.threads));
+        s.threads = o.threads;
+    }
     if (o.repeat < 1) bad("--repeat must be >= 1");
     if (!o.size.empty()) {
         long w = 0, h = 0;

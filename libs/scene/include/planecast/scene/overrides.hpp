@@ -8,7 +8,7 @@
 
 namespace planecast::scene {
 
-/// Each field as typed on planecast-render's command line; empty (or threads < 0) keeps the
+/// Each field as typed on planecast-render's command line; empty (or !threads_given) keeps the
 /// scene's value.
 struct RenderOverrides {
     std::string sampler;         ///< --sampler trilinear|plane
@@ -18,7 +18,8 @@ struct RenderOverrides {
     std::string classification;  ///< --classification post|pre
     std::string mode;            ///< --mode composite|mip|minip|average
     std::string size;            ///< --size WxH
-    int threads = -1;            ///< --threads (0 = all cores)
+    int threads = 0;             ///< --threads (0 = all cores), used when threads_given
+    bool threads_given = false;  ///< --threads was given (then checked in [0, 1024])
     int repeat = 1;              ///< --repeat (checked >= 1 here, used by the caller)
 };
 
