@@ -1,5 +1,5 @@
 # Libraries in data-flow order; each depends only on those above it (docs/architecture.md).
-foreach(lib IN ITEMS core phantom dicom volume window imageio render scene metrics bench report)
+foreach(lib IN ITEMS core phantom dicom net volume window imageio render scene metrics bench report)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/CMakeLists.txt)
     add_subdirectory(${lib})
   endif()

@@ -14,6 +14,8 @@ packages=(
   clang-format                            # formatting check (hygiene test)
   gnuplot-nox                             # plots of planecast-bench (libs/bench)
   chromium poppler-utils                  # planecast-report: headless PDF/screenshot, pdftoppm/pdftotext
+  libcurl4-openssl-dev                    # DICOMweb client (libs/net)
+  orthanc orthanc-dicomweb                # the real archive libs/net's tests run on 127.0.0.1
 )
 
 missing=()

@@ -1,0 +1,1 @@
+planecast_add_app(planecast-listen SOURCES main.cpp DEPS planecast::net)

@@ -1,0 +1,289 @@
+// SPDX-License-Identifier: Apache-2.0 — net/src/dicomweb.cpp: QIDO-RS to find, WADO-RS to
+// retrieve (libcurl), with a streaming multipart/related parser: each part is stored as soon as
+// its closing boundary arrives, so memory stays at about one instance.
+#include <cstdio>
+#include <mutex>
+#include <string_view>
+
+#include "dcmtk_util.hpp"
+#include "source.hpp"
+#include <curl/curl.h>
+#include <dcmtk/dcmdata/dcistrmb.h>
+#include <nlohmann/json.hpp>
+
+#include <planecast/core/error.hpp>
+#include <planecast/net/net.hpp>
+
+namespace planecast::net {
+
+namespace {
+
+struct Curl {
+    CURL* h = nullptr;
+    Curl() {
+        static std::once_flag once;
+        std::call_once(once, [] { curl_global_init(CURL_GLOBAL_DEFAULT); });
+        h = curl_easy_init();
+        if (!h) throw Error(Errc::Internal, "curl_easy_init failed");
+    }
+    ~Curl() { curl_easy_cleanup(h); }
+    Curl(const Curl&) = delete;
+    Curl& operator=(const Curl&) = delete;
+    std::string escape(const std::string& s) {
+        char* e = curl_easy_escape(h, s.c_str(), static_cast<int>(s.size()));
+        std::string out = e ? e : "";
+        curl_free(e);
+        return out;
+    }
+};
+
+// Streaming multipart/related parser (RFC 2046 §5.1): feed() bytes, on_part() per body part.
+class Multipart {
+public:
+    std::function<void(std::string_view)> on_part;
+    void set_boundary(std::string b) { m_delim = "--" + std::move(b); }
+    bool has_boundary() const { return !m_delim.empty(); }
+    void feed(const char* data, std::size_t n) {
+        m_buf.append(data, n);
+        for (;;) {
+            if (m_done) {
+                m_buf.clear();
+                return;
+            }
+            if (!m_started) {  // preamble, then the first delimiter line
+                const auto p = m_buf.find(m_delim);
+                if (p == std::string::npos) return;
+                const auto eol = m_buf.find("\r\n", p);
+                if (eol == std::string::npos) return;
+                m_buf.erase(0, eol + 2);
+                m_started = true;
+            }
+            if (m_buf.size() < 2) return;
+            // A part without headers starts with its blank line.
+            std::size_t start = 2;
+            if (m_buf.compare(0, 2, "\r\n") != 0) {
+                const std::size_t blank = m_buf.find("\r\n\r\n");
+                if (blank == std::string::npos) return;
+                start = blank + 4;
+            }
+            const auto next = m_buf.find("\r\n" + m_delim, start - 2);
+            if (next == std::string::npos) return;
+            const auto after = next + 2 + m_delim.size();
+            if (m_buf.size() < after + 2) return;  // need "--" or CRLF after the delimiter
+            const bool last = m_buf.compare(after, 2, "--") == 0;
+            const auto eol = last ? after : m_buf.find("\r\n", after);
+            if (eol == std::string::npos) return;  // transport padding not complete yet
+            on_part(std::string_view(m_buf).substr(start, next > start ? next - start : 0));
+            ++m_parts;
+            if (last) {
+                m_done = true;
+                continue;
+            }
+            m_buf.erase(0, eol + 2);
+        }
+    }
+    bool complete() const { return m_done; }
+    int parts() const { return m_parts; }
+
+private:
+    std::string m_delim, m_buf;
+    bool m_started = false, m_done = false;
+    int m_parts = 0;
+};
+
+// boundary= of a Content-Type value, unquoted; empty when absent.
+std::string boundary_of(const std::string& content_type) {
+    const auto p = content_type.find("boundary=");
+    if (p == std::string::npos) return {};
+    std::string b = content_type.substr(p + 9);
+    if (!b.empty() && b[0] == '"') {
+        const auto q = b.find('"', 1);
+        return b.substr(1, q == std::string::npos ? std::string::npos : q - 1);
+    }
+    const auto end = b.find_first_of("; \r\n");
+    return b.substr(0, end);
+}
+
+class WebSource : public detail::Source {
+public:
+    explicit WebSource(const FetchOptions& o) : m_o(o), m_base(o.dicomweb) {
+        while (!m_base.empty() && m_base.back() == '/') m_base.pop_back();
+    }
+    std::vector<std::string> find_studies(const FetchOptions& o) override {
+        std::string q = "/studies?includefield=0020000D";
+        const auto add = [&](const char* key, const std::string& v) {
+            if (!v.empty()) q += std::string("&") + key + "=" + m_curl.escape(v);
+        };
+        add("StudyInstanceUID", o.study_uid);
+        add("AccessionNumber", o.accession);
+        add("PatientID", o.patient_id);
+        add("StudyDate", o.study_date);
+        return uids(qido(q), "0020000D", "study", nullptr);
+    }
+    std::vector<detail::SeriesInfo> find_series(const std::string& study) override {
+        std::vector<std::string> mods;
+        const auto u = uids(qido("/studies/" + study + "/series"), "0020000E", "series", &mods);
+        std::vector<detail::SeriesInfo> out;
+        for (std::size_t i = 0; i < u.size(); ++i) out.push_back({u[i], mods[i]});
+        return out;
+    }
+    std::vector<std::string> find_instances(const std::string& study,
+                                            const std::string& series) override {
+        return uids(qido("/studies/" + study + "/series/" + series + "/instances"), "00080018",
+                    "image", nullptr);
+    }
+    int retrieve(const std::string& study, const std::string& series,
+                 const std::vector<std::string>& sops, const detail::Sink& sink) override {
+        const std::string path = "/studies/" + study + "/series/" + series;
+        int failed = 0;
+        if (sops.empty()) failed += wado(path, sink);
+        for (const auto& sop : sops) failed += wado(path + "/instances/" + sop, sink);
+        return failed;
+    }
+
+private:
+    struct Response {
+        long status = 0;
+        std::string content_type, body;
+    };
+
+    // GET base+path; `body` receives the data unless `stream` is given.
+    Response get(const std::string& path, const char* accept,
+                 const std::function<void(const char*, std::size_t, const std::string&)>* stream) {
+        Response r;
+        const std::string url = m_base + path;
+        CURL* h = m_curl.h;
+        curl_easy_reset(h);
+        curl_slist* headers =
+            curl_slist_append(nullptr, (std::string("Accept: ") + accept).c_str());
+        struct Ctx {
+            Response* r;
+            const std::function<void(const char*, std::size_t, const std::string&)>* stream;
+            CURL* h;
+        } ctx{&r, stream, h};
+        curl_easy_setopt(h, CURLOPT_URL, url.c_str());
+        curl_easy_setopt(h, CURLOPT_HTTPHEADER, headers);
+        curl_easy_setopt(h, CURLOPT_CONNECTTIMEOUT, static_cast<long>(m_o.timeout_s));
+        curl_easy_setopt(h, CURLOPT_LOW_SPEED_LIMIT, 1L);
+        curl_easy_setopt(h, CURLOPT_LOW_SPEED_TIME, static_cast<long>(m_o.timeout_s));
+        curl_easy_setopt(h, CURLOPT_NOSIGNAL, 1L);
+        curl_easy_setopt(h, CURLOPT_WRITEDATA, &ctx);
+        curl_easy_setopt(
+            h, CURLOPT_WRITEFUNCTION, +[](char* p, std::size_t, std::size_t n, void* u) {
+                auto* c = static_cast<Ctx*>(u);
+                if (c->stream) {
+                    if (c->r->content_type.empty()) {
+                        char* ct = nullptr;
+                        curl_easy_getinfo(c->h, CURLINFO_CONTENT_TYPE, &ct);
+                        c->r->content_type = ct ? ct : "?";
+                    }
+                    try {
+                        (*c->stream)(p, n, c->r->content_type);
+                    } catch (...) {
+                        return std::size_t{0};
+                    }
+                } else {
+                    c->r->body.append(p, n);
+                }
+                return n;
+            });
+        const CURLcode rc = curl_easy_perform(h);
+        curl_slist_free_all(headers);
+        curl_easy_getinfo(h, CURLINFO_RESPONSE_CODE, &r.status);
+        if (rc != CURLE_OK && !(rc == CURLE_WRITE_ERROR && r.status >= 400))
+            throw Error(Errc::InputMissing, url + ": " + curl_easy_strerror(rc));
+        if (r.status >= 400)
+            throw Error(Errc::InputMissing, url + ": HTTP " + std::to_string(r.status));
+        return r;
+    }
+
+    nlohmann::json qido(const std::string& path) {
+        const Response r = get(path, "application/dicom+json", nullptr);
+        if (r.status == 204 || r.body.empty()) return nlohmann::json::array();
+        auto j = nlohmann::json::parse(r.body, nullptr, false);
+        if (!j.is_array())
+            throw Error(Errc::InputMissing, m_base + path + ": QIDO-RS answer is not a JSON array");
+        return j;
+    }
+
+    std::vector<std::string> uids(const nlohmann::json& arr, const char* tag, const char* level,
+                                  std::vector<std::string>* modalities) {
+        std::vector<std::string> out;
+        int invalid = 0;
+        const auto value = [](const nlohmann::json& obj, const char* t) -> std::string {
+            const auto it = obj.find(t);
+            if (it == obj.end() || !it->is_object()) return {};
+            const auto v = it->find("Value");
+            if (v == it->end() || !v->is_array() || v->empty() || !(*v)[0].is_string()) return {};
+            return (*v)[0].get<std::string>();
+        };
+        for (const auto& obj : arr) {
+            if (!obj.is_object()) continue;
+            const std::string uid = value(obj, tag);
+            if (!valid_uid(uid)) {
+                ++invalid;
+                continue;
+            }
+            out.push_back(uid);
+            if (modalities) modalities->push_back(value(obj, "00080060"));
+        }
+        if (invalid)
+            std::fprintf(stderr, "planecast-fetch: skipped %d %s UID(s) failing the UID grammar\n",
+                         invalid, level);
+        return out;
+    }
+
+    int wado(const std::string& path, const detail::Sink& sink) {
+        Multipart mp;
+        int failed = 0;
+        mp.on_part = [&](std::string_view part) {
+            DcmInputBufferStream in;
+            in.setBuffer(part.data(), static_cast<offile_off_t>(part.size()));
+            in.setEos();
+            DcmFileFormat ff;
+            ff.transferInit();
+            const OFCondition c = ff.read(in, EXS_Unknown, EGL_noChange, DCM_MaxReadLength);
+            ff.transferEnd();
+            if (c.bad()) {
+                ++failed;
+                std::fprintf(stderr, "planecast-fetch: %s: a part is not DICOM: %s\n", path.c_str(),
+                             c.text());
+                sink(Stored::Refused, 0);
+                return;
+            }
+            const detail::StoreResult r =
+                detail::store_dataset(m_o.out, *ff.getDataset(), EXS_Unknown);
+            if (!r.error.empty()) std::fprintf(stderr, "planecast-fetch: %s\n", r.error.c_str());
+            if (r.outcome == detail::StoreOutcome::Failed ||
+                r.outcome == detail::StoreOutcome::Invalid)
+                ++failed;
+            sink(detail::stored_kind(r), r.bytes);
+        };
+        const std::function<void(const char*, std::size_t, const std::string&)> stream =
+            [&](const char* p, std::size_t n, const std::string& ct) {
+                if (!mp.has_boundary()) {
+                    const std::string b = boundary_of(ct);
+                    if (b.empty()) throw Error(Errc::InputMissing, "no multipart boundary");
+                    mp.set_boundary(b);
+                }
+                mp.feed(p, n);
+            };
+        get(path, "multipart/related; type=\"application/dicom\"", &stream);
+        if (!mp.complete())
+            throw Error(Errc::InputMissing,
+                        m_base + path + ": WADO-RS answer ended before its closing boundary");
+        return failed;
+    }
+
+    FetchOptions m_o;
+    std::string m_base;
+    Curl m_curl;
+};
+
+}  // namespace
+
+std::unique_ptr<detail::Source> detail::make_dicomweb_source(const FetchOptions& o) {
+    return std::make_unique<WebSource>(o);
+}
+
+}  // namespace planecast::net
