@@ -14,3 +14,10 @@ planecast_add_module(net
   TEST_SOURCES ${_net_tests}
   SLOW_TEST_SOURCES ${_net_slow_tests}
   TEST_DEPS ${_net_dcmtk} CURL::libcurl nlohmann_json::nlohmann_json Threads::Threads)
+if(PLANECAST_BUILD_TESTS)
+  # The tests run the apps (planecast-report for --send and --on-study).
+  add_dependencies(planecast_net_tests planecast-fetch planecast-listen)
+  if(TARGET planecast_net_slow_tests)
+    add_dependencies(planecast_net_slow_tests planecast-fetch planecast-listen planecast-report)
+  endif()
+endif()
