@@ -1,6 +1,6 @@
 # Project hygiene as tests: third-party headers stay private, code is clang-formatted.
 add_test(NAME hygiene.PublicHeadersIncludeNoThirdPartyLibrary
-         COMMAND sh -c "! grep -rnE '#include *[<\"](itk|dcmtk/|OpenImageIO/|CLI/|nlohmann/)' libs/*/include"
+         COMMAND sh -c "! grep -rnE '#include *[<\"](itk|dcmtk/|OpenImageIO/|CLI/|nlohmann/|curl/)' libs/*/include"
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(hygiene.PublicHeadersIncludeNoThirdPartyLibrary PROPERTIES LABELS fast)
 

@@ -34,12 +34,28 @@ struct StoreResult {
     std::string error;  ///< one line, no PHI
 };
 
+/// Instances written but not yet durable under their final names: a retrieve (C-GET, WADO-RS)
+/// collects them and commit() syncs the file system once, then links every one into place,
+/// instead of one fsync per instance on the association's critical path.
+class Deferred {
+public:
+    ~Deferred();
+    void add(std::filesystem::path temp, std::filesystem::path final_path);
+    /// syncfs, link (no clobber: an existing name is a duplicate), sync the folders. Returns
+    /// the number of instances that could not be put in place (each named on stderr).
+    int commit();
+
+private:
+    std::vector<std::pair<std::filesystem::path, std::filesystem::path>> m_items;
+};
+
 /// Writes `dataset` as DIR/<study>/<series>/<sop>.dcm: a temporary name beside it, fsync,
 /// then a no-clobber link to the final name (an existing instance is a Duplicate, left as is),
-/// then the directory is synced. `xfer` is the transfer syntax to write (EXS_Unknown = as
+/// then the directory is synced. With `deferred`, the synced link is left to commit().
+/// `xfer` is the transfer syntax to write (EXS_Unknown = as
 /// received). Never throws.
 StoreResult store_dataset(const std::filesystem::path& root, DcmDataset& dataset,
-                          E_TransferSyntax xfer);
+                          E_TransferSyntax xfer, Deferred* deferred = nullptr);
 
 /// DIMSE status for a StoreResult.
 std::uint16_t dimse_status(const StoreResult& r);

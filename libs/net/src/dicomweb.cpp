@@ -138,7 +138,7 @@ public:
         int failed = 0;
         if (sops.empty()) failed += wado(path, sink);
         for (const auto& sop : sops) failed += wado(path + "/instances/" + sop, sink);
-        return failed;
+        return failed + m_deferred.commit();
     }
 
 private:
@@ -252,7 +252,7 @@ private:
                 return;
             }
             const detail::StoreResult r =
-                detail::store_dataset(m_o.out, *ff.getDataset(), EXS_Unknown);
+                detail::store_dataset(m_o.out, *ff.getDataset(), EXS_Unknown, &m_deferred);
             if (!r.error.empty()) std::fprintf(stderr, "planecast-fetch: %s\n", r.error.c_str());
             if (r.outcome == detail::StoreOutcome::Failed ||
                 r.outcome == detail::StoreOutcome::Invalid)
@@ -278,6 +278,7 @@ private:
     FetchOptions m_o;
     std::string m_base;
     Curl m_curl;
+    detail::Deferred m_deferred;
 };
 
 }  // namespace

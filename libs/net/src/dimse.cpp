@@ -64,13 +64,14 @@ class GetScu : public DcmSCU {
 public:
     fs::path out;
     const detail::Sink* sink = nullptr;
+    detail::Deferred deferred;
 
 protected:
     OFCondition handleSTORERequest(const T_ASC_PresentationContextID, DcmDataset* incoming, OFBool&,
                                    Uint16& status) override {
         std::unique_ptr<DcmDataset> ds(incoming);
         if (!ds) return DIMSE_NULLKEY;
-        const detail::StoreResult r = detail::store_dataset(out, *ds, EXS_Unknown);
+        const detail::StoreResult r = detail::store_dataset(out, *ds, EXS_Unknown, &deferred);
         if (!r.error.empty()) std::fprintf(stderr, "planecast-fetch: %s\n", r.error.c_str());
         status = detail::dimse_status(r);
         if (sink && *sink) (*sink)(detail::stored_kind(r), r.bytes);
@@ -171,6 +172,7 @@ public:
         };
         if (sops.empty()) one(nullptr);
         for (const auto& sop : sops) one(&sop);
+        failed += m_scu.deferred.commit();  // C-GET: durable in one sync per series
         m_scu.sink = nullptr;
         m_sink = nullptr;
         return failed;

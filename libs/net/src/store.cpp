@@ -2,6 +2,7 @@
 // shared by the storage SCP, C-GET and WADO-RS (SPEC §12: acknowledged only once on disk).
 #include <atomic>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <mutex>
 
@@ -76,7 +77,44 @@ std::atomic<unsigned> g_counter{0};
 
 }  // namespace
 
-StoreResult store_dataset(const fs::path& root, DcmDataset& ds, E_TransferSyntax xfer) {
+Deferred::~Deferred() {
+    std::error_code ec;
+    for (const auto& [temp, final_path] : m_items) fs::remove(temp, ec);
+}
+
+void Deferred::add(fs::path temp, fs::path final_path) {
+    m_items.emplace_back(std::move(temp), std::move(final_path));
+}
+
+int Deferred::commit() {
+    if (m_items.empty()) return 0;
+    int failed = 0;
+    const int fd = ::open(m_items.front().first.parent_path().c_str(), O_RDONLY | O_CLOEXEC);
+    const bool synced = fd >= 0 && ::syncfs(fd) == 0;
+    if (fd >= 0) ::close(fd);
+    std::vector<fs::path> dirs;
+    std::error_code ec;
+    for (const auto& [temp, final_path] : m_items) {
+        if (!synced) {
+            ++failed;
+        } else if (::link(temp.c_str(), final_path.c_str()) != 0 && errno != EEXIST) {
+            std::fprintf(stderr, "planecast-fetch: %s: cannot link: %s\n",
+                         final_path.filename().c_str(), std::strerror(errno));
+            ++failed;
+        }
+        fs::remove(temp, ec);
+        if (dirs.empty() || dirs.back() != final_path.parent_path())
+            dirs.push_back(final_path.parent_path());
+    }
+    if (!synced) std::fprintf(stderr, "planecast-fetch: cannot sync the output file system\n");
+    for (const auto& d : dirs)
+        if (!sync_path(d)) ++failed;
+    m_items.clear();
+    return failed;
+}
+
+StoreResult store_dataset(const fs::path& root, DcmDataset& ds, E_TransferSyntax xfer,
+                          Deferred* deferred) {
     StoreResult r;
     const std::string study = get(ds, DCM_StudyInstanceUID);
     const std::string series = get(ds, DCM_SeriesInstanceUID);
@@ -105,7 +143,7 @@ StoreResult store_dataset(const fs::path& root, DcmDataset& ds, E_TransferSyntax
     DcmFileFormat ff(&ds);  // copies the data set; the meta header is generated on save
     const E_TransferSyntax write_xfer = xfer == EXS_Unknown ? ds.getOriginalXfer() : xfer;
     OFCondition cond = ff.saveFile(temp.c_str(), write_xfer);
-    if (cond.bad() || !sync_path(temp)) {
+    if (cond.bad() || (!deferred && !sync_path(temp))) {
         const int err = errno;
         r.error = r.path.filename().string() + ": cannot write: " +
                   (cond.bad() ? std::string(cond.text()) : std::string(std::strerror(err)));
@@ -113,6 +151,11 @@ StoreResult store_dataset(const fs::path& root, DcmDataset& ds, E_TransferSyntax
         return r;
     }
     r.bytes = fs::file_size(temp, ec);
+    if (deferred) {
+        deferred->add(temp, r.path);
+        r.outcome = StoreOutcome::Stored;
+        return r;
+    }
     // link(2) never replaces an existing name: two associations racing on one instance leave
     // exactly one file and the loser reports a duplicate.
     if (::link(temp.c_str(), r.path.c_str()) != 0) {
