@@ -67,8 +67,9 @@ int main(int argc, char** argv) {
     cli.add_option("--chromium", o.chromium, "Chromium executable for the PDF")
         ->capture_default_str();
     cli.add_option("--threads", o.threads, "threads (0 = all cores)")->capture_default_str();
-    std::string send, send_aet = "PLANECAST";
+    std::string send, send_aet = "PLANECAST", stow;
     cli.add_option("--send", send, "C-STORE the --dicom-out files to AET@HOST:PORT afterwards");
+    cli.add_option("--stow", stow, "STOW-RS the --dicom-out files to this DICOMweb URL afterwards");
     cli.add_option("--send-aet", send_aet, "our AE title for --send")->capture_default_str();
     return planecast::app::run(cli, argc, argv, [&] {
         const auto r = report::parse_region(region);
@@ -81,10 +82,9 @@ int main(int argc, char** argv) {
         o.bench = !no_bench;
         o.bench_steps = parse_steps(steps);
         planecast::net::Peer peer;  // --send: checked before the (long) report is made
-        if (!send.empty()) {
-            if (dicom_out.empty()) throw Error(Errc::Usage, "--send needs --dicom-out");
-            peer = planecast::net::parse_peer(send);
-        }
+        if (!send.empty()) peer = planecast::net::parse_peer(send);
+        if ((!send.empty() || !stow.empty()) && dicom_out.empty())
+            throw Error(Errc::Usage, "--send and --stow need --dicom-out");
         const report::ReportResult res = report::make_report(o);
         // Summary on stdout: the key, never a patient attribute
         std::printf("study %s: region %s (%s)\n", res.key.c_str(), report::to_string(res.region),
@@ -95,11 +95,15 @@ int main(int argc, char** argv) {
         std::printf("\n");
         for (const auto& [stage, s] : res.timings)
             std::printf("  %-20s %8.3f s\n", stage.c_str(), s);
+        std::vector<std::filesystem::path> files;
+        for (const auto& name : res.dicom_outputs) files.push_back(o.dicom_out.value() / name);
         if (!send.empty()) {
-            std::vector<std::filesystem::path> files;
-            for (const auto& name : res.dicom_outputs) files.push_back(o.dicom_out.value() / name);
             const auto sent = planecast::net::send_files(peer, send_aet, files);
             std::printf("sent %d DICOM files to %s\n", sent.sent, send.c_str());
+        }
+        if (!stow.empty()) {
+            const auto sent = planecast::net::stow_files(stow, files);
+            std::printf("stored %d DICOM files with STOW-RS at %s\n", sent.sent, stow.c_str());
         }
         return 0;
     });

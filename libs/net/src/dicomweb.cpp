@@ -2,7 +2,9 @@
 // retrieve (libcurl), with a streaming multipart/related parser: each part is stored as soon as
 // its closing boundary arrives, so memory stays at about one instance.
 #include <cstdio>
+#include <fstream>
 #include <mutex>
+#include <sstream>
 #include <string_view>
 
 #include "dcmtk_util.hpp"
@@ -282,6 +284,64 @@ private:
 };
 
 }  // namespace
+
+SendSummary stow_files(const std::string& url_in, const std::vector<std::filesystem::path>& files,
+                       int timeout_s) {
+    if (files.empty()) return {};
+    std::string url = url_in;
+    while (!url.empty() && url.back() == '/') url.pop_back();
+    url += "/studies";
+    // The boundary must not occur in any part; a long random-looking token checked against them.
+    std::string boundary = "planecast-stow-boundary-7f3e9c1d5b2a4860";
+    std::string body;
+    for (const auto& f : files) {
+        std::ifstream in(f, std::ios::binary);
+        if (!in) throw Error(Errc::InputMissing, f.string() + ": cannot read");
+        std::stringstream ss;
+        ss << in.rdbuf();
+        const std::string data = ss.str();
+        if (data.find(boundary) != std::string::npos)
+            throw Error(Errc::Internal, f.string() + ": contains the multipart boundary");
+        body += "--" + boundary + "\r\nContent-Type: application/dicom\r\n\r\n" + data + "\r\n";
+    }
+    body += "--" + boundary + "--\r\n";
+    Curl curl;
+    CURL* h = curl.h;
+    const std::string ct =
+        "Content-Type: multipart/related; type=\"application/dicom\"; boundary=" + boundary;
+    curl_slist* headers = curl_slist_append(nullptr, ct.c_str());
+    headers = curl_slist_append(headers, "Accept: application/dicom+json");
+    std::string answer;
+    curl_easy_setopt(h, CURLOPT_URL, url.c_str());
+    curl_easy_setopt(h, CURLOPT_HTTPHEADER, headers);
+    curl_easy_setopt(h, CURLOPT_POST, 1L);
+    curl_easy_setopt(h, CURLOPT_POSTFIELDS, body.data());
+    curl_easy_setopt(h, CURLOPT_POSTFIELDSIZE_LARGE, static_cast<curl_off_t>(body.size()));
+    curl_easy_setopt(h, CURLOPT_CONNECTTIMEOUT, static_cast<long>(timeout_s));
+    curl_easy_setopt(h, CURLOPT_TIMEOUT, static_cast<long>(timeout_s) * 10);
+    curl_easy_setopt(h, CURLOPT_NOSIGNAL, 1L);
+    curl_easy_setopt(h, CURLOPT_WRITEDATA, &answer);
+    curl_easy_setopt(
+        h, CURLOPT_WRITEFUNCTION, +[](char* p, std::size_t, std::size_t n, void* u) {
+            static_cast<std::string*>(u)->append(p, n);
+            return n;
+        });
+    const CURLcode rc = curl_easy_perform(h);
+    curl_slist_free_all(headers);
+    long status = 0;
+    curl_easy_getinfo(h, CURLINFO_RESPONSE_CODE, &status);
+    if (rc != CURLE_OK) throw Error(Errc::InputMissing, url + ": " + curl_easy_strerror(rc));
+    // 200: all stored; 202: some failed (FailedSOPSequence 00081198); 4xx/5xx: refused
+    int failed = 0;
+    const auto j = nlohmann::json::parse(answer, nullptr, false);
+    if (j.is_object() && j.contains("00081198") && j["00081198"].contains("Value"))
+        failed = static_cast<int>(j["00081198"]["Value"].size());
+    if (status != 200 || failed > 0)
+        throw Error(Errc::WriteFailed,
+                    url + ": STOW-RS answered HTTP " + std::to_string(status) +
+                        (failed ? ", " + std::to_string(failed) + " failed" : ""));
+    return {static_cast<int>(files.size()), 0};
+}
 
 std::unique_ptr<detail::Source> detail::make_dicomweb_source(const FetchOptions& o) {
     return std::make_unique<WebSource>(o);

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <planecast/core/error.hpp>
 #include <planecast/net/net.hpp>
 
 namespace net = planecast::net;
@@ -223,6 +224,29 @@ TEST_F(Orthanc, ReportFromFetchedFolderSentBackLandsInTheSameStudy) {
     EXPECT_EQ(by_modality["CT"], 28u);
     EXPECT_EQ(by_modality["OT"] + by_modality["DOC"], sent);  // SC renders + the PDF
     EXPECT_EQ(by_modality["DOC"], 1u);
+}
+
+TEST_F(Orthanc, StowRsStoresInstancesAndRefusalsThrow) {
+    const fs::path in = dir / "stow-in";
+    fs::create_directories(in);
+    std::vector<fs::path> files;
+    for (int i = 1; i <= 3; ++i)
+        files.push_back(write_instance(in, "1.2.826.0.1.3680043.2.1125.77",
+                                       "1.2.826.0.1.3680043.2.1125.77.1",
+                                       "1.2.826.0.1.3680043.2.1125.77.1." + std::to_string(i)));
+    EXPECT_EQ(net::stow_files(base() + "/dicom-web", files).sent, 3);
+    const nlohmann::json q = {{"Level", "Instance"},
+                              {"Query", {{"StudyInstanceUID", "1.2.826.0.1.3680043.2.1125.77"}}}};
+    const Http r = http("POST", base() + "/tools/find", q.dump());
+    ASSERT_EQ(r.status, 200) << r.body;
+    EXPECT_EQ(nlohmann::json::parse(r.body).size(), 3u);
+    try {
+        net::stow_files(base() + "/nothing-here", files);
+        ADD_FAILURE() << "STOW-RS to a missing service succeeded";
+    } catch (const planecast::Error& e) {
+        EXPECT_EQ(e.code(), planecast::Errc::WriteFailed);
+        EXPECT_NE(std::string(e.what()).find("HTTP 404"), std::string::npos) << e.what();
+    }
 }
 
 TEST_F(Orthanc, ArchiveAnsweringWithAnErrorGivesOneLine) {

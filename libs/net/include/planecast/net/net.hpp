@@ -131,6 +131,12 @@ struct SendSummary {
 SendSummary send_files(const Peer& to, const std::string& our_aet,
                        const std::vector<std::filesystem::path>& files, int timeout_s = 30);
 
+/// STOW-RS: POSTs the DICOM files to `url`/studies as one multipart/related request; throws
+/// Error{InputMissing} when the service cannot be reached, Error{WriteFailed} naming the HTTP
+/// status when it refuses (any failed instance included).
+SendSummary stow_files(const std::string& url, const std::vector<std::filesystem::path>& files,
+                       int timeout_s = 30);
+
 /// C-ECHO; true when the peer answered with success.
 bool echo(const Peer& to, const std::string& our_aet, int timeout_s = 10);
 
