@@ -16,6 +16,7 @@ packages=(
   chromium poppler-utils                  # planecast-report: headless PDF/screenshot, pdftoppm/pdftotext
   libcurl4-openssl-dev                    # DICOMweb client (libs/net)
   orthanc orthanc-dicomweb                # the real archive libs/net's tests run on 127.0.0.1
+  openssl bc                              # self-signed certificates (TLS test), scripts/bench_net.sh
 )
 
 missing=()

@@ -29,6 +29,10 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"get", "move"}))
         ->capture_default_str();
     cli.add_option("--port", o.move_port, "port of our storage SCP for --method move");
+    cli.add_option("--tls-cert", o.tls.cert, "TLS: our certificate (PEM)");
+    cli.add_option("--tls-key", o.tls.key, "TLS: our private key (PEM, unencrypted)");
+    cli.add_option("--tls-ca", o.tls.ca,
+                   "TLS: trusted CA certificate (PEM); peers must present one it signed");
     cli.add_option("--timeout", o.timeout_s, "network timeout in seconds")->capture_default_str();
     cli.add_flag("--json", json, "print a JSON summary on stdout");
     cli.add_flag("--quiet", quiet, "no progress lines on stderr");

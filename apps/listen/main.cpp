@@ -33,6 +33,10 @@ int main(int argc, char** argv) {
     cli.add_option("--max-associations", o.max_associations, "simultaneous associations")
         ->check(CLI::Range(1, 256))
         ->capture_default_str();
+    cli.add_option("--tls-cert", o.tls.cert, "TLS: our certificate (PEM)");
+    cli.add_option("--tls-key", o.tls.key, "TLS: our private key (PEM, unencrypted)");
+    cli.add_option("--tls-ca", o.tls.ca,
+                   "TLS: trusted CA certificate (PEM); peers must present one it signed");
     cli.add_option("--timeout", o.timeout_s, "network timeout in seconds")->capture_default_str();
     cli.add_flag("--json", json, "print a JSON summary on stdout at exit");
     return planecast::app::run(cli, argc, argv, [&] {

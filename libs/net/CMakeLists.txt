@@ -6,7 +6,7 @@ find_package(Threads REQUIRED)
 file(GLOB _net_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 file(GLOB _net_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*_test.cpp)
 file(GLOB _net_slow_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/slow/*_test.cpp)
-set(_net_dcmtk DCMTK::dcmnet DCMTK::dcmdata DCMTK::oflog DCMTK::ofstd)
+set(_net_dcmtk DCMTK::dcmtls DCMTK::dcmnet DCMTK::dcmdata DCMTK::oflog DCMTK::ofstd)
 planecast_add_module(net
   SOURCES ${_net_sources}
   DEPS planecast::core

@@ -4,12 +4,14 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <dcmtk/config/osconfig.h>  // must come first
 #include <dcmtk/dcmdata/dctk.h>
 #include <dcmtk/dcmnet/assoc.h>
+#include <dcmtk/dcmnet/dcmlayer.h>
 #include <dcmtk/dcmnet/dimse.h>
 
 #include <planecast/net/net.hpp>
@@ -62,9 +64,8 @@ std::uint16_t dimse_status(const StoreResult& r);
 /// The public view of a StoreResult's outcome.
 Stored stored_kind(const StoreResult& r);
 
-/// The network parameters every SCU here uses.
-struct ScuTimeouts {
-    int seconds = 30;
-};
+/// A dcmtls transport layer for `role` from the PEM files; throws Error{Usage} naming the file
+/// that cannot be used.
+std::unique_ptr<DcmTransportLayer> make_tls(const Tls& tls, T_ASC_NetworkRole role);
 
 }  // namespace planecast::net::detail

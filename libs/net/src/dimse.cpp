@@ -32,8 +32,11 @@ void configure(DcmSCU& scu, const Peer& to, const std::string& our_aet, int time
     scu.setConnectionTimeout(timeout_s);
 }
 
-void connect(DcmSCU& scu, const Peer& to) {
+// Opens the association (over TLS when `tls` is given; it must outlive the association).
+template <class Scu>  // one of ours: they make DcmSCU::useSecureConnection public
+void connect(Scu& scu, const Peer& to, DcmTransportLayer* tls = nullptr) {
     OFCondition c = scu.initNetwork();
+    if (c.good() && tls) c = scu.useSecureConnection(tls);
     if (c.good()) c = scu.negotiateAssociation();
     if (c.bad())
         throw Error(Errc::InputMissing,
@@ -62,6 +65,7 @@ std::string status_hex(Uint16 s) {
 // A C-GET requestor that stores each sub-operation's instance atomically.
 class GetScu : public DcmSCU {
 public:
+    using DcmSCU::useSecureConnection;
     fs::path out;
     const detail::Sink* sink = nullptr;
     detail::Deferred deferred;
@@ -103,6 +107,7 @@ public:
             lo.allow = {o.from.aet};
             lo.on_study.clear();
             lo.timeout_s = o.timeout_s;
+            lo.tls = o.tls;
             lo.on_instance = [this](Stored s, std::uintmax_t b) {
                 if (m_sink && *m_sink) (*m_sink)(s, b);
             };
@@ -111,7 +116,8 @@ public:
             m_serve = std::thread([this] { m_listener->serve(); });
         }
         try {
-            connect(m_scu, o.from);
+            if (o.tls.enabled()) m_tls = detail::make_tls(o.tls, NET_REQUESTOR);
+            connect(m_scu, o.from, m_tls.get());
         } catch (...) {
             stop_listener();
             throw;
@@ -247,6 +253,7 @@ private:
     }
 
     FetchOptions m_o;
+    std::unique_ptr<DcmTransportLayer> m_tls;  // outlives m_scu's association
     GetScu m_scu;
     std::unique_ptr<Listener> m_listener;
     std::thread m_serve;
@@ -256,6 +263,7 @@ private:
 // Counts each instance's C-STORE response.
 class SendScu : public DcmStorageSCU {
 public:
+    using DcmSCU::useSecureConnection;
     SendSummary summary;
 
 protected:
@@ -267,24 +275,33 @@ protected:
     }
 };
 
+class EchoScu : public DcmSCU {
+public:
+    using DcmSCU::useSecureConnection;
+};
+
 }  // namespace
 
 std::unique_ptr<detail::Source> detail::make_dimse_source(const FetchOptions& o) {
     return std::make_unique<DimseSource>(o);
 }
 
-bool echo(const Peer& to, const std::string& our_aet, int timeout_s) {
-    DcmSCU scu;
+bool echo(const Peer& to, const std::string& our_aet, int timeout_s, const Tls& tls) {
+    const auto layer = tls.enabled() ? detail::make_tls(tls, NET_REQUESTOR) : nullptr;
+    EchoScu scu;
     configure(scu, to, our_aet, timeout_s);
     scu.addPresentationContext(UID_VerificationSOPClass, basic_xfers());
-    if (scu.initNetwork().bad() || scu.negotiateAssociation().bad()) return false;
+    if (scu.initNetwork().bad()) return false;
+    if (layer && scu.useSecureConnection(layer.get()).bad()) return false;
+    if (scu.negotiateAssociation().bad()) return false;
     const bool ok = scu.sendECHORequest(0).good();
     scu.releaseAssociation();
     return ok;
 }
 
 SendSummary send_files(const Peer& to, const std::string& our_aet,
-                       const std::vector<fs::path>& files, int timeout_s) {
+                       const std::vector<fs::path>& files, int timeout_s, const Tls& tls) {
+    const auto layer = tls.enabled() ? detail::make_tls(tls, NET_REQUESTOR) : nullptr;
     SendScu scu;
     configure(scu, to, our_aet, timeout_s);
     for (const auto& f : files) {
@@ -294,7 +311,7 @@ SendSummary send_files(const Peer& to, const std::string& our_aet,
     if (files.empty()) return {};
     OFCondition c = scu.addPresentationContexts();
     if (c.bad()) throw Error(Errc::Internal, std::string("presentation contexts: ") + c.text());
-    connect(scu, to);
+    connect(scu, to, layer.get());
     c = scu.sendSOPInstances();
     scu.releaseAssociation();
     if (c.bad()) throw Error(Errc::WriteFailed, "C-STORE to " + where(to) + ": " + c.text());

@@ -59,6 +59,7 @@ int run_command(const std::string& command) {
 struct Listener::Impl {
     ListenOptions o;
     T_ASC_Network* net = nullptr;
+    std::unique_ptr<DcmTransportLayer> tls;
     DcmSCPConfig cfg;
     int port = 0;
     std::atomic<bool> stopping{false};
@@ -177,6 +178,7 @@ Listener::Listener(ListenOptions options) : m_impl(std::make_unique<Impl>()) {
 
 Listener::~Listener() {
     if (m_impl->net) ASC_dropNetwork(&m_impl->net);
+    m_impl->tls.reset();
 }
 
 int Listener::open() {
@@ -214,6 +216,11 @@ int Listener::open() {
     ::close(fd);
     key->networkSpecific.TCP.port = m.port;
     m.net->acceptorPort = m.port;
+    if (m.o.tls.enabled()) {
+        m.tls = detail::make_tls(m.o.tls, NET_ACCEPTOR);
+        cond = ASC_setTransportLayer(m.net, m.tls.get(), 0);
+        if (cond.bad()) throw Error(Errc::Usage, std::string("TLS: ") + cond.text());
+    }
     return m.port;
 }
 
@@ -290,7 +297,7 @@ void Listener::serve(const std::atomic<bool>* stop_flag) {
         });
         T_ASC_Association* assoc = nullptr;
         const OFCondition cond = ASC_receiveAssociation(m.net, &assoc, ASC_DEFAULTMAXPDU, nullptr,
-                                                        nullptr, OFFalse, DUL_NOBLOCK, 1);
+                                                        nullptr, m.tls != nullptr, DUL_NOBLOCK, 1);
         if (cond == DUL_NOASSOCIATIONREQUEST) {
             ASC_destroyAssociation(&assoc);
             continue;

@@ -236,3 +236,50 @@ TEST(NetFetch, ArchiveDownExitsNonZeroWithOneLine) {
     EXPECT_NE(err.find("cannot open an association with ORTHANC@127.0.0.1"), std::string::npos)
         << err;
 }
+
+TEST(NetTls, SelfSignedRoundTripWithStorescuAndStorescp) {
+    const fs::path d = temp_dir("tls");
+    const std::string key = (d / "key.pem").string(), cert = (d / "cert.pem").string();
+    ASSERT_EQ(run({"/usr/bin/openssl", "req", "-x509", "-newkey", "rsa:2048", "-nodes", "-keyout",
+                   key, "-out", cert, "-days", "2", "-subj", "/CN=127.0.0.1"},
+                  d / "openssl", 60),
+              0)
+        << slurp(d / "openssl.err");
+    const net::Tls tls{cert, key, cert};  // the self-signed certificate is its own CA
+    const auto files = make_series(d / "in", "4", 3);
+    // 1. DCMTK's storescu over TLS into our TLS listener
+    auto o = options(d / "out");
+    o.tls = tls;
+    {
+        RunningListener l(o);
+        std::vector<std::string> argv = {"/usr/bin/storescu",
+                                         "+tls",
+                                         key,
+                                         cert,
+                                         "+cf",
+                                         cert,
+                                         "-aet",
+                                         "SENDER",
+                                         "-aec",
+                                         "LISTEN",
+                                         "127.0.0.1",
+                                         std::to_string(l.port)};
+        for (const auto& f : files) argv.push_back(f.string());
+        EXPECT_EQ(run(argv, d / "storescu", 60), 0) << slurp(d / "storescu.err");
+        EXPECT_EQ(files_under(d / "out").size(), 3u);
+        // a plain-TCP peer does not get in, and the listener keeps serving TLS
+        EXPECT_FALSE(net::echo(l.peer(), "PLAIN", 3));
+        EXPECT_TRUE(net::echo(l.peer(), "SENDER", 5, tls));
+    }
+    // 2. our sender over TLS into DCMTK's storescp with TLS
+    const int port = free_port();
+    Child scp({"/usr/bin/storescp", "+tls", key, cert, "+cf", cert, "-od", (d / "scp").string(),
+               std::to_string(port)},
+              d / "storescp");
+    fs::create_directories(d / "scp");
+    const net::Peer peer{"ANY-SCP", "127.0.0.1", port};
+    ASSERT_TRUE(wait_until([&] { return net::echo(peer, "SENDER", 2, tls); }, 20))
+        << slurp(d / "storescp.err");
+    EXPECT_EQ(net::send_files(peer, "SENDER", files, 10, tls).sent, 3);
+    EXPECT_EQ(files_under(d / "scp").size(), 3u);
+}

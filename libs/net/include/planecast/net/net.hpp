@@ -34,6 +34,13 @@ Peer parse_peer(const std::string& text);
 std::filesystem::path instance_path(const std::filesystem::path& root, const std::string& study,
                                     const std::string& series, const std::string& sop);
 
+/// TLS for DIMSE (DCMTK dcmtls, OpenSSL; BCP 195 profile). PEM files. With `ca`, the peer
+/// must present a certificate it signed; without, the peer's certificate is not checked.
+struct Tls {
+    std::string cert, key, ca;
+    bool enabled() const noexcept { return !cert.empty() || !key.empty() || !ca.empty(); }
+};
+
 // ---------------------------------------------------------------------------------------------
 // Fetch
 
@@ -49,6 +56,7 @@ struct FetchOptions {
     int move_port = 0;     ///< port of our own storage SCP for C-MOVE
     int timeout_s = 30;    ///< network (ACSE/DIMSE, HTTP) timeout
     bool progress = true;  ///< progress lines on stderr
+    Tls tls;               ///< DIMSE over TLS when enabled
 };
 
 struct FetchSummary {
@@ -85,6 +93,7 @@ struct ListenOptions {
     int max_associations = 8;
     int timeout_s = 30;       ///< ACSE/DIMSE timeout
     bool log_stores = false;  ///< one stderr line per association (never PHI)
+    Tls tls;                  ///< accept TLS associations only, when enabled
     /// Called (from an association thread) after each instance, once the status is known.
     std::function<void(Stored, std::uintmax_t bytes)> on_instance;
 };
@@ -129,7 +138,8 @@ struct SendSummary {
 /// C-STOREs the DICOM files to `to` in one association; throws Error{InputMissing} with one
 /// line when the peer cannot be reached, Error{WriteFailed} when any instance was refused.
 SendSummary send_files(const Peer& to, const std::string& our_aet,
-                       const std::vector<std::filesystem::path>& files, int timeout_s = 30);
+                       const std::vector<std::filesystem::path>& files, int timeout_s = 30,
+                       const Tls& tls = {});
 
 /// STOW-RS: POSTs the DICOM files to `url`/studies as one multipart/related request; throws
 /// Error{InputMissing} when the service cannot be reached, Error{WriteFailed} naming the HTTP
@@ -138,6 +148,6 @@ SendSummary stow_files(const std::string& url, const std::vector<std::filesystem
                        int timeout_s = 30);
 
 /// C-ECHO; true when the peer answered with success.
-bool echo(const Peer& to, const std::string& our_aet, int timeout_s = 10);
+bool echo(const Peer& to, const std::string& our_aet, int timeout_s = 10, const Tls& tls = {});
 
 }  // namespace planecast::net
