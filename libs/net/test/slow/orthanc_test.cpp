@@ -116,6 +116,8 @@ protected:
             server->signal(SIGTERM);
             if (server->wait_for(20) < 0) ADD_FAILURE() << "Orthanc did not stop on SIGTERM";
             server.reset();
+            std::error_code ec;
+            fs::remove_all(dir / "db", ec);  // the archive this fixture created
         }
     }
     static std::string base() { return "http://127.0.0.1:" + std::to_string(http_port); }
