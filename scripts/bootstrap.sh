@@ -19,6 +19,9 @@ packages=(
   pybind11-dev python3-dev python3-numpy  # the planecast Python module (python/, docs/python.md)
   python3-pytest python3-nibabel          # its pytest suite and nibabel interop
   python3-matplotlib python3-pil          # docs/python.md example session; PNG reading in tests
+  libcurl4-openssl-dev                    # DICOMweb client (libs/net)
+  orthanc orthanc-dicomweb                # the real archive libs/net's tests run on 127.0.0.1
+  openssl bc                              # self-signed certificates (TLS test), scripts/bench_net.sh
 )
 
 missing=()
