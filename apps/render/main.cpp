@@ -156,6 +156,8 @@ int main(int argc, char** argv) {
         planecast::imageio::write_image(out_path, im);
         for (const auto& note : sc.notes)
             std::fprintf(stderr, "planecast-render: note: %s\n", note.c_str());
+        for (const auto& w : res.warnings)
+            std::fprintf(stderr, "planecast-render: warning: %s\n", w.c_str());
         if (renderer.nonfinite_replaced() > 0)
             std::fprintf(stderr, "planecast-render: note: %lld non-finite voxels replaced\n",
                          static_cast<long long>(renderer.nonfinite_replaced()));

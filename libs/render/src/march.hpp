@@ -113,6 +113,14 @@ inline PlaneAxes plane_axes(const Grid& g, int a) noexcept {
             g.stride[v], g.off[u], g.off[v], g.cmax[u],   g.cmax[v]};
 }
 
+/// The paper's formula extrapolates (fu + fv can reach 2): HU may do so, but opacity-weighted
+/// RGBA is clamped to a valid premultiplied colour (0 <= alpha <= 255, 0 <= rgb <= alpha).
+inline float valid(float v) noexcept { return v; }
+inline Vec4 valid(Vec4 v) noexcept {
+    const float a = std::clamp(v.a, 0.0f, 255.0f);
+    return {std::clamp(v.r, 0.0f, a), std::clamp(v.g, 0.0f, a), std::clamp(v.b, 0.0f, a), a};
+}
+
 /// Value at in-plane position (u, v) on plane `j` of the family: bilinear (4 taps) or the
 /// paper's eq. 10, I0 + (I1 - I0)·fu + (I3 - I0)·fv (3 taps, exact on linear fields only).
 template <bool kPaper, class F>
@@ -125,7 +133,7 @@ inline typename F::Value in_plane(const F& f, const PlaneAxes& pa, int j, float 
     const auto i1 = f.load(b + pa.off_u);
     const auto i3 = f.load(b + pa.off_v);
     if constexpr (kPaper) {
-        return i0 + fu * (i1 - i0) + fv * (i3 - i0);
+        return valid(i0 + fu * (i1 - i0) + fv * (i3 - i0));
     } else {
         const auto i2 = f.load(b + pa.off_u + pa.off_v);
         return lerp(lerp(i0, i1, fu), lerp(i3, i2, fu), fv);

@@ -216,10 +216,15 @@ namespace {
 
 // The render LUTs from the TF: raw (opacity per unit distance, clamped to [0, 1]) and
 // corrected for the regular step.
-void build_luts(const window::TransferFunction& tf, double step, bool per_sample,
-                detail::Job& job) {
+void build_luts(const window::TransferFunction& tf, double step, bool per_sample, detail::Job& job,
+                std::vector<std::string>& warnings) {
     const window::TransferLut lut = window::build_lut(tf);
     PLANECAST_CHECK(!lut.rgba.empty());
+    if (lut.coarse)
+        warnings.push_back("transfer function \"" + tf.name + "\" varies over too wide a range (" +
+                           std::to_string(lut.rgba.size()) + " entries of " +
+                           std::to_string(1.0 / lut.inv_step) +
+                           " HU): its steepest ramps are blurred");
     const int n = static_cast<int>(lut.rgba.size());
     const double k = step / tf.unit_distance_mm;
     for (detail::Lut* l : {&job.lut_raw, &job.lut_corr}) {
@@ -260,6 +265,9 @@ RenderResult Renderer::render(const Camera& camera, const window::TransferFuncti
     validate(s);
     if (!(tf.unit_distance_mm > 0.0))
         throw Error(Errc::Usage, "transfer function unit distance must be positive");
+    if (tf.opacity.empty() || tf.color.empty())
+        throw Error(Errc::Usage, "transfer function \"" + tf.name +
+                                     "\" needs at least one scalar opacity and one colour node");
     State& st = *m_state;
     const RayGenerator rays(camera, s.width, s.height);
     detail::Job job;
@@ -285,7 +293,8 @@ RenderResult Renderer::render(const Camera& camera, const window::TransferFuncti
                        (s.effects.early_termination ? detail::kFlagEt : 0))
                     : 0;
     job.et = static_cast<float>(s.effects.early_termination.value_or(1.0));
-    build_luts(tf, s.step_mm, s.step_crossings || gop, job);
+    std::vector<std::string> warnings;
+    build_luts(tf, s.step_mm, s.step_crossings || gop, job, warnings);
 
     const auto t_prep = std::chrono::steady_clock::now();
     // Pre-classification: one RGBA8 copy of opacity-weighted colour per voxel, cached per LUT
@@ -307,10 +316,25 @@ RenderResult Renderer::render(const Camera& camera, const window::TransferFuncti
         }
         job.rgba = st.rgba.data();
     }
-    // Empty-space skipping: a cell is empty when the TF is transparent over its HU range
-    job.ess = s.effects.empty_space_skipping && (composite || s.mode == Mode::Mip);
+    // Empty-space skipping. Composite: a cell is empty when the TF is transparent over every
+    // value its interpolation can reach. MIP/MinIP: a cell whose max ≤ the ray's running max
+    // (MinIP: min ≥ running min) is skipped, whatever the TF (exact). Average: every sample.
+    const bool extremum = s.mode == Mode::Mip || s.mode == Mode::Minip;
+    job.ess = s.effects.empty_space_skipping && (composite || extremum);
+    // The paper's 3-vertex formula reaches [2·min − max, 2·max − min] of its cell (fu + fv <= 2);
+    // pre-classified RGBA is clamped to valid colours, so its opacity stays within the cell's
+    const bool paper = s.sampler == SamplerKind::Plane && s.plane_interp == PlaneInterp::Paper;
+    const float reach =
+        paper && !(composite && s.classification == Classification::Pre) ? 1.0f : 0.0f;
     if (job.ess) {
         st.build_cells();
+        std::copy(std::begin(st.nc), std::end(st.nc), job.nc);
+        job.cell = State::kCell;
+        job.cmin = st.cmin.data();
+        job.cmax = st.cmax.data();
+        job.reach = reach;
+    }
+    if (job.ess && composite) {
         const auto& lut = job.lut_raw;
         std::vector<int> prefix(static_cast<std::size_t>(lut.n) + 1, 0);
         for (int i = 0; i < lut.n; ++i) prefix[i + 1] = prefix[i] + (lut.rgba[4 * i + 3] > 0.0f);
@@ -321,13 +345,12 @@ RenderResult Renderer::render(const Camera& camera, const window::TransferFuncti
                 return std::clamp((hu - lut.hu_min) * lut.inv_step, 0.0f,
                                   static_cast<float>(lut.n - 1));
             };
-            const int i0 = static_cast<int>(std::floor(pos(st.cmin[c])));
-            const int i1 = static_cast<int>(std::ceil(pos(st.cmax[c])));
+            const float w = reach * (st.cmax[c] - st.cmin[c]);
+            const int i0 = static_cast<int>(std::floor(pos(st.cmin[c] - w)));
+            const int i1 = static_cast<int>(std::ceil(pos(st.cmax[c] + w)));
             st.occ[c] = prefix[i1 + 1] - prefix[i0] > 0;
         }
         job.occ = &st.occ;
-        std::copy(std::begin(st.nc), std::end(st.nc), job.nc);
-        job.cell = State::kCell;
     }
     const double prep_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_prep).count();
@@ -356,6 +379,7 @@ RenderResult Renderer::render(const Camera& camera, const window::TransferFuncti
         detail::render_plane(job);
     res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     res.prepare_seconds = prep_s;
+    res.warnings = std::move(warnings);
     for (std::size_t i = 0; i < ts.size(); ++i) res.samples += ts[i], res.rays_hit += th[i];
     res.threads = s.threads > 0 ? s.threads : core::default_thread_count();
     return res;

@@ -65,6 +65,11 @@ struct Job {
     // Empty-space skipping: occupancy of B³ macro cells
     bool ess = false;
     const std::vector<std::uint8_t>* occ = nullptr;
+    // MIP/MinIP skipping: the macro cells' min/max HU, widened by `reach` · (max − min) for an
+    // interpolation that extrapolates (the paper's 3-vertex formula reaches 2·max − min)
+    const float* cmin = nullptr;
+    const float* cmax = nullptr;
+    float reach = 0.0f;
     int nc[3]{1, 1, 1};
     int cell = 8;
     // Output
@@ -115,6 +120,9 @@ struct CompositeComp {
     float c[3] = {0, 0, 0};
     float acc = 0;
     std::int64_t count = 0;
+
+    static constexpr bool kExtremum = false;
+    bool needs(float, float) const noexcept { return true; }
 
     CompositeComp(const Job& j, const GF& g, const RayFrame& f, const core::Ray& r) noexcept
         : job(j), gf(g), fr(f) {
@@ -192,6 +200,13 @@ struct ScalarComp {
         if constexpr (kKind == 2) sum += static_cast<double>(v) * dt, wsum += dt;
         return true;
     }
+    /// MIP/MinIP skipping: can a cell whose values lie in [lo, hi] change the result? (The
+    /// running extremum only grows (MIP) or shrinks (MinIP), so a stale one is conservative.)
+    static constexpr bool kExtremum = kKind != 2;
+    [[gnu::always_inline]] bool needs(float lo, float hi) const noexcept {
+        if constexpr (kKind == 0) return hi > m;
+        return lo < m;
+    }
     void finish(float out[4]) const noexcept {
         out[0] = out[1] = out[2] = out[3] = 0.0f;
         if (count == 0) return;
@@ -204,11 +219,13 @@ struct ScalarComp {
 };
 
 /// Walks the macro cells along the sampled segment (3-D DDA) and calls run(ta, tb) for each
-/// stretch of occupied cells, widened by `margin` mm (how far a sample's value reaches) plus
-/// a little for float rounding. Returns false when run() stopped the ray.
-template <class Run>
+/// stretch of cells that need(cell index) says must be sampled, widened by `margin` mm (how far
+/// a sample's value reaches) plus a little for float rounding. Returns false when run()
+/// stopped the ray. kEager samples each needed cell as soon as it is found (MIP/MinIP, whose
+/// need() depends on what was sampled before) instead of merging runs of cells first.
+template <bool kEager = false, class Need, class Run>
 inline bool occupied_runs(const Job& job, const RaySetup& rs, const RayFrame& fr, float margin,
-                          Run&& run) noexcept {
+                          Need&& need, Run&& run) noexcept {
     // Per-axis state in named scalars (not arrays indexed by a run-time axis), so that the
     // walk through empty cells stays in registers: this loop is the cost of skipping air.
     const double b = job.cell;
@@ -233,12 +250,15 @@ inline bool occupied_runs(const Job& job, const RaySetup& rs, const RayFrame& fr
             step[a] = 0, left[a] = 0;
             tm[a] = td[a] = std::numeric_limits<double>::infinity();
         }
+        // The last cell along an axis reaches to the domain's end: an extent of 1 is the slab
+        // [-0.5, 0.5], whose half below index 0 lies beyond cell 0's lower boundary (a ray
+        // going down would otherwise stop at 0 and lose half the slab)
+        if (left[a] == 0) tm[a] = std::numeric_limits<double>::infinity();
     }
     double tx = tm[0], ty = tm[1], tz = tm[2];
     const double dx = td[0], dy = td[1], dz = td[2];
     int lx = left[0], ly = left[1], lz = left[2];
     const std::int64_t sx = step[0], sy = step[1], sz = step[2];
-    const std::uint8_t* occ = job.occ->data();
 
     const double end = fr.tau_end, pad = margin + 1e-3;
     double t = 0.0, run_lo = 0.0, run_hi = -1.0;  // the pending run (none while run_hi < 0)
@@ -249,7 +269,7 @@ inline bool occupied_runs(const Job& job, const RaySetup& rs, const RayFrame& fr
     while (t <= end) {
         const int a = tx < ty ? (tx < tz ? 0 : 2) : (ty < tz ? 1 : 2);
         const double t_next = a == 0 ? tx : (a == 1 ? ty : tz);
-        if (occ[ci] != 0) {
+        if (need(ci)) {
             if (run_hi < 0.0) {
                 run_lo = t;
             } else if (t - run_hi > 2.0 * pad) {  // a real gap: emit the pending run
@@ -257,6 +277,10 @@ inline bool occupied_runs(const Job& job, const RaySetup& rs, const RayFrame& fr
                 run_lo = t;
             }
             run_hi = std::min(t_next, end);
+            if constexpr (kEager) {
+                if (!flush()) return false;
+                run_hi = -1.0;
+            }
         }
         if (a == 0) {
             if (sx == 0 || --lx < 0) break;
@@ -306,10 +330,28 @@ void cast_image(const Job& job, const F& field, const GF& gfield) {
                     const RayFrame fr = make_frame(job.grid, rs, off);
                     Cursor cur(field, job.grid, rs, fr, job.step, s.plane_family);
                     Comp comp(job, gfield, fr, r);
-                    if (kEffectsBuilt && job.ess)
-                        occupied_runs(job, rs, fr, cur.margin(),
-                                      [&](float a, float b) { return cur.run(a, b, comp); });
-                    else
+                    auto sample = [&](float a, float b) { return cur.run(a, b, comp); };
+                    if constexpr (Comp::kExtremum) {
+                        if (kEffectsBuilt && job.ess) {
+                            const float* lo = job.cmin;
+                            const float* hi = job.cmax;
+                            const float k = job.reach;
+                            occupied_runs<true>(
+                                job, rs, fr, cur.margin(),
+                                [&](std::int64_t c) {
+                                    const float w = k * (hi[c] - lo[c]);
+                                    return comp.needs(lo[c] - w, hi[c] + w);
+                                },
+                                sample);
+                        } else {
+                            cur.run(0.0f, fr.tau_end, comp);
+                        }
+                    } else if (kEffectsBuilt && job.ess) {
+                        const std::uint8_t* occ = job.occ->data();
+                        occupied_runs(
+                            job, rs, fr, cur.margin(),
+                            [occ](std::int64_t c) { return occ[c] != 0; }, sample);
+                    } else
                         cur.run(0.0f, fr.tau_end, comp);
                     comp.finish(px);
                     samples += comp.count;

@@ -225,8 +225,8 @@ TransferFunction parse_volume_property(std::string_view tag, std::string_view so
         }
         // Other attributes (id, selected, interpolation, userTags, ...) carry no optics.
     }
-    if (!have_opacity) bad(where, "missing attribute scalarOpacity");
-    if (!have_color) bad(where, "missing attribute colorTransfer");
+    if (!have_opacity || tf.opacity.empty()) bad(where, "missing attribute scalarOpacity");
+    if (!have_color || tf.color.empty()) bad(where, "missing attribute colorTransfer");
     sort_and_check(tf.opacity, where, "scalarOpacity");
     sort_and_check(tf.color, where, "colorTransfer");
     sort_and_check(tf.gradient_opacity, where, "gradientOpacity");
@@ -266,21 +266,41 @@ bool TransferFunction::gradient_opacity_is_constant() const noexcept {
 
 // ---- Lookup table ----------------------------------------------------------------------------
 
+namespace {
+
+// The HU interval outside which a node list is constant (its end values hold beyond its end
+// nodes): [first node whose value differs from the first, last node differing from the last].
+// Empty (lo > hi) when the whole list is constant.
+template <class Node, class Same>
+void varying_range(const std::vector<Node>& nodes, Same same, double& lo, double& hi) {
+    if (nodes.empty()) return;
+    std::size_t a = 0, b = nodes.size() - 1;
+    while (a + 1 < nodes.size() && same(nodes[a + 1], nodes.front())) ++a;
+    while (b > 0 && same(nodes[b - 1], nodes.back())) --b;
+    if (a >= nodes.size() - 1) return;  // constant
+    lo = std::min(lo, nodes[a].hu);
+    hi = std::max(hi, nodes[b].hu);
+}
+
+}  // namespace
+
 TransferLut build_lut(const TransferFunction& tf) {
     // Range and narrowest positive interval over both node lists
     double lo = std::numeric_limits<double>::infinity();
     double hi = -lo;
     double narrowest = std::numeric_limits<double>::infinity();
-    const auto scan = [&](const auto& nodes) {
+    const auto scan = [&](const auto& nodes, double from, double to) {
         for (std::size_t i = 0; i < nodes.size(); ++i) {
+            if (nodes[i].hu < from || nodes[i].hu > to) continue;
             lo = std::min(lo, nodes[i].hu);
             hi = std::max(hi, nodes[i].hu);
-            if (i > 0 && nodes[i].hu > nodes[i - 1].hu)
+            if (i > 0 && nodes[i].hu > nodes[i - 1].hu && nodes[i - 1].hu >= from)
                 narrowest = std::min(narrowest, nodes[i].hu - nodes[i - 1].hu);
         }
     };
-    scan(tf.opacity);
-    scan(tf.color);
+    const double inf = std::numeric_limits<double>::infinity();
+    scan(tf.opacity, -inf, inf);
+    scan(tf.color, -inf, inf);
     TransferLut lut;
     if (!(lo <= hi)) {  // no nodes at all: one transparent black entry
         lut.rgba.push_back({0.0f, 0.0f, 0.0f, 0.0f});
@@ -291,8 +311,36 @@ TransferLut build_lut(const TransferFunction& tf) {
     // (CT-Coronary-Arteries-3 rises over 1.339 HU → 0.134 HU; CT-Bone → 1 HU)
     constexpr double kMinStep = 1.0 / 16.0;
     constexpr double kMaxEntries = 1 << 20;
-    double step = std::clamp(narrowest / 10.0, kMinStep, 1.0);
+    const auto fine_step = [&] { return std::clamp(narrowest / 10.0, kMinStep, 1.0); };
+    double step = fine_step();
+    if (hi > lo && (hi - lo) / step > kMaxEntries - 1) {
+        // Too wide for the fine step (e.g. end nodes at ±1e9 HU): cover only the interval where
+        // the TF varies; outside it the end values hold, which is what the clamped lookup gives
+        double vlo = inf, vhi = -inf;
+        varying_range(
+            tf.opacity,
+            [](const OpacityNode& x, const OpacityNode& y) { return x.opacity == y.opacity; }, vlo,
+            vhi);
+        varying_range(
+            tf.color,
+            [](const ColorNode& x, const ColorNode& y) {
+                return x.r == y.r && x.g == y.g && x.b == y.b;
+            },
+            vlo, vhi);
+        if (!(vlo <= vhi)) {  // constant TF: one entry holds it
+            const auto c = tf.color_at(0.0);
+            lut.rgba.push_back({static_cast<float>(c[0]), static_cast<float>(c[1]),
+                                static_cast<float>(c[2]), static_cast<float>(tf.opacity_at(0.0))});
+            return lut;
+        }
+        lo = inf, hi = -inf, narrowest = inf;
+        scan(tf.opacity, vlo, vhi);
+        scan(tf.color, vlo, vhi);
+        step = fine_step();
+        lo -= step, hi += step;  // a step change at vlo or vhi keeps both of its sides
+    }
     if (hi > lo) step = std::max(step, (hi - lo) / (kMaxEntries - 1));
+    lut.coarse = step > fine_step() * (1.0 + 1e-12);
     const auto count = static_cast<std::size_t>(std::ceil((hi - lo) / step)) + 1;
 
     lut.hu_min = lo;
@@ -332,6 +380,9 @@ TransferFunction parse_tf_json(std::string_view text, std::string_view source) {
     }
     tf.opacity = json_opacity(require(j, "scalar_opacity", source), source, "scalar_opacity");
     tf.color = json_color(require(j, "color", source), source);
+    // Both are required: an empty list would render nothing (or black) without saying why
+    if (tf.opacity.empty()) bad(source, "\"scalar_opacity\" must have at least one node");
+    if (tf.color.empty()) bad(source, "\"color\" must have at least one node");
     if (const auto it = j.find("gradient_opacity"); it != j.end())
         tf.gradient_opacity = json_opacity(*it, source, "gradient_opacity");
     if (const auto it = j.find("unit_distance_mm"); it != j.end()) {

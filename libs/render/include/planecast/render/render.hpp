@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -88,6 +89,8 @@ struct RenderResult {
     double seconds = 0.0;          ///< wall time of the ray casting alone
     double prepare_seconds = 0.0;  ///< macro cells / pre-classification built for this call
     int threads = 1;
+    /// Things the caller should tell the user (e.g. a TF too wide for a fine lookup table).
+    std::vector<std::string> warnings;
 };
 
 /// One reconstructed sample along a ray (test and tool hook, not a hot path).

@@ -48,10 +48,14 @@ struct TransferFunction {
 
 /// The TF sampled on a regular HU grid, built once per render. Entry = {r, g, b, opacity per
 /// unit distance}. The step is fine enough for the steepest ramp of the TF (at most a tenth of
-/// the narrowest node interval, at least 1/16 HU) and covers [hu_min, hu_max] of the nodes.
+/// the narrowest node interval, at least 1/16 HU) and covers [hu_min, hu_max] of the nodes; when
+/// that would take more than 2^20 entries (far end nodes, e.g. at ±1e9 HU) it covers only the
+/// interval where the TF varies (the end values hold outside it), and if even that is too wide
+/// for the fine step the step is coarser and `coarse` says so (the renderer warns).
 struct TransferLut {
     double hu_min = 0.0;
     double inv_step = 1.0;  ///< entries per HU
+    bool coarse = false;    ///< the step is coarser than the TF's narrowest interval needs
     std::vector<std::array<float, 4>> rgba;
 
     /// Linear interpolation between entries; clamps outside the range; NaN maps to entry 0.
