@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
     CLI::App cli{"Render a gridded CT volume from a scene file (docs/render.md, docs/scene.md)",
                  "planecast-render"};
     std::string scene_path, out_path, sampler, interp, family, step, classification, mode, size;
-    int threads = -1, repeat = 1;
+    int threads = -1, repeat = 1, plane_stride = 0;
     bool json = false;
     cli.add_option("--scene", scene_path, "scene JSON file (docs/scene.md)")->required();
     cli.add_option("--out", out_path, "output image: .png (sRGB 8-bit) or .exr (linear float)")
@@ -59,6 +59,9 @@ int main(int argc, char** argv) {
     cli.add_option("--sampler", sampler, "trilinear|plane");
     cli.add_option("--plane-interp", interp, "bilinear|paper (plane sampler in-plane formula)");
     cli.add_option("--plane-family", family, "most|fewest|x|y|z (plane family policy)");
+    const auto* stride_opt =
+        cli.add_option("--plane-stride", plane_stride,
+                       "knots on every N-th plane (plane sampler, 1 .. 64, default 1)");
     cli.add_option("--step", step, "sample spacing in mm, or 'crossings' (plane sampler)");
     cli.add_option("--classification", classification, "post|pre");
     cli.add_option("--mode", mode, "composite|mip|minip|average");
@@ -111,6 +114,11 @@ int main(int argc, char** argv) {
                 s.step_mm = v;
                 s.step_crossings = false;
             }
+        }
+        if (stride_opt->count() > 0) {
+            if (plane_stride < 1 || plane_stride > render::kMaxPlaneStride)
+                bad("--plane-stride: must be in 1 .. 64, got " + std::to_string(plane_stride));
+            s.plane_stride = plane_stride;
         }
         if (threads >= 0) s.threads = threads;
         if (repeat < 1) bad("--repeat must be >= 1");
@@ -166,14 +174,15 @@ int main(int argc, char** argv) {
             for (double t : times) all += (all.empty() ? "" : ", ") + std::to_string(t);
             std::printf(
                 "{\"out\": \"%s\", \"sampler\": \"%s\", \"plane_interp\": \"%s\", "
-                "\"plane_family\": \"%s\", \"step\": %s, \"classification\": \"%s\", "
+                "\"plane_family\": \"%s\", \"plane_stride\": %d, \"step\": %s, \"classification\": "
+                "\"%s\", "
                 "\"mode\": \"%s\", \"width\": %d, \"height\": %d, \"threads\": %d, "
                 "\"seconds\": %.6f, \"seconds_all\": [%s], \"prepare_seconds\": %.6f, "
                 "\"samples\": %lld, \"rays_hit\": %lld, \"samples_per_second\": %.6g, "
                 "\"samples_per_second_per_thread\": %.6g, \"volume_bytes\": %zu, "
                 "\"extra_bytes\": %zu, \"nonfinite_replaced\": %lld}\n",
                 out_path.c_str(), render::to_string(s.sampler), render::to_string(s.plane_interp),
-                render::to_string(s.plane_family),
+                render::to_string(s.plane_family), s.plane_stride,
                 s.step_crossings ? "\"crossings\"" : std::to_string(s.step_mm).c_str(),
                 render::to_string(s.classification), render::to_string(s.mode), s.width, s.height,
                 res.threads, median, all.c_str(), res.prepare_seconds,

@@ -56,6 +56,8 @@ struct Grid {
     /// The AVX2 int16 kernels may be used: CPU support, x extent >= 2 (the x neighbour is the
     /// next voxel of the row), fewer than 2^31 voxels (int32 indices), not disabled.
     bool simd = false;
+    /// Plane sampler: knots on every N-th plane of the family (j = 0, N, 2N, ...), set per render.
+    int plane_stride = 1;
 };
 
 template <class F>
@@ -372,13 +374,16 @@ public:
         const int a = choose_family(g, fr.d, policy);
         m_pa = plane_axes(g, a);
         m_simd = g.simd;
-        m_da = fr.d[a];
-        m_inv_da = 1.0f / m_da;
+        // Knot coordinate: the a-coordinate in units of the stride N (knot k on plane N·k)
+        m_n = std::max(g.plane_stride, 1);
+        m_invn = 1.0f / static_cast<float>(m_n);
+        m_inv_da = 1.0f / fr.d[a];
+        m_da = fr.d[a] * m_invn;
         // Domain ends of the full line, interpolated in their own face's plane
         const Value v_in = face_value(g, rs, rs.t_dom_in, rs.face_in, true);
         const Value v_out = face_value(g, rs, rs.t_dom_out, rs.face_out, false);
-        const float a_in = axis_at(rs, rs.t_dom_in, g, a);
-        const float a_out = axis_at(rs, rs.t_dom_out, g, a);
+        const float a_in = axis_at(rs, rs.t_dom_in, g, a) * m_invn;
+        const float a_out = axis_at(rs, rs.t_dom_out, g, a) * m_invn;
         if (a_in <= a_out)
             m_alo = a_in, m_ahi = a_out, m_vlo = v_in, m_vhi = v_out;
         else
@@ -389,11 +394,15 @@ public:
         m_cur_lo = 1.0f, m_cur_hi = 0.0f;  // empty: the first sample locates its interval
     }
     int axis() const noexcept { return m_pa.a; }
+    /// Knot coordinate per mm along the ray, and at tau = 0.
     float da() const noexcept { return m_da; }
-    /// Crossing spacing along the ray (mm).
-    float spacing() const noexcept { return std::abs(m_inv_da); }
+    float a0() const noexcept { return m_fr.p0[m_pa.a] * m_invn; }
+    /// Plane index of knot k.
+    int plane_of(int k) const noexcept { return k * m_n; }
+    /// Knot spacing along the ray (mm).
+    float spacing() const noexcept { return std::abs(m_inv_da) * static_cast<float>(m_n); }
 
-    /// Reconstructed value at a-coordinate xa (on the ray).
+    /// Reconstructed value at knot coordinate xa (on the ray).
     Value at(float xa) noexcept {
         if (!(xa >= m_cur_lo && xa <= m_cur_hi)) locate(xa);
         return lerp(m_il, m_ir, (xa - m_cur_lo) * m_cur_inv);
@@ -438,12 +447,14 @@ public:
         return true;
     }
 #endif
-    /// Value at crossing j (in-plane interpolation), cached for the neighbouring interval.
+    /// Value at knot j (in-plane interpolation on plane N·j), cached for the neighbouring
+    /// interval.
     Value crossing(int j) noexcept {
         if (j == m_cj[0]) return m_cv[0];
         if (j == m_cj[1]) return m_cv[1];
-        const float tau = (static_cast<float>(j) - m_fr.p0[m_pa.a]) * m_inv_da;
-        const Value v = in_plane<kPaper>(m_f, m_pa, j, m_fr.p0[m_pa.u] + tau * m_fr.d[m_pa.u],
+        const int pj = plane_of(j);
+        const float tau = (static_cast<float>(pj) - m_fr.p0[m_pa.a]) * m_inv_da;
+        const Value v = in_plane<kPaper>(m_f, m_pa, pj, m_fr.p0[m_pa.u] + tau * m_fr.d[m_pa.u],
                                          m_fr.p0[m_pa.v] + tau * m_fr.d[m_pa.v]);
         prefetch(j + kAhead * m_dir_j);
         m_cj[m_slot] = j;
@@ -453,8 +464,9 @@ public:
     }
     /// Starts loading the voxels of crossing j (a few crossings ahead): the crossings are
     /// independent of each other, so their memory latency need not be paid one at a time.
-    void prefetch(int j) const noexcept {
-        if (j < m_jlo || j > m_jhi) return;
+    void prefetch(int k) const noexcept {
+        if (k < m_jlo || k > m_jhi) return;
+        const int j = plane_of(k);
         const float tau = (static_cast<float>(j) - m_fr.p0[m_pa.a]) * m_inv_da;
         const int iu = cell_of(m_fr.p0[m_pa.u] + tau * m_fr.d[m_pa.u], m_pa.cmax_u);
         const int iv = cell_of(m_fr.p0[m_pa.v] + tau * m_fr.d[m_pa.v], m_pa.cmax_v);
@@ -462,8 +474,8 @@ public:
         m_f.prefetch(b);
         m_f.prefetch(b + m_pa.off_u + m_pa.off_v);
     }
-    float tau_of(int j) const noexcept {
-        return (static_cast<float>(j) - m_fr.p0[m_pa.a]) * m_inv_da;
+    float tau_of(int k) const noexcept {
+        return (static_cast<float>(plane_of(k)) - m_fr.p0[m_pa.a]) * m_inv_da;
     }
 
 private:
@@ -487,7 +499,7 @@ private:
                 const simd::PlaneParams q = plane_params();
                 for (int n = restart ? m_ring_hi : m_ring_hi + (kPrefetchBatches - 1) * kBatch;
                      n < std::min(m_ring_hi + kPrefetchBatches * kBatch, count); n += kBatch)
-                    simd::plane_prefetch8_i16(m_f.p, q, j_of(n), m_dir_j);
+                    simd::plane_prefetch8_i16(m_f.p, q, plane_of(j_of(n)), m_dir_j * m_n);
                 return;
             }
         }
@@ -500,7 +512,8 @@ private:
         if constexpr (kIsInt16Field<F>) {
             if (m_simd && to - from == kBatch) {  // interior crossings: j <= E_a - 2
                 alignas(32) float buf[kBatch];
-                simd::plane8_i16<kPaper>(m_f.p, plane_params(), j_of(from), m_dir_j, buf);
+                simd::plane8_i16<kPaper>(m_f.p, plane_params(), plane_of(j_of(from)), m_dir_j * m_n,
+                                         buf);
                 for (int i = 0; i < kBatch; ++i) m_ring[(from + i) & kRingMask] = buf[i];
                 m_ring_hi = to;
                 return;
@@ -508,7 +521,7 @@ private:
         }
 #endif
         for (int n = from; n < to; ++n) {
-            const int j = j_of(n);
+            const int j = plane_of(j_of(n));
             const float tau = (static_cast<float>(j) - m_fr.p0[m_pa.a]) * m_inv_da;
             m_ring[n & kRingMask] =
                 in_plane<kPaper>(m_f, m_pa, j, m_fr.p0[m_pa.u] + tau * m_fr.d[m_pa.u],
@@ -563,7 +576,9 @@ private:
     F m_f;
     RayFrame m_fr;
     PlaneAxes m_pa{};
-    float m_da = 1, m_inv_da = 1;
+    float m_da = 1, m_inv_da = 1;  ///< knot coordinate per mm; mm per plane
+    int m_n = 1;                   ///< plane stride
+    float m_invn = 1;
     float m_alo = 0, m_ahi = 0;
     Value m_vlo{}, m_vhi{};
     int m_jlo = 0, m_jhi = -1;
@@ -593,7 +608,7 @@ public:
     PlaneCursor(const F& f, const Grid& g, const RaySetup& rs, const RayFrame& fr, float step,
                 PlaneFamily policy)
         : m_line(f, g, rs, fr, policy),
-          m_pa0(fr.p0[m_line.axis()]),
+          m_pa0(m_line.a0()),
           m_da(m_line.da()),
           m_steps(step, fr.offset, fr.tau_end) {}
     float margin() const noexcept { return m_line.spacing(); }
@@ -666,13 +681,13 @@ public:
                    PlaneFamily policy)
         : m_line(f, g, rs, fr, policy), m_end(fr.tau_end) {
         const int a = m_line.axis();
-        m_p0a = fr.p0[a];
-        const float x0 = fr.p0[a], x1 = fr.p0[a] + fr.tau_end * fr.d[a];
+        m_p0a = m_line.a0();
+        const float x0 = m_p0a, x1 = m_p0a + fr.tau_end * m_line.da();
         const float lo = std::min(x0, x1), hi = std::max(x0, x1);
         int jlo = static_cast<int>(std::ceil(lo - 1e-4f));
         int jhi = static_cast<int>(std::floor(hi + 1e-4f));
         jlo = std::max(jlo, 0);
-        jhi = std::min(jhi, g.ext[a] - 1);
+        jhi = std::min(jhi, (g.ext[a] - 1) / std::max(g.plane_stride, 1));
         m_count = std::max(0, jhi - jlo + 1);
         m_dir = m_line.da() > 0 ? 1 : -1;
         m_first = m_dir > 0 ? jlo : jhi;

@@ -74,6 +74,9 @@ void validate(const RenderSettings& s) {
     if (!s.step_crossings && !(s.step_mm >= 1e-4 && std::isfinite(s.step_mm)))
         throw Error(Errc::Usage,
                     "step must be a finite number >= 0.0001 mm, got " + std::to_string(s.step_mm));
+    if (!(s.plane_stride >= 1 && s.plane_stride <= kMaxPlaneStride))
+        throw Error(Errc::Usage, "plane_stride must be in 1 .. " + std::to_string(kMaxPlaneStride) +
+                                     ", got " + std::to_string(s.plane_stride));
     if (s.step_crossings && s.sampler != SamplerKind::Plane)
         throw Error(Errc::Usage, "step \"crossings\" needs the plane sampler");
     if (s.effects.early_termination &&
@@ -273,6 +276,7 @@ RenderResult Renderer::render(const Camera& camera, const window::TransferFuncti
     detail::Job job;
     job.grid = st.grid;
     job.grid.simd = st.grid.simd && s.simd;
+    job.grid.plane_stride = s.plane_stride;
     job.p2i = st.p2i;
     job.rays = &rays;
     job.s = &s;
@@ -441,6 +445,7 @@ std::vector<TracedSample> Renderer::trace(const core::Ray& ray, const RenderSett
     const core::Ray r{ray.origin, core::normalized(ray.direction)};
     detail::Grid grid = st.grid;
     grid.simd = st.grid.simd && s.simd;
+    grid.plane_stride = s.plane_stride;
     const detail::RaySetup rs = detail::setup_ray(grid, st.p2i, r, s.effects);
     if (!rs.hit) return out;
     const float off = s.effects.jitter_seed ? detail::jitter01(*s.effects.jitter_seed, 0, 0) *

@@ -48,8 +48,10 @@ TEST(MipSkipping, SameImageAsWithoutSkippingForEverySampler) {
                     EXPECT_TRUE(same_bits(plain, skip))
                         << cfg.name << " " << to_string(mode) << " threads " << threads;
                     // The paper's formula reaches 2·min − max of a cell, below most running
-                    // minima here: its MinIP skips (correctly) little or nothing
-                    if (cfg.interp == PlaneInterp::Paper && mode == Mode::Minip)
+                    // minima here: its MinIP skips (correctly) little or nothing; a stride of 8
+                    // on the fewest family reaches 8 long crossings along the ray either side
+                    if ((cfg.interp == PlaneInterp::Paper && mode == Mode::Minip) ||
+                        cfg.stride == 8)
                         EXPECT_LE(skip.samples, plain.samples) << cfg.name;
                     else
                         EXPECT_LT(skip.samples, plain.samples)

@@ -46,6 +46,7 @@ struct SamplerConfig {
     PlaneInterp interp = PlaneInterp::Bilinear;
     PlaneFamily family = PlaneFamily::Most;
     bool crossings = false;
+    int stride = 1;
     RenderSettings settings(double step) const {
         RenderSettings s;
         s.sampler = sampler;
@@ -53,6 +54,7 @@ struct SamplerConfig {
         s.plane_family = family;
         s.step_mm = step;
         s.step_crossings = crossings;
+        s.plane_stride = stride;
         return s;
     }
 };
@@ -68,7 +70,10 @@ inline std::vector<SamplerConfig> all_configs() {
             {"plane_z", K::Plane, PlaneInterp::Bilinear, F::Z},
             {"plane_paper", K::Plane, PlaneInterp::Paper, F::Most},
             {"crossings", K::Plane, PlaneInterp::Bilinear, F::Most, true},
-            {"crossings_paper", K::Plane, PlaneInterp::Paper, F::Most, true}};
+            {"crossings_paper", K::Plane, PlaneInterp::Paper, F::Most, true},
+            {"plane_stride2", K::Plane, PlaneInterp::Bilinear, F::Most, false, 2},
+            {"plane_stride8_fewest", K::Plane, PlaneInterp::Bilinear, F::Fewest, false, 8},
+            {"plane_paper_stride4", K::Plane, PlaneInterp::Paper, F::Most, false, 4}};
 }
 
 /// Asserts every traced sample lies inside the domain (with float slack) and is finite.

@@ -248,7 +248,7 @@ Scene parse_scene(std::string_view text, std::string_view source,
     }
     const Node n(j, "", source);
     n.allow({"volume", "camera", "image", "transfer_function", "classification", "sampler",
-             "plane_interp", "plane_family", "step", "mode", "effects", "threads"});
+             "plane_interp", "plane_family", "plane_stride", "step", "mode", "effects", "threads"});
     Scene sc;
     // Volume: a gridded volume file, relative to the scene's directory
     if (!n.has("volume")) n.fail("missing key \"volume\"");
@@ -308,6 +308,10 @@ Scene parse_scene(std::string_view text, std::string_view source,
                               render::parse_plane_interp, "bilinear, paper");
     s.plane_family = n.choice("plane_family", render::PlaneFamily::Most, render::parse_plane_family,
                               "most, fewest, x, y, z");
+    const std::int64_t stride = n.integer("plane_stride", 1);
+    if (stride < 1 || stride > render::kMaxPlaneStride)
+        n.fail("\"plane_stride\" must be in [1, " + std::to_string(render::kMaxPlaneStride) + "]");
+    s.plane_stride = static_cast<int>(stride);
     s.mode = n.choice("mode", render::Mode::Composite, render::parse_mode,
                       "composite, mip, minip, average");
     if (n.has("step")) {

@@ -59,6 +59,7 @@ struct Effects {
 /// Largest image accepted: each side and the pixel count (Errc::LimitExceeded beyond).
 inline constexpr int kMaxImageSide = 16384;
 inline constexpr std::int64_t kMaxImagePixels = std::int64_t{1} << 28;
+inline constexpr int kMaxPlaneStride = 64;
 
 struct RenderSettings {
     int width = 512, height = 512;
@@ -67,6 +68,9 @@ struct RenderSettings {
     PlaneFamily plane_family = PlaneFamily::Most;
     double step_mm = 0.5;         ///< regular sample spacing along the ray (mm), > 0
     bool step_crossings = false;  ///< plane sampler: one sample per plane crossing instead
+    /// Plane sampler: knots on every N-th plane of the family (1 .. kMaxPlaneStride); each knot
+    /// is still an exact bilinear value, the reconstruction between knots is linear.
+    int plane_stride = 1;
     Classification classification = Classification::Post;
     Mode mode = Mode::Composite;
     Effects effects;
