@@ -62,7 +62,8 @@ int main(int argc, char** argv) {
     const auto* stride_opt =
         cli.add_option("--plane-stride", plane_stride,
                        "knots on every N-th plane (plane sampler, 1 .. 64, default 1)");
-    cli.add_option("--step", step, "sample spacing in mm, or 'crossings' (plane sampler)");
+    cli.add_option("--step", step,
+                   "sample spacing in mm, or 'crossings' / 'knots' (plane sampler)");
     cli.add_option("--classification", classification, "post|pre");
     cli.add_option("--mode", mode, "composite|mip|minip|average");
     cli.add_option("--threads", threads, "threads (0 = all cores)");
@@ -105,6 +106,10 @@ int main(int argc, char** argv) {
         if (!step.empty()) {
             if (step == "crossings") {
                 s.step_crossings = true;
+                s.step_knots = false;
+            } else if (step == "knots") {
+                s.step_knots = true;
+                s.step_crossings = false;
             } else {
                 char* end = nullptr;
                 const double v = std::strtod(step.c_str(), &end);
@@ -113,6 +118,7 @@ int main(int argc, char** argv) {
                         "\"");
                 s.step_mm = v;
                 s.step_crossings = false;
+                s.step_knots = false;
             }
         }
         if (stride_opt->count() > 0) {
@@ -159,8 +165,9 @@ int main(int argc, char** argv) {
         const double median = sorted[sorted.size() / 2];
         planecast::imageio::Image im = to_image(res, ext == ".png");
         im.metadata.push_back({"planecast:sampler", render::to_string(s.sampler)});
-        im.metadata.push_back(
-            {"planecast:step", s.step_crossings ? "crossings" : std::to_string(s.step_mm)});
+        im.metadata.push_back({"planecast:step", s.step_crossings ? "crossings"
+                                                 : s.step_knots   ? "knots"
+                                                                  : std::to_string(s.step_mm)});
         planecast::imageio::write_image(out_path, im);
         for (const auto& note : sc.notes)
             std::fprintf(stderr, "planecast-render: note: %s\n", note.c_str());
@@ -183,7 +190,9 @@ int main(int argc, char** argv) {
                 "\"extra_bytes\": %zu, \"nonfinite_replaced\": %lld}\n",
                 out_path.c_str(), render::to_string(s.sampler), render::to_string(s.plane_interp),
                 render::to_string(s.plane_family), s.plane_stride,
-                s.step_crossings ? "\"crossings\"" : std::to_string(s.step_mm).c_str(),
+                s.step_crossings ? "\"crossings\""
+                : s.step_knots   ? "\"knots\""
+                                 : std::to_string(s.step_mm).c_str(),
                 render::to_string(s.classification), render::to_string(s.mode), s.width, s.height,
                 res.threads, median, all.c_str(), res.prepare_seconds,
                 static_cast<long long>(res.samples), static_cast<long long>(res.rays_hit),

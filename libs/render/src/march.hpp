@@ -726,4 +726,68 @@ private:
     float m_h = 0;
 };
 
+/// `knots` step mode (SPEC §6, MIP/MinIP/average): the plane reconstruction is piecewise linear
+/// between knots, so its step → 0 limit needs no step. The points are the sampled segment's two
+/// ends (on a domain face: the face knot, interpolated in the face's plane) and every knot
+/// strictly between them; each stands for half the distance to its neighbours (trapezoid rule,
+/// exact for the average of a piecewise-linear function; MIP/MinIP take the max/min over knots,
+/// also exact).
+template <class F, bool kPaper>
+class KnotCursor {
+public:
+    using Value = typename F::Value;
+    static constexpr bool kVariableStep = true;
+    KnotCursor(const F& f, const Grid& g, const RaySetup& rs, const RayFrame& fr, float,
+               PlaneFamily policy)
+        : m_line(f, g, rs, fr, policy), m_end(fr.tau_end) {
+        m_p0a = m_line.a0();
+        const float x0 = m_p0a, x1 = m_p0a + fr.tau_end * m_line.da();
+        const float lo = std::min(x0, x1), hi = std::max(x0, x1);
+        int jlo = static_cast<int>(std::floor(lo)) + 1;  // knots strictly inside
+        int jhi = static_cast<int>(std::ceil(hi)) - 1;
+        jlo = std::max(jlo, 0);
+        jhi = std::min(jhi, (g.ext[m_line.axis()] - 1) / std::max(g.plane_stride, 1));
+        m_count = std::max(0, jhi - jlo + 1);
+        m_dir = m_line.da() > 0 ? 1 : -1;
+        m_first = m_dir > 0 ? jlo : jhi;
+    }
+    float margin() const noexcept { return m_line.spacing(); }
+
+    template <class C>
+    bool run(float ta, float tb, C& consume) noexcept {
+        const int last = m_count + 1;  // points 0 .. last: start, knots, end
+        if (!(m_end > 0.0f)) {         // a grazing ray: one point standing for itself
+            if (m_next > 0 || !(ta <= 0.0f && tb >= 0.0f)) return true;
+            m_next = last + 1;
+            return consume(0.0f, 1.0f, m_line.at(m_p0a));
+        }
+        for (int n = m_next; n <= last; ++n) {
+            const float tau = tau_at(n);
+            if (tau < ta) continue;
+            if (tau > tb) {
+                m_next = n;
+                return true;
+            }
+            const float dt = 0.5f * (tau_at(std::min(n + 1, last)) - tau_at(std::max(n - 1, 0)));
+            m_next = n + 1;
+            const Value v = n == 0      ? m_line.at(m_p0a)
+                            : n == last ? m_line.at(m_p0a + m_end * m_line.da())
+                                        : m_line.crossing(m_first + m_dir * (n - 1));
+            if (!consume(tau, dt, v)) return false;
+        }
+        m_next = last + 1;
+        return true;
+    }
+
+private:
+    float tau_at(int n) const noexcept {
+        if (n <= 0) return 0.0f;
+        if (n > m_count) return m_end;
+        return std::clamp(m_line.tau_of(m_first + m_dir * (n - 1)), 0.0f, m_end);
+    }
+    PlaneLine<F, kPaper> m_line;
+    float m_end, m_p0a = 0;
+    int m_count = 0, m_dir = 1, m_first = 0, m_next = 0;
+};
+
 }  // namespace planecast::render::detail

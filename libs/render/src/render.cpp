@@ -71,7 +71,14 @@ void validate(const RenderSettings& s) {
         throw Error(Errc::LimitExceeded, "image " + std::to_string(s.width) + "x" +
                                              std::to_string(s.height) +
                                              " exceeds the limit (16384 per side, 2^28 pixels)");
-    if (!s.step_crossings && !(s.step_mm >= 1e-4 && std::isfinite(s.step_mm)))
+    if (s.step_knots && s.step_crossings)
+        throw Error(Errc::Usage, "step is either \"knots\" or \"crossings\"");
+    if (s.step_knots && s.sampler != SamplerKind::Plane)
+        throw Error(Errc::Usage, "step \"knots\" needs the plane sampler");
+    if (s.step_knots && s.mode == Mode::Composite)
+        throw Error(Errc::Usage,
+                    "step \"knots\" is implemented for mip, minip and average, not composite");
+    if (!s.step_crossings && !s.step_knots && !(s.step_mm >= 1e-4 && std::isfinite(s.step_mm)))
         throw Error(Errc::Usage,
                     "step must be a finite number >= 0.0001 mm, got " + std::to_string(s.step_mm));
     if (!(s.plane_stride >= 1 && s.plane_stride <= kMaxPlaneStride))
@@ -298,7 +305,7 @@ RenderResult Renderer::render(const Camera& camera, const window::TransferFuncti
                     : 0;
     job.et = static_cast<float>(s.effects.early_termination.value_or(1.0));
     std::vector<std::string> warnings;
-    build_luts(tf, s.step_mm, s.step_crossings || gop, job, warnings);
+    build_luts(tf, s.step_mm, s.step_crossings || s.step_knots || gop, job, warnings);
 
     const auto t_prep = std::chrono::steady_clock::now();
     // Pre-classification: one RGBA8 copy of opacity-weighted colour per voxel, cached per LUT
@@ -379,6 +386,8 @@ RenderResult Renderer::render(const Camera& camera, const window::TransferFuncti
         detail::render_trilinear(job);
     else if (s.step_crossings)
         detail::render_crossings(job);
+    else if (s.step_knots)
+        detail::render_knots(job);
     else
         detail::render_plane(job);
     res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -424,6 +433,10 @@ void trace_field(const detail::Grid& g, const F& f, const detail::RaySetup& rs,
     const bool paper = s.plane_interp == PlaneInterp::Paper;
     if (s.sampler == SamplerKind::Trilinear)
         trace_with<TrilinearCursor<F>>(g, f, rs, fr, s, out);
+    else if (s.step_knots && paper)
+        trace_with<KnotCursor<F, true>>(g, f, rs, fr, s, out);
+    else if (s.step_knots)
+        trace_with<KnotCursor<F, false>>(g, f, rs, fr, s, out);
     else if (s.step_crossings && paper)
         trace_with<CrossingCursor<F, true>>(g, f, rs, fr, s, out);
     else if (s.step_crossings)
@@ -439,6 +452,7 @@ void trace_field(const detail::Grid& g, const F& f, const detail::RaySetup& rs,
 std::vector<TracedSample> Renderer::trace(const core::Ray& ray, const RenderSettings& s) const {
     RenderSettings v = s;
     v.width = v.height = 1;
+    if (v.step_knots) v.mode = Mode::Mip;  // the mode does not matter to the samples
     validate(v);
     const State& st = *m_state;
     std::vector<TracedSample> out;

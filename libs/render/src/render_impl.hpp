@@ -449,6 +449,37 @@ template <class F>
 using PlaneBilinear = PlaneCursor<F, false>;
 template <class F>
 using PlanePaper = PlaneCursor<F, true>;
+/// MIP, MinIP and average only (the `knots` step mode, which has no composite yet).
+template <template <class> class CursorT>
+void dispatch_scalar(const Job& job) {
+    auto scalar = [&](auto tag) {
+        using T = decltype(tag);
+        const ScalarField<T> f{static_cast<const T*>(job.voxels)};
+        using Cur = CursorT<ScalarField<T>>;
+        switch (job.s->mode) {
+            case Mode::Mip:
+                cast_image<Cur, ScalarComp<0>>(job, f, f);
+                break;
+            case Mode::Minip:
+                cast_image<Cur, ScalarComp<1>>(job, f, f);
+                break;
+            case Mode::Average:
+                cast_image<Cur, ScalarComp<2>>(job, f, f);
+                break;
+            case Mode::Composite:
+                break;  // refused by validate()
+        }
+    };
+    if (job.type == core::VoxelType::Int16)
+        scalar(std::int16_t{});
+    else
+        scalar(float{});
+}
+
+template <class F>
+using KnotsBilinear = KnotCursor<F, false>;
+template <class F>
+using KnotsPaper = KnotCursor<F, true>;
 template <class F>
 using CrossingsBilinear = CrossingCursor<F, false>;
 template <class F>
@@ -457,5 +488,6 @@ using CrossingsPaper = CrossingCursor<F, true>;
 void render_trilinear(const Job& job);
 void render_plane(const Job& job);
 void render_crossings(const Job& job);
+void render_knots(const Job& job);
 
 }  // namespace planecast::render::detail

@@ -318,11 +318,13 @@ Scene parse_scene(std::string_view text, std::string_view source,
         const json& st = n.raw("step");
         if (st.is_string() && st.get<std::string>() == "crossings") {
             s.step_crossings = true;
+        } else if (st.is_string() && st.get<std::string>() == "knots") {
+            s.step_knots = true;
         } else if (st.is_number()) {
             s.step_mm = st.get<double>();
             if (!(s.step_mm > 0.0)) n.fail("\"step\" must be > 0 mm (got " + st.dump() + ")");
         } else {
-            n.fail("\"step\" must be a number of mm or \"crossings\"");
+            n.fail("\"step\" must be a number of mm, \"crossings\" or \"knots\"");
         }
     }
     const std::int64_t threads = n.integer("threads", 0);
@@ -331,6 +333,8 @@ Scene parse_scene(std::string_view text, std::string_view source,
     if (n.has("effects")) parse_effects(n.child("effects"), sc);
     if (s.step_crossings && s.sampler != render::SamplerKind::Plane)
         n.fail("\"step\": \"crossings\" needs \"sampler\": \"plane\"");
+    if (s.step_knots && s.sampler != render::SamplerKind::Plane)
+        n.fail("\"step\": \"knots\" needs \"sampler\": \"plane\"");
     try {
         render::validate(s);
     } catch (const Error& e) {

@@ -68,6 +68,8 @@ struct RenderSettings {
     PlaneFamily plane_family = PlaneFamily::Most;
     double step_mm = 0.5;         ///< regular sample spacing along the ray (mm), > 0
     bool step_crossings = false;  ///< plane sampler: one sample per plane crossing instead
+    /// Plane sampler, MIP/MinIP/average: the exact step → 0 limit, over the knots (no step).
+    bool step_knots = false;
     /// Plane sampler: knots on every N-th plane of the family (1 .. kMaxPlaneStride); each knot
     /// is still an exact bilinear value, the reconstruction between knots is linear.
     int plane_stride = 1;
