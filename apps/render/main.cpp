@@ -37,7 +37,10 @@ int main(int argc, char** argv) {
     cli.add_option("--plane-interp", o.plane_interp,
                    "bilinear|paper (plane sampler in-plane formula)");
     cli.add_option("--plane-family", o.plane_family, "most|fewest|x|y|z (plane family policy)");
-    cli.add_option("--step", o.step, "sample spacing in mm, or 'crossings' (plane sampler)");
+    cli.add_option("--plane-stride", o.plane_stride,
+                   "knots on every N-th plane (plane sampler, 1 .. 64, default 1)");
+    cli.add_option("--step", o.step,
+                   "sample spacing in mm, or 'crossings' / 'knots' (plane sampler)");
     cli.add_option("--classification", o.classification, "post|pre");
     cli.add_option("--mode", o.mode, "composite|mip|minip|average");
     cli.add_option("--threads", o.threads, "threads (0 = all cores)");
@@ -52,6 +55,7 @@ int main(int argc, char** argv) {
             planecast::scene::read_scene_file(sp), sp.string(), sp.parent_path());
         render::RenderSettings& s = sc.settings;
         o.threads_given = cli.count("--threads") > 0;
+        o.plane_stride_given = cli.count("--plane-stride") > 0;
         planecast::scene::apply_overrides(s, o);
         auto bad = [](const std::string& m) { throw Error(Errc::Usage, m); };
         std::string ext = fs::path(out_path).extension().string();
@@ -79,11 +83,14 @@ int main(int argc, char** argv) {
             res.rgba, res.width, res.height,
             ext == ".png" ? planecast::imageio::PixelType::U8 : planecast::imageio::PixelType::F32);
         im.metadata.push_back({"planecast:sampler", render::to_string(s.sampler)});
-        im.metadata.push_back(
-            {"planecast:step", s.step_crossings ? "crossings" : std::to_string(s.step_mm)});
+        im.metadata.push_back({"planecast:step", s.step_crossings ? "crossings"
+                                                 : s.step_knots   ? "knots"
+                                                                  : std::to_string(s.step_mm)});
         planecast::imageio::write_image(out_path, im);
         for (const auto& note : sc.notes)
             std::fprintf(stderr, "planecast-render: note: %s\n", note.c_str());
+        for (const auto& w : res.warnings)
+            std::fprintf(stderr, "planecast-render: warning: %s\n", w.c_str());
         if (renderer.nonfinite_replaced() > 0)
             std::fprintf(stderr, "planecast-render: note: %lld non-finite voxels replaced\n",
                          static_cast<long long>(renderer.nonfinite_replaced()));
@@ -92,15 +99,18 @@ int main(int argc, char** argv) {
             for (double t : times) all += (all.empty() ? "" : ", ") + std::to_string(t);
             std::printf(
                 "{\"out\": \"%s\", \"sampler\": \"%s\", \"plane_interp\": \"%s\", "
-                "\"plane_family\": \"%s\", \"step\": %s, \"classification\": \"%s\", "
+                "\"plane_family\": \"%s\", \"plane_stride\": %d, \"step\": %s, \"classification\": "
+                "\"%s\", "
                 "\"mode\": \"%s\", \"width\": %d, \"height\": %d, \"threads\": %d, "
                 "\"seconds\": %.6f, \"seconds_all\": [%s], \"prepare_seconds\": %.6f, "
                 "\"samples\": %lld, \"rays_hit\": %lld, \"samples_per_second\": %.6g, "
                 "\"samples_per_second_per_thread\": %.6g, \"volume_bytes\": %zu, "
                 "\"extra_bytes\": %zu, \"nonfinite_replaced\": %lld}\n",
                 out_path.c_str(), render::to_string(s.sampler), render::to_string(s.plane_interp),
-                render::to_string(s.plane_family),
-                s.step_crossings ? "\"crossings\"" : std::to_string(s.step_mm).c_str(),
+                render::to_string(s.plane_family), s.plane_stride,
+                s.step_crossings ? "\"crossings\""
+                : s.step_knots   ? "\"knots\""
+                                 : std::to_string(s.step_mm).c_str(),
                 render::to_string(s.classification), render::to_string(s.mode), s.width, s.height,
                 res.threads, median, all.c_str(), res.prepare_seconds,
                 static_cast<long long>(res.samples), static_cast<long long>(res.rays_hit),

@@ -40,15 +40,26 @@ void apply_overrides(render::RenderSettings& s, const RenderOverrides& o) {
     if (!o.step.empty()) {
         if (o.step == "crossings") {
             s.step_crossings = true;
+            s.step_knots = false;
+        } else if (o.step == "knots") {
+            s.step_knots = true;
+            s.step_crossings = false;
         } else {
             char* end = nullptr;
             const double v = std::strtod(o.step.c_str(), &end);
             if (end == o.step.c_str() || *end != '\0' || !(v > 0.0) || !std::isfinite(v))
-                bad("--step: must be a positive number of mm or \"crossings\", got \"" + o.step +
-                    "\"");
+                bad("--step: must be a positive number of mm, \"crossings\" or \"knots\", got \"" +
+                    o.step + "\"");
             s.step_mm = v;
             s.step_crossings = false;
+            s.step_knots = false;
         }
+    }
+    if (o.plane_stride_given) {
+        if (o.plane_stride < 1 || o.plane_stride > render::kMaxPlaneStride)
+            bad("--plane-stride: must be in 1 .. " + std::to_string(render::kMaxPlaneStride) +
+                ", got " + std::to_string(o.plane_stride));
+        s.plane_stride = o.plane_stride;
     }
     if (o.threads_given) {
         // The same range as the scene's "threads" key

@@ -268,7 +268,7 @@ Scene parse_scene(std::string_view text, std::string_view source,
     }
     const Node n(j, "", source);
     n.allow({"volume", "camera", "image", "transfer_function", "classification", "sampler",
-             "plane_interp", "plane_family", "step", "mode", "effects", "threads"});
+             "plane_interp", "plane_family", "plane_stride", "step", "mode", "effects", "threads"});
     Scene sc;
     // Volume: a gridded volume file, relative to the scene's directory
     if (!n.has("volume")) n.fail("missing key \"volume\"");
@@ -328,17 +328,23 @@ Scene parse_scene(std::string_view text, std::string_view source,
                               render::parse_plane_interp, "bilinear, paper");
     s.plane_family = n.choice("plane_family", render::PlaneFamily::Most, render::parse_plane_family,
                               "most, fewest, x, y, z");
+    const std::int64_t stride = n.integer("plane_stride", 1);
+    if (stride < 1 || stride > render::kMaxPlaneStride)
+        n.fail("\"plane_stride\" must be in [1, " + std::to_string(render::kMaxPlaneStride) + "]");
+    s.plane_stride = static_cast<int>(stride);
     s.mode = n.choice("mode", render::Mode::Composite, render::parse_mode,
                       "composite, mip, minip, average");
     if (n.has("step")) {
         const json& st = n.raw("step");
         if (st.is_string() && st.get<std::string>() == "crossings") {
             s.step_crossings = true;
+        } else if (st.is_string() && st.get<std::string>() == "knots") {
+            s.step_knots = true;
         } else if (st.is_number()) {
             s.step_mm = st.get<double>();
             if (!(s.step_mm > 0.0)) n.fail("\"step\" must be > 0 mm (got " + st.dump() + ")");
         } else {
-            n.fail("\"step\" must be a number of mm or \"crossings\"");
+            n.fail("\"step\" must be a number of mm, \"crossings\" or \"knots\"");
         }
     }
     const std::int64_t threads = n.integer("threads", 0);
@@ -347,6 +353,8 @@ Scene parse_scene(std::string_view text, std::string_view source,
     if (n.has("effects")) parse_effects(n.child("effects"), sc);
     if (s.step_crossings && s.sampler != render::SamplerKind::Plane)
         n.fail("\"step\": \"crossings\" needs \"sampler\": \"plane\"");
+    if (s.step_knots && s.sampler != render::SamplerKind::Plane)
+        n.fail("\"step\": \"knots\" needs \"sampler\": \"plane\"");
     try {
         render::validate(s);
     } catch (const Error& e) {

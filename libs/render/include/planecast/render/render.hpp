@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -58,6 +59,7 @@ struct Effects {
 /// Largest image accepted: each side and the pixel count (Errc::LimitExceeded beyond).
 inline constexpr int kMaxImageSide = 16384;
 inline constexpr std::int64_t kMaxImagePixels = std::int64_t{1} << 28;
+inline constexpr int kMaxPlaneStride = 64;
 
 struct RenderSettings {
     int width = 512, height = 512;
@@ -66,6 +68,11 @@ struct RenderSettings {
     PlaneFamily plane_family = PlaneFamily::Most;
     double step_mm = 0.5;         ///< regular sample spacing along the ray (mm), > 0
     bool step_crossings = false;  ///< plane sampler: one sample per plane crossing instead
+    /// Plane sampler, MIP/MinIP/average: the exact step → 0 limit, over the knots (no step).
+    bool step_knots = false;
+    /// Plane sampler: knots on every N-th plane of the family (1 .. kMaxPlaneStride); each knot
+    /// is still an exact bilinear value, the reconstruction between knots is linear.
+    int plane_stride = 1;
     Classification classification = Classification::Post;
     Mode mode = Mode::Composite;
     Effects effects;
@@ -88,6 +95,8 @@ struct RenderResult {
     double seconds = 0.0;          ///< wall time of the ray casting alone
     double prepare_seconds = 0.0;  ///< macro cells / pre-classification built for this call
     int threads = 1;
+    /// Things the caller should tell the user (e.g. a TF too wide for a fine lookup table).
+    std::vector<std::string> warnings;
 };
 
 /// One reconstructed sample along a ray (test and tool hook, not a hot path).

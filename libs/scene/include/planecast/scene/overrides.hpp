@@ -11,10 +11,12 @@ namespace planecast::scene {
 /// Each field as typed on planecast-render's command line; empty (or !threads_given) keeps the
 /// scene's value.
 struct RenderOverrides {
-    std::string sampler;         ///< --sampler trilinear|plane
-    std::string plane_interp;    ///< --plane-interp bilinear|paper
-    std::string plane_family;    ///< --plane-family most|fewest|x|y|z
-    std::string step;            ///< --step MM | crossings
+    std::string sampler;       ///< --sampler trilinear|plane
+    std::string plane_interp;  ///< --plane-interp bilinear|paper
+    std::string plane_family;  ///< --plane-family most|fewest|x|y|z
+    std::string step;          ///< --step MM | crossings | knots
+    int plane_stride = 1;      ///< --plane-stride N (1 .. 64), used when plane_stride_given
+    bool plane_stride_given = false;
     std::string classification;  ///< --classification post|pre
     std::string mode;            ///< --mode composite|mip|minip|average
     std::string size;            ///< --size WxH
