@@ -224,23 +224,26 @@ TEST_F(PhantomTools, TiltedAndUnevenStudiesAreReportedAndKeepDeclaredPositions) 
         for (const auto& s : slices) declared[s.instance] = s.position;
         const auto fs_list = files(name);
         ASSERT_EQ(fs_list.size(), slices.size());
-        std::vector<Vec3> positions;
+        std::vector<Vec3> positions, expected;
         for (const fs::path& f : fs_list) {
             const auto [p, instance] = position_of(f);
             ASSERT_TRUE(declared.count(instance)) << f;
             EXPECT_LT(norm(p - declared[instance]), 1e-4) << f;
             positions.push_back(p);
+            expected.push_back(declared[instance]);
         }
+        // A tilted stack moves along patient z only, by the declared step (even, or the
+        // scene's slice offsets for tilt-irregular)
         if (is_tilted(name))
             for (std::size_t k = 1; k < positions.size(); ++k) {
                 const Vec3 step = positions[k] - positions[k - 1];
                 EXPECT_NEAR(step.x, 0.0, 1e-6);
                 EXPECT_NEAR(step.y, 0.0, 1e-6);
-                EXPECT_NEAR(step.z, scene.geometry.spacing[2], 1e-6);
+                EXPECT_NEAR(step.z, (expected[k] - expected[k - 1]).z, 1e-4);
             }
         ++checked;
     }
-    EXPECT_EQ(checked, 7);
+    EXPECT_EQ(checked, 8);  // the tilted and the unevenly spaced scenes of data-synthetic/scenes
 }
 
 }  // namespace
