@@ -364,7 +364,8 @@ TEST(ReportEndToEnd, BadInputGivesACompleteReportThatSaysSoOrAClearError) {
     EXPECT_EQ(run(report_cmd(dir / "noimage", dir / "out-noimage", ""), dir / "log2.txt"), 4);
     EXPECT_NE(slurp(dir / "out-noimage" / "report.html").find("no usable image series"),
               std::string::npos);
-    // A series that cannot be resampled: one slice moved 7.8 mm off the stack axis
+    // A series that cannot be represented: one slice moved 7.8 mm off the stack axis. The scan
+    // marks it not importable (issue 18 point 7), so the folder holds no usable series: exit 4
     if (have("dcmodify")) {
         const fs::path study = write_phantom("heart-small", dir / "offaxis");
         std::vector<fs::path> files;
@@ -375,7 +376,7 @@ TEST(ReportEndToEnd, BadInputGivesACompleteReportThatSaysSoOrAClearError) {
             run("dcmodify -nb -m '(0020,0032)=-73.1\\-81.0\\-2.0' '" + files[9].string() + "'",
                 dir / "dcmodify.txt"),
             0);
-        EXPECT_EQ(run(report_cmd(study, dir / "out-offaxis", ""), dir / "log3.txt"), 7)
+        EXPECT_EQ(run(report_cmd(study, dir / "out-offaxis", ""), dir / "log3.txt"), 4)
             << slurp(dir / "log3.txt");
         const std::string html = slurp(dir / "out-offaxis" / "report.html");
         EXPECT_NE(html.find("No images could be produced"), std::string::npos);
