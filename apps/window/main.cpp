@@ -17,6 +17,7 @@
 #include <planecast/imageio/image.hpp>
 #include <planecast/volume/resample.hpp>
 #include <planecast/volume/volume_io.hpp>
+#include <planecast/window/file_window.hpp>
 #include <planecast/window/mpr.hpp>
 #include <planecast/window/presets.hpp>
 #include <planecast/window/transfer.hpp>
@@ -129,19 +130,6 @@ void print_list(const pw::WindowPresets& presets, bool json) {
     std::printf("\n");
 }
 
-// The acquired slice that plane `index` of `mpr` is (normal within 0.5° of the slices', plane
-// within a quarter slice of one), or -1 (another orientation, or between slices).
-int acquired_slice(const Input& in, const pw::Mpr& mpr, double index) {
-    const auto& d = in.volume.geometry().direction;
-    const auto n = planecast::core::normalized(planecast::core::cross(d.column(0), d.column(1)));
-    if (std::abs(planecast::core::dot(n, mpr.normal())) < std::cos(0.5 * M_PI / 180.0)) return -1;
-    const double tol = 0.25 * in.volume.geometry().spacing[2], at = mpr.plane_mm(index);
-    for (std::size_t k = 0; k < in.slice_positions.size(); ++k)
-        if (std::abs(planecast::core::dot(in.slice_positions[k], mpr.normal()) - at) <= tol)
-            return static_cast<int>(k);
-    return -1;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -241,28 +229,19 @@ int main(int argc, char** argv) {
         if (from_file) {
             // One acquired slice: its own file's window, as every viewer shows it; a montage or
             // another plane: the first slice's, and said so when the slices differ
-            const int k = montage > 0 ? -1 : acquired_slice(input, mpr, mpr.resolve(slice));
-            const auto own = [&](std::size_t s) {
-                return s < input.slice_centers.size() &&
-                       file_index <
-                           std::min(input.slice_centers[s].size(), input.slice_widths[s].size());
-            };
-            bool differ = false;
-            for (std::size_t s = 0; s < input.slice_centers.size(); ++s)
-                differ =
-                    differ ||
-                    (own(s) && own(0) &&
-                     (input.slice_centers[s][file_index] != input.slice_centers[0][file_index] ||
-                      input.slice_widths[s][file_index] != input.slice_widths[0][file_index]));
-            const std::size_t use = k >= 0 && own(static_cast<std::size_t>(k)) ? std::size_t(k) : 0;
-            if (own(use))
-                window = {input.slice_centers[use][file_index], input.slice_widths[use][file_index],
-                          *func};
+            const int k = montage > 0
+                              ? -1
+                              : pw::acquired_slice(input.volume.geometry(), input.slice_positions,
+                                                   mpr, mpr.resolve(slice));
+            const pw::FileWindowChoice c = pw::choose_file_window(
+                input.slice_centers, input.slice_widths, file_index, k, window);
+            window = c.window;
+            const std::size_t use = c.slice;
+            const bool differ = c.slices_differ;
             window_label = in + ": file window " + std::to_string(file_index) + " of slice " +
                            std::to_string(use);
             pw::check_window(window, window_label);
-            window_note =
-                "file-window=" + std::to_string(file_index) + "@slice" + std::to_string(use);
+            window_note = c.note;
             if (differ && k < 0)
                 std::fprintf(stderr,
                              "planecast-window: note: slices store different windows; this %s "

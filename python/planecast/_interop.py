@@ -31,6 +31,16 @@ def to_nibabel(volume):
     with affine_ras: every voxel has the same world position as in planecast (LPS <-> RAS)."""
     import nibabel
 
+    # As planecast-import: NIfTI's affine cannot hold an unevenly spaced stack's true positions
+    positions = np.asarray(volume.slice_positions, dtype=float)
+    lps = np.asarray(volume.affine_lps, dtype=float)
+    grid = np.array([(lps @ [0, 0, k, 1])[:3] for k in range(len(positions))])
+    spacing_k = float(volume.spacing[2])
+    if len(positions) == volume.extent[2] and np.abs(positions - grid).max() > 0.1 * spacing_k:
+        raise ValueError(
+            "%s: NIfTI cannot keep an unevenly spaced stack's slice positions; resample the "
+            "volume to a regular grid first (planecast.resample(volume, slice_positions=True))"
+            % (volume.source or "<array>"))
     img = nibabel.Nifti1Image(volume.array.transpose(2, 1, 0), volume.affine_ras)
     # scanner-based codes, as planecast-import's NIfTI (ITK) has; img.affine stays exact
     img.set_qform(volume.affine_ras, code=1, update_affine=False)

@@ -29,7 +29,8 @@ struct PyVolume {
     std::vector<PyWarning> warnings;      ///< import or resample warnings
     std::string metadata_json;            ///< import sidecar / resample transform ("" none)
     std::vector<double> centers, widths;  ///< the DICOM file's own windows (import only)
-    bool dicom = false;                   ///< made by import_series
+    std::vector<std::vector<double>> slice_centers, slice_widths;  ///< each slice's (import)
+    bool dicom = false;                                            ///< made by import_series
 
     /// The name the apps would put in front of a message about this volume.
     std::string what() const { return source.empty() ? std::string("<array>") : source; }

@@ -22,6 +22,7 @@
 #include <planecast/scene/overrides.hpp>
 #include <planecast/scene/scene.hpp>
 #include <planecast/volume/resample.hpp>
+#include <planecast/window/file_window.hpp>
 #include <planecast/window/mpr.hpp>
 #include <planecast/window/presets.hpp>
 #include <planecast/window/voi.hpp>
@@ -64,6 +65,8 @@ std::shared_ptr<PyVolume> import_series(const std::string& dir, const std::strin
     out->warnings = warnings_of(imported.warnings);
     out->centers = imported.meta.window_centers;
     out->widths = imported.meta.window_widths;
+    out->slice_centers = imported.slice_window_centers;
+    out->slice_widths = imported.slice_window_widths;
     out->volume = std::move(imported.volume);
     out->source = dir;
     out->dicom = true;
@@ -161,19 +164,31 @@ py::tuple window(const PyVolume& in, const std::string& preset, std::optional<py
             throw Error(Errc::Usage, name + ": --file-window " + std::to_string(*file_window) +
                                          ": the file has " + std::to_string(n) + " window(s), 0.." +
                                          std::to_string(n - 1));
-        const auto index = static_cast<std::size_t>(*file_window);
-        w = {in.centers[index], in.widths[index], *func};
-        label = name + ": file window " + std::to_string(index);
+        w = {in.centers[static_cast<std::size_t>(*file_window)],
+             in.widths[static_cast<std::size_t>(*file_window)], *func};
     } else {
         throw Error(Errc::Usage, "one of --preset, --window or --file-window is required");
     }
-    pw::check_window(w, label);
     pw::GreyImage grey;
-    std::string where;
+    std::string where, note;
     double pixel_mm = 0.0;
     {
         py::gil_scoped_release nogil;
         const pw::Mpr mpr(in.volume, view, name);
+        if (file_window) {
+            // planecast-window's rule: one acquired slice uses its own file's window
+            const auto index = static_cast<std::size_t>(*file_window);
+            const int k = montage ? -1
+                                  : pw::acquired_slice(in.volume.geometry(), in.positions, mpr,
+                                                       mpr.resolve(slice));
+            const pw::FileWindowChoice c =
+                pw::choose_file_window(in.slice_centers, in.slice_widths, index, k, w);
+            w = c.window;
+            note = " " + c.note;
+            label = name + ": file window " + std::to_string(index) + " of slice " +
+                    std::to_string(c.slice);
+        }
+        pw::check_window(w, label);
         const std::uint32_t out_max = bits == 8 ? 255u : 65535u;
         if (montage) {
             grey = pw::render_montage(mpr, *montage, w, out_max);
@@ -186,10 +201,10 @@ py::tuple window(const PyVolume& in, const std::string& preset, std::optional<py
         }
         pixel_mm = mpr.pixel_mm();
     }
-    char params[256];
-    std::snprintf(params, sizeof params, "view=%s %s W=%g L=%g function=%s pixel=%gmm",
+    char params[320];
+    std::snprintf(params, sizeof params, "view=%s %s W=%g L=%g function=%s pixel=%gmm%s",
                   pw::to_string(view).c_str(), where.c_str(), w.width, w.center,
-                  pw::to_string(w.function), pixel_mm);
+                  pw::to_string(w.function), pixel_mm, note.c_str());
     py::array image;
     if (bits == 8) {
         py::array_t<std::uint8_t> a({grey.height, grey.width});

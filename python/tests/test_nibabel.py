@@ -24,9 +24,20 @@ def test_to_nibabel_matches_planecast_import_nii(case, study, shared_dicom, tmp)
     folder = (os.path.join(shared_dicom, case.split(":")[1]) if case.startswith("shared:")
               else study(case))
     vol = planecast.import_series(folder, series=None)
-    img = vol.to_nibabel()
     out = os.path.join(tmp, "x.nii")
-    app("import", folder, "--out", out)
+    if case.endswith("missing_slice"):
+        # An uneven stack (a missing slice): NIfTI cannot carry its positions, so the app refuses
+        # (exit 5) and so does to_nibabel(); the resampled volume goes to nibabel instead
+        assert app("import", folder, "--out", out, check=False).code == 5
+        with pytest.raises(ValueError, match="unevenly spaced"):
+            vol.to_nibabel()
+        grid = planecast.resample(vol, orient="lps", slice_positions=True)
+        app("import", folder, "--out", os.path.join(tmp, "x.nrrd"))
+        app("resample", os.path.join(tmp, "x.nrrd"), "--orient", "lps", "--out", out)
+        vol = grid
+    img = vol.to_nibabel()
+    if not case.endswith("missing_slice"):
+        app("import", folder, "--out", out)
     ref = nibabel.load(out)
     assert img.shape == ref.shape == vol.extent
     # NIfTI keeps the affine in float32: equal to that precision (~1e-5 relative)
