@@ -78,25 +78,8 @@ std::shared_ptr<PyVolume> resample(const PyVolume& in, const std::string& spacin
                                    const std::string& interp, const std::string& orient, double pad,
                                    std::optional<double> padding_value, int threads,
                                    std::optional<std::vector<std::array<double, 3>>> positions) {
-    volume::ResampleOptions o;
-    const auto sp = volume::parse_spacing(spacing);
-    if (!sp)
-        throw Error(Errc::Usage,
-                    "--spacing " + spacing + ": expected keep, iso or SX,SY,SZ with each > 0 mm");
-    o.spacing = *sp;
-    const auto ip = volume::parse_interpolator(interp);
-    if (!ip)
-        throw Error(Errc::Usage,
-                    "--interp " + interp + ": expected nearest, linear, bspline or sinc");
-    o.interpolator = *ip;
-    const auto orr = volume::parse_orientation(orient);
-    if (!orr) throw Error(Errc::Usage, "--orient " + orient + ": expected keep, lps or ras");
-    o.orientation = *orr;
-    if (!std::isfinite(pad)) throw Error(Errc::Usage, "--pad must be a finite HU value");
-    o.pad_hu = pad;
-    o.padding_value = padding_value;
-    if (threads < 0) throw Error(Errc::Usage, "--threads must be >= 0");
-    o.threads = threads;
+    const volume::ResampleOptions o =
+        volume::resample_options(spacing, interp, orient, pad, padding_value, threads);
     auto out = std::make_shared<PyVolume>();
     py::gil_scoped_release nogil;
     volume::ResampleResult r;

@@ -562,6 +562,31 @@ const char* to_string(Interpolator i) noexcept {
     return "?";
 }
 
+ResampleOptions resample_options(const std::string& spacing, const std::string& interp,
+                                 const std::string& orient, double pad,
+                                 std::optional<double> padding_value, int threads) {
+    ResampleOptions o;
+    const auto sp = parse_spacing(spacing);
+    if (!sp)
+        throw Error(Errc::Usage,
+                    "--spacing " + spacing + ": expected keep, iso or SX,SY,SZ with each > 0 mm");
+    o.spacing = *sp;
+    const auto ip = parse_interpolator(interp);
+    if (!ip)
+        throw Error(Errc::Usage,
+                    "--interp " + interp + ": expected nearest, linear, bspline or sinc");
+    o.interpolator = *ip;
+    const auto orr = parse_orientation(orient);
+    if (!orr) throw Error(Errc::Usage, "--orient " + orient + ": expected keep, lps or ras");
+    o.orientation = *orr;
+    if (!std::isfinite(pad)) throw Error(Errc::Usage, "--pad must be a finite HU value");
+    o.pad_hu = pad;
+    o.padding_value = padding_value;
+    if (threads < 0) throw Error(Errc::Usage, "--threads must be >= 0");
+    o.threads = threads;
+    return o;
+}
+
 std::optional<Orientation> parse_orientation(std::string_view name) noexcept {
     if (name == "keep") return Orientation::Keep;
     if (name == "lps") return Orientation::Lps;

@@ -108,6 +108,13 @@ core::Geometry plan_output_geometry(const Stack& in, const ResampleOptions& opti
 /// Resamples onto plan_output_geometry(). int16 in → int16 out for nearest/linear, float32 for
 /// bspline/sinc (their overshoot does not fit the input range). The identity case (regular,
 /// orthonormal, same grid) returns the input voxels unchanged.
+/// planecast-resample's options from their text as typed (--spacing, --interp, --orient, --pad,
+/// --padding-value, --threads); throws Error{Usage} naming the flag. The app and the Python
+/// module both build their options here.
+ResampleOptions resample_options(const std::string& spacing, const std::string& interp,
+                                 const std::string& orient, double pad,
+                                 std::optional<double> padding_value, int threads);
+
 ResampleResult resample(const Stack& in, const ResampleOptions& options);
 /// As above; moves the voxels instead of copying them in the identity case.
 ResampleResult resample(Stack&& in, const ResampleOptions& options);
