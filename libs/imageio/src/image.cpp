@@ -151,6 +151,10 @@ void write_image(const fs::path& path, const Image& image) {
         spec.attribute("oiio:UnassociatedAlpha", 1);
     }
     if (f == Format::Tiff) spec.attribute("compression", "zip");
+    // OpenImageIO's TIFF and EXR writers stamp the wall-clock time (DateTime) unless told a
+    // value; an empty one writes none, so the same pixels give the same bytes (reproducible
+    // outputs, content-keyed caches)
+    if (spec.find_attribute("DateTime") == nullptr) spec.attribute("DateTime", "");
     if (f == Format::Exr) spec.attribute("compression", "zip");
 
     // Write to the temporary sibling, then rename

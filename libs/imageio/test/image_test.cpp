@@ -90,6 +90,20 @@ TEST(ImageIo, KeepsTextMetadataAndLeavesNoTemporaryFiles) {
     fs::remove_all(dir);
 }
 
+// The same pixels give the same bytes: no wall-clock time in any format (a TIFF used to carry
+// TIFFTAG_DATETIME, which made planecast-window's 16-bit TIFFs differ from run to run)
+TEST(ImageIo, WritesNoTimestampSoTheSameImageGivesTheSameBytes) {
+    const fs::path dir = temp_dir();
+    for (const char* ext : {".png", ".tif", ".exr"}) {
+        const auto t = std::string(ext) == ".exr" ? pio::PixelType::F32 : pio::PixelType::U16;
+        const auto im = pattern(8, 8, 3, t);
+        pio::write_image(dir / (std::string("a") + ext), im);
+        const auto back = pio::read_image(dir / (std::string("a") + ext));
+        for (const auto& [k, v] : back.metadata) EXPECT_NE(k, "DateTime") << ext << ": " << v;
+    }
+    fs::remove_all(dir);
+}
+
 TEST(ImageIo, RejectsUnknownExtensionAndWrongPixelType) {
     const fs::path dir = temp_dir();
     const auto im = pattern(4, 4, 1, pio::PixelType::U8);
