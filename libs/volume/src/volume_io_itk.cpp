@@ -5,10 +5,14 @@
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
+#include <limits>
+#include <memory>
 #include <optional>
+#include <span>
 #include <sstream>
 #include <string>
 #include <system_error>
+#include <type_traits>
 
 #include "itk_bridge.hpp"
 #include "nifti_sform.hpp"
@@ -20,6 +24,7 @@
 #include <itkNiftiImageIO.h>
 #include <itkNrrdImageIO.h>
 #include <nifti1_io.h>
+#include <znzlib.h>
 
 #include <planecast/core/atomic_file.hpp>
 #include <planecast/core/error.hpp>
@@ -70,54 +75,130 @@ Extension output_extension(const fs::path& path) {
         path.string() + ": unsupported volume extension (use .nrrd, .nii, .nii.gz or .mha)");
 }
 
-template <class T>
-core::Volume read_as(const fs::path& path, itk::ImageIOBase* io, std::string* offsets,
-                     const std::optional<core::Geometry>& sform) {
-    using Image = itk::Image<T, 3>;
-    auto reader = itk::ImageFileReader<Image>::New();
-    reader->SetImageIO(io);
-    reader->SetFileName(path.string());
-    reader->Update();
-    const Image* image = reader->GetOutput();
-    if (offsets) {
-        std::string value;
-        if (itk::ExposeMetaData<std::string>(image->GetMetaDataDictionary(), kSliceOffsetsKey,
-                                             value))
-            *offsets = value;
+// One itk::ImageIORegion over the whole file, in the file's own dimensions (what
+// ImageFileReader asks for when it does not stream).
+itk::ImageIORegion whole_file(const itk::ImageIOBase& io) {
+    itk::ImageIORegion region(io.GetNumberOfDimensions());
+    for (unsigned d = 0; d < io.GetNumberOfDimensions(); ++d) {
+        region.SetIndex(d, 0);
+        region.SetSize(d, io.GetDimensions(d));
     }
-    core::Geometry g = detail::geometry_of(*image);
-    if (sform && sform->extent == g.extent) g = *sform;  // a sheared NIfTI sform wins
-    core::validate(g, path.string());
-    core::Volume v = [&] {
-        if constexpr (std::is_same_v<T, std::int16_t>)
-            return core::Volume::make_int16(g);
-        else
-            return core::Volume::make_float(g);
-    }();
-    const T* src = image->GetBufferPointer();
-    if constexpr (std::is_same_v<T, std::int16_t>)
-        std::copy(src, src + v.size(), v.int16().begin());
-    else
-        std::copy(src, src + v.size(), v.float32().begin());
-    return v;
+    return region;
+}
+
+template <class T>
+constexpr itk::IOComponentEnum component_of() {
+    return itk::ImageIOBase::MapPixelType<T>::CType;
+}
+
+template <class From, class To>
+void cast_copy(const void* src, std::span<To> dst) {
+    const From* in = static_cast<const From*>(src);
+    for (std::size_t n = 0; n < dst.size(); ++n) dst[n] = static_cast<To>(in[n]);
+}
+
+// The voxels of the file into `dst` (the volume's own buffer): ITK's ImageIO reads straight into
+// it when the file's component type is T; any other scalar type is read into a buffer of its
+// own size and cast, as ImageFileReader's ConvertPixelBuffer does (static_cast per voxel).
+template <class T>
+void read_voxels(itk::ImageIOBase& io, std::span<T> dst) {
+    io.SetIORegion(whole_file(io));
+    const itk::IOComponentEnum type = io.GetComponentType();
+    if (type == component_of<T>()) {
+        io.Read(dst.data());
+        return;
+    }
+    std::unique_ptr<char[]> raw(new char[dst.size() * io.GetComponentSize()]);
+    io.Read(raw.get());
+    using C = itk::IOComponentEnum;
+    switch (type) {
+        case C::UCHAR:
+            return cast_copy<unsigned char>(raw.get(), dst);
+        case C::CHAR:
+            return cast_copy<char>(raw.get(), dst);
+        case C::USHORT:
+            return cast_copy<unsigned short>(raw.get(), dst);
+        case C::SHORT:
+            return cast_copy<short>(raw.get(), dst);
+        case C::UINT:
+            return cast_copy<unsigned int>(raw.get(), dst);
+        case C::INT:
+            return cast_copy<int>(raw.get(), dst);
+        case C::ULONG:
+            return cast_copy<unsigned long>(raw.get(), dst);
+        case C::LONG:
+            return cast_copy<long>(raw.get(), dst);
+        case C::ULONGLONG:
+            return cast_copy<unsigned long long>(raw.get(), dst);
+        case C::LONGLONG:
+            return cast_copy<long long>(raw.get(), dst);
+        case C::FLOAT:
+            return cast_copy<float>(raw.get(), dst);
+        case C::DOUBLE:
+            return cast_copy<double>(raw.get(), dst);
+        default:
+            throw Error(Errc::BadInput, io.GetFileName() + std::string(": voxel type ") +
+                                            itk::ImageIOBase::GetComponentTypeAsString(type) +
+                                            " is not supported");
+    }
 }
 
 // nifti1.h: "If the scl_slope field is nonzero, then each voxel value in the dataset should be
-// scaled"; ITK 5.2 turns a zero slope into 1 and still adds scl_inter. Returns scl_inter when the
-// header has scl_slope == 0 and scl_inter != 0 (ITK's scaling must be undone), with the stored
-// data type (issue 18).
-struct NiftiUnscaled {
-    double intercept = 0.0;
-    int datatype = 0;
-};
-std::optional<NiftiUnscaled> nifti_zero_slope(const fs::path& path) {
-    nifti_image* nim = nifti_image_read(path.c_str(), 0);
-    if (!nim) return std::nullopt;
-    std::optional<NiftiUnscaled> r;
-    if (nim->scl_slope == 0.0 && nim->scl_inter != 0.0 && std::isfinite(nim->scl_inter))
-        r = NiftiUnscaled{nim->scl_inter, nim->datatype};
-    nifti_image_free(nim);
-    return r;
+// scaled"; ITK 5.2 turns a zero slope into 1 and still adds scl_inter (issue 18). ITK's own
+// rule for scaling (NiftiImageIO::MustRescale) on the header as read.
+bool itk_rescales(const nifti_image& h) {
+    constexpr double eps = std::numeric_limits<double>::epsilon();
+    const double slope = std::abs(double(h.scl_slope)) < eps ? 1.0 : double(h.scl_slope);
+    const double inter = h.scl_inter;
+    return std::abs(slope) > eps && (std::abs(slope - 1.0) > eps || std::abs(inter) > eps);
+}
+bool zero_slope_with_intercept(const nifti_image& h) {
+    return h.scl_slope == 0.0f && h.scl_inter != 0.0f && std::isfinite(h.scl_inter);
+}
+
+// The stored voxels of a NIfTI file straight into `dst` through the NIfTI library, as
+// nifti_image_load does (same open, offset, byte swapping and float repair in
+// nifti_read_buffer), but into our buffer: ITK's NiftiImageIO::Read loads into a buffer of the
+// library's own and copies it. False when the stored type is not T (the caller reads via ITK).
+template <class T>
+bool read_nifti_voxels(const nifti_image& h, std::span<T> dst) {
+    constexpr int want = std::is_same_v<T, std::int16_t> ? NIFTI_TYPE_INT16 : NIFTI_TYPE_FLOAT32;
+    if (h.datatype != want || h.nbyper != static_cast<int>(sizeof(T)) || h.nvox != dst.size() ||
+        !h.iname)
+        return false;
+    const std::size_t bytes = dst.size() * sizeof(T);
+    long offset = static_cast<long>(h.iname_offset);
+    if (offset < 0) {  // nifti_image_load_prep: the data are the last `bytes` of the file
+        std::error_code ec;
+        const auto size = fs::file_size(h.iname, ec);
+        offset = !ec && size > bytes ? static_cast<long>(size - bytes) : 0;
+    }
+    znzFile fp = znzopen(h.iname, "rb", nifti_is_gzfile(h.iname));
+    if (znz_isnull(fp))
+        throw Error(Errc::InputMissing, std::string(h.iname) + ": cannot open for reading");
+    const bool seeked = znzseek(fp, offset, SEEK_SET) >= 0;
+    const std::size_t got =
+        seeked ? nifti_read_buffer(fp, dst.data(), bytes, const_cast<nifti_image*>(&h)) : 0;
+    znzclose(fp);
+    if (got < bytes)
+        throw Error(Errc::BadInput, std::string(h.iname) +
+                                        ": cannot read volume: " + std::to_string(got) + " of " +
+                                        std::to_string(bytes) + " bytes of voxel data");
+    return true;
+}
+
+// The volume's voxels, read once into its own buffer (issue 13 point 9).
+template <class T>
+void fill(core::Volume& v, itk::ImageIOBase& io, const nifti_image* nifti) {
+    std::span<T> dst;
+    if constexpr (std::is_same_v<T, std::int16_t>)
+        dst = v.int16();
+    else
+        dst = v.float32();
+    if (nifti && !itk_rescales(*nifti) && io.GetComponentType() == component_of<T>() &&
+        read_nifti_voxels<T>(*nifti, dst))
+        return;
+    read_voxels<T>(io, dst);
 }
 
 template <class T>
@@ -173,8 +254,13 @@ core::Volume read_impl(const fs::path& path, std::string* offsets) {
         }
         if (!io)
             throw Error(Errc::BadInput, path.string() + ": not a NRRD, NIfTI or MetaImage volume");
-        io->SetFileName(path.string());
-        io->ReadImageInformation();
+        // The header through ImageFileReader's information pass (geometry as ITK gives it,
+        // the metadata dictionary), checked before anything is allocated
+        using InfoImage = itk::Image<float, 3>;
+        auto reader = itk::ImageFileReader<InfoImage>::New();
+        reader->SetImageIO(io);
+        reader->SetFileName(path.string());
+        reader->UpdateOutputInformation();
         if (io->GetNumberOfComponents() != 1)
             throw Error(Errc::BadInput, path.string() + ": not a scalar volume (" +
                                             std::to_string(io->GetNumberOfComponents()) +
@@ -195,23 +281,48 @@ core::Volume read_impl(const fs::path& path, std::string* offsets) {
         if (voxels > core::kMaxVoxels)
             throw Error(Errc::LimitExceeded,
                         path.string() + ": more than 2^31 voxels, refused before reading");
-        std::optional<core::Geometry> sform;
-        if (dynamic_cast<itk::NiftiImageIO*>(io.GetPointer())) {
-            sform = detail::sheared_sform_geometry(path);
-            if (const auto unscaled = nifti_zero_slope(path)) {
-                core::Volume v = read_as<float>(path, io, offsets, sform);
-                const auto inter = static_cast<float>(unscaled->intercept);
-                for (float& x : v.float32()) x -= inter;  // exact for stored integers < 2^24
-                if (unscaled->datatype != NIFTI_TYPE_INT16) return v;
-                core::Volume s = core::Volume::make_int16(v.geometry());
-                std::transform(v.float32().begin(), v.float32().end(), s.int16().begin(),
-                               [](float x) { return static_cast<std::int16_t>(std::lround(x)); });
-                return s;
-            }
+        const InfoImage* info = reader->GetOutput();
+        if (offsets) {
+            std::string value;
+            if (itk::ExposeMetaData<std::string>(info->GetMetaDataDictionary(), kSliceOffsetsKey,
+                                                 value))
+                *offsets = value;
         }
-        if (io->GetComponentType() == itk::IOComponentEnum::SHORT)
-            return read_as<std::int16_t>(path, io, offsets, sform);
-        return read_as<float>(path, io, offsets, sform);
+        core::Geometry g = detail::geometry_of(*info);
+
+        // NIfTI: one header read by the NIfTI library gives the sheared sform (which ITK 5.2
+        // replaces by the qform), the zero-slope rule and the voxels' place in the file
+        detail::NiftiHeader nifti;
+        if (dynamic_cast<itk::NiftiImageIO*>(io.GetPointer())) {
+            nifti = detail::read_nifti_header(path);
+            if (const auto sform = detail::sheared_sform_geometry(nifti);
+                sform && sform->extent == g.extent)
+                g = *sform;
+        }
+        core::validate(g, path.string());
+
+        // The voxels, once, into the volume's own buffer
+        if (nifti && zero_slope_with_intercept(*nifti)) {
+            // Stored values unscaled: int16 stays int16 (read raw); other types as ITK gives
+            // them (scaled by 1, plus the intercept), minus the intercept
+            if (nifti->datatype == NIFTI_TYPE_INT16) {
+                core::Volume v = core::Volume::make_int16(g);
+                if (read_nifti_voxels<std::int16_t>(*nifti, v.int16())) return v;
+            }
+            core::Volume v = core::Volume::make_float(g);
+            read_voxels<float>(*io, v.float32());
+            const auto inter = static_cast<float>(nifti->scl_inter);
+            for (float& x : v.float32()) x -= inter;  // exact for stored integers < 2^24
+            return v;
+        }
+        if (io->GetComponentType() == itk::IOComponentEnum::SHORT) {
+            core::Volume v = core::Volume::make_int16(g);
+            fill<std::int16_t>(v, *io, nifti.get());
+            return v;
+        }
+        core::Volume v = core::Volume::make_float(g);
+        fill<float>(v, *io, nifti.get());
+        return v;
     } catch (const itk::ExceptionObject& e) {
         throw Error(Errc::BadInput, path.string() + ": cannot read volume: " +
                                         detail::one_line(e.GetDescription()));
@@ -224,6 +335,15 @@ double max_offset_deviation(const core::Geometry& g, const std::vector<double>& 
     for (std::size_t k = 0; k < offsets.size(); ++k)
         worst = std::max(worst, std::abs(offsets[k] - static_cast<double>(k) * g.spacing[2]));
     return worst;
+}
+
+// The voxels write_sheared_sform may write again from memory: all but a float volume with
+// NaN/Inf, whose file the NIfTI library's reload has always repaired (non-finite → 0).
+const void* rewritable(const core::Volume& volume) {
+    if (volume.type() == core::VoxelType::Int16) return volume.int16().data();
+    const auto v = volume.float32();
+    return std::all_of(v.begin(), v.end(), [](float x) { return std::isfinite(x); }) ? v.data()
+                                                                                     : nullptr;
 }
 
 void write_impl(const fs::path& path, const core::Volume& volume,
@@ -265,7 +385,7 @@ void write_impl(const fs::path& path, const core::Volume& volume,
         // (measured: 15° tilt → 7.5° rotation); NIfTI's sform holds any affine, so the NIfTI
         // library sets the sheared sform and the closest orthogonal qform (as dcm2niix does)
         if (ext.format == Format::Nifti && !volume.geometry().is_orthonormal(1e-6))
-            detail::write_sheared_sform(out.temp_path(), volume.geometry());
+            detail::write_sheared_sform(out.temp_path(), volume.geometry(), rewritable(volume));
     } catch (const itk::ExceptionObject& e) {
         throw Error(Errc::WriteFailed, path.string() + ": cannot write volume: " +
                                            detail::one_line(e.GetDescription()));
