@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "output_folder.hpp"
@@ -321,6 +322,7 @@ void run_pipeline(const ReportOptions& o, dicom::ImportedSeries imported,
                 volume::stack_from_positions(std::move(imported.volume), positions), ro);
         return volume::resample(imported.volume, ro);
     }();
+    imported.volume = core::Volume();  // the acquired stack is not needed past its grid
     d.resample = rs.transform;
     d.resample_warnings = rs.warnings;
     d.resampled = true;
@@ -369,7 +371,7 @@ void run_pipeline(const ReportOptions& o, dicom::ImportedSeries imported,
                            : d.region.region == Region::Head ? "CT-Bone"
                                                              : "CT-Cardiac";
     const std::string tf_label = hu ? tf : own.tf_label;
-    render::Renderer renderer(vol);
+    std::optional<render::Renderer> renderer(std::in_place, vol);
     std::vector<render::RenderResult> results;
     for (const char* sampler : {"trilinear", "plane"}) {
         const std::string text = scene_json(tf, sampler, o.render_size, 0.5, true);
@@ -379,7 +381,7 @@ void run_pipeline(const ReportOptions& o, dicom::ImportedSeries imported,
         scene::Scene sc = scene::parse_scene(text, file, scratch);
         sc.settings.threads = o.threads;
         const render::Camera cam = scene::resolve_camera(sc.camera, vol.geometry());
-        results.push_back(renderer.render(cam, sc.tf, sc.settings));
+        results.push_back(renderer->render(cam, sc.tf, sc.settings));
         d.render_seconds.emplace_back(sampler, results.back().seconds);
     }
     const auto view = [](const render::RenderResult& r) {
@@ -399,8 +401,11 @@ void run_pipeline(const ReportOptions& o, dicom::ImportedSeries imported,
     d.render_images.push_back(diff);
     d.timings.emplace_back("volume renders", clock.lap());
 
-    // Accuracy against time: the planecast-bench sweep on a smaller image
+    // Accuracy against time: the planecast-bench sweep on a smaller image. It reads the volume
+    // back from volume.nrrd, so the grid and the renderer's caches are released first
     if (!o.bench) return;
+    renderer.reset();
+    rs.volume = core::Volume();
     const std::string btext = scene_json(tf, "trilinear", o.bench_size, 0.5, false);
     write_text(out / "scenes" / "bench.json", btext);
     write_text(scratch / "bench.json", btext);
