@@ -55,7 +55,9 @@ int main(int argc, char** argv) {
                  "write into an existing non-empty folder that is not a previous report (files "
                  "of the same names are replaced, others kept)");
     cli.add_flag("--show-phi", o.show_phi,
-                 "show the patient identity in the report and copy it into the DICOM outputs");
+                 "show the patient identity in the report and copy it into the DICOM outputs")
+        ->excludes(cli.add_flag("--deidentify", o.deidentify,
+                                "DICOM outputs by the PS3.15 Basic Profile: new study UID"));
     cli.add_option("--series", series, "scan index of the series to report (default: largest CT)");
     cli.add_option("--study", o.study,
                    "the study to report when the folder holds several: KEY (PC-...) or "
@@ -91,6 +93,8 @@ int main(int argc, char** argv) {
         if (!send.empty()) peer = planecast::net::parse_peer(send);
         if ((!send.empty() || !stow.empty()) && dicom_out.empty())
             throw Error(Errc::Usage, "--send and --stow need --dicom-out");
+        if (o.deidentify && dicom_out.empty())
+            throw Error(Errc::Usage, "--deidentify needs --dicom-out");
         const report::ReportResult res = report::make_report(o);
         // Summary on stdout: the key, never a patient attribute
         std::printf("study %s: region %s (%s)\n", res.key.c_str(), report::to_string(res.region),

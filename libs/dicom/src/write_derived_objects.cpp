@@ -51,11 +51,32 @@ void put_u16(DcmItem& ds, const DcmTagKey& tag, Uint16 value, const fs::path& fi
                     file.string() + ": cannot set " + DcmTag(tag).getTagName() + ": " + c.text());
 }
 
+// --deidentify: the study UID mapped consistently (same source study, same new UID), else kept
+std::string study_uid(const SourceStudy& src, const DerivedOptions& o) {
+    return o.deidentify ? hash_uid("planecast PS3.15 Basic Profile\n" + src.study_uid)
+                        : src.study_uid;
+}
+
+// Patient module attributes of a de-identified object (PS3.3 C.7.1.1, PS3.15 E.1.1 item 6)
+void put_deidentified(DcmItem& ds, const fs::path& file) {
+    put(ds, DCM_PatientIdentityRemoved, "YES", file);
+    put(ds, DCM_DeidentificationMethod, "PS3.15 Basic Profile (planecast --deidentify)", file);
+    DcmItem* code = nullptr;
+    const OFCondition c =
+        ds.findOrCreateSequenceItem(DCM_DeidentificationMethodCodeSequence, code, -2);
+    if (c.bad() || !code)
+        throw Error(Errc::WriteFailed, file.string() + ": DeidentificationMethodCodeSequence");
+    put(*code, DCM_CodeValue, "113100", file);
+    put(*code, DCM_CodingSchemeDesignator, "DCM", file);
+    put(*code, DCM_CodeMeaning, "Basic Application Confidentiality Profile", file);
+}
+
 // Patient, General Study, SOP Common and both equipment modules, shared by SC and PDF
 void put_common(DcmItem& ds, const SourceStudy& src, const DerivedOptions& o, const char* sop_class,
                 const std::string& sop_uid, const fs::path& file) {
     // SOP Common (C.12.1): the character set only when copied names may need it
-    if ((o.copy_patient || src.character_set == "ISO_IR 192") && !src.character_set.empty())
+    if ((o.copy_patient || (!o.deidentify && src.character_set == "ISO_IR 192")) &&
+        !src.character_set.empty())
         put(ds, DCM_SpecificCharacterSet, src.character_set, file);
     put(ds, DCM_SOPClassUID, sop_class, file);
     put(ds, DCM_SOPInstanceUID, sop_uid, file);
@@ -66,7 +87,7 @@ void put_common(DcmItem& ds, const SourceStudy& src, const DerivedOptions& o, co
     put(ds, DCM_PatientID, copy ? src.phi_patient_id : o.pseudonym, file);
     put(ds, DCM_PatientBirthDate, copy ? src.phi_birth_date : "", file);
     put(ds, DCM_PatientSex, copy ? src.phi_sex : "", file);
-    put(ds, DCM_StudyInstanceUID, src.study_uid, file);
+    put(ds, DCM_StudyInstanceUID, study_uid(src, o), file);
     put(ds, DCM_StudyDate, copy ? src.phi_study_date : "", file);
     put(ds, DCM_StudyTime, copy ? src.phi_study_time : "", file);
     put(ds, DCM_ReferringPhysicianName, copy ? src.phi_referring : "", file);
@@ -76,6 +97,7 @@ void put_common(DcmItem& ds, const SourceStudy& src, const DerivedOptions& o, co
     put(ds, DCM_Manufacturer, "planecast", file);
     put(ds, DCM_SoftwareVersions, o.software_version, file);
     put(ds, DCM_ConversionType, "WSD", file);
+    if (o.deidentify) put_deidentified(ds, file);
 }
 
 void save(DcmFileFormat& ff, const fs::path& file) {
@@ -95,9 +117,14 @@ std::string number_name(const char* prefix, int n) {
 DerivedSummary write_derived_series(const SourceStudy& src, std::span<const RgbImage> images,
                                     const fs::path& pdf, const DerivedOptions& o,
                                     const fs::path& dir) {
+    if (o.deidentify && o.copy_patient)
+        throw Error(Errc::Usage, "--deidentify and --show-phi exclude each other");
     DerivedSummary out;
-    const std::string base =
-        src.study_uid + "\n" + src.series_description + "\n" + o.series_description + "\n";
+    // De-identified: no source series description enters the UIDs either
+    const std::string base = study_uid(src, o) + "\n" +
+                             (o.deidentify ? std::string() : src.series_description) + "\n" +
+                             o.series_description + "\n";
+    const bool describe = !o.deidentify;  // SeriesDescription, ImageComments: X in PS3.15
     out.sc_series_uid = hash_uid(base + "sc-series");
 
     // Secondary Capture Image (A.8.1): one file per render
@@ -118,9 +145,9 @@ DerivedSummary write_derived_series(const SourceStudy& src, std::span<const RgbI
         put(ds, DCM_Modality, "OT", file);
         put(ds, DCM_SeriesInstanceUID, out.sc_series_uid, file);
         put(ds, DCM_SeriesNumber, std::to_string(o.series_number), file);
-        put(ds, DCM_SeriesDescription, o.series_description, file);
+        if (describe) put(ds, DCM_SeriesDescription, o.series_description, file);
         // Laterality is type 2C for paired parts; BodyPartExamined (not PHI) says which part
-        if (src.body_part.empty())
+        if (src.body_part.empty() || o.deidentify)
             put(ds, DCM_Laterality, "", file);
         else
             put(ds, DCM_BodyPartExamined, src.body_part, file);
@@ -129,7 +156,7 @@ DerivedSummary write_derived_series(const SourceStudy& src, std::span<const RgbI
         put(ds, DCM_PatientOrientation, "", file);
         put(ds, DCM_ImageType, "DERIVED\\SECONDARY", file);
         put(ds, DCM_BurnedInAnnotation, "NO", file);
-        if (!im.comment.empty()) put(ds, DCM_ImageComments, im.comment, file);
+        if (describe && !im.comment.empty()) put(ds, DCM_ImageComments, im.comment, file);
         // Image Pixel (C.7.6.3): 8-bit RGB, colour-by-pixel
         put_u16(ds, DCM_SamplesPerPixel, 3, file);
         put(ds, DCM_PhotometricInterpretation, "RGB", file);
@@ -164,7 +191,7 @@ DerivedSummary write_derived_series(const SourceStudy& src, std::span<const RgbI
         put(ds, DCM_Modality, "DOC", file);
         put(ds, DCM_SeriesInstanceUID, out.pdf_series_uid, file);
         put(ds, DCM_SeriesNumber, std::to_string(o.series_number + 1), file);
-        put(ds, DCM_SeriesDescription, o.series_description, file);
+        if (describe) put(ds, DCM_SeriesDescription, o.series_description, file);
         // Encapsulated Document (C.24.2)
         put(ds, DCM_InstanceNumber, "1", file);
         put(ds, DCM_ContentDate, "", file);

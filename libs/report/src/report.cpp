@@ -645,6 +645,7 @@ ReportResult make_report(const ReportOptions& o) {
         on_signal.add(dicom_dir->temp_path());
         dicom::DerivedOptions dopt;
         dopt.copy_patient = o.show_phi;
+        dopt.deidentify = o.deidentify;
         dopt.pseudonym = d.key;
         dopt.series_description = "planecast report " + d.key;
         dopt.software_version = std::string("planecast ") + detail::kPlanecastVersion;

@@ -40,6 +40,13 @@ struct DerivedOptions {
     /// StudyID = `pseudonym`, birth date, sex, dates, accession and referring physician empty.
     /// StudyInstanceUID is kept in both cases, so the objects join the source study.
     bool copy_patient = false;
+    /// DICOM PS3.15 Annex E Basic Application Level Confidentiality Profile (docs/dicom.md):
+    /// as copy_patient = false, and in addition StudyInstanceUID replaced by a new UID mapped
+    /// consistently from the source's ("2.25." hash, the same for every object of one study),
+    /// series and instance UIDs derived from that one, no BodyPartExamined, SeriesDescription
+    /// or ImageComments, PatientIdentityRemoved YES, DeidentificationMethod and its code
+    /// sequence (113100 Basic Application Confidentiality Profile). Excludes copy_patient.
+    bool deidentify = false;
     std::string pseudonym = "PLANECAST";
     std::string series_description = "planecast report";
     int series_number = 9900;  ///< SC series; the PDF series is series_number + 1

@@ -42,6 +42,8 @@ struct ReportOptions {
     std::string study;
     bool pdf = false;       ///< report.pdf through headless Chromium (implied by dicom_out)
     bool show_phi = false;  ///< print the patient identity and copy it into DICOM outputs
+    /// DICOM outputs de-identified by the PS3.15 Basic Profile (dicom::DerivedOptions::deidentify)
+    bool deidentify = false;
     /// Write into an existing non-empty folder that is not a previous report of the same kind:
     /// files of the same names are replaced, every other file is kept.
     bool force = false;

@@ -1,0 +1,309 @@
+// SPDX-License-Identifier: Apache-2.0 — testing/reliability/crash_safety_test.cpp: issue 14
+// point 3. SIGKILL at seeded random moments during planecast-import, -resample, -render, -bench
+// and -report (20 trials each, small inputs): no partial file under a final name, only
+// temporaries left, the bench cache complete, a rerun succeeds with the reference output. Then a
+// full disk (a filled tmpfs) and a read-only folder (the tmpfs remounted ro) as the output of
+// every app that writes files: exit 6, one line naming the path, nothing left behind.
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <random>
+#include <set>
+
+#include "crash_safety_fixture.hpp"
+#include <nlohmann/json.hpp>
+#include <sys/mount.h>
+
+namespace {
+
+using namespace reliability_test;
+using nlohmann::json;
+
+constexpr int kTrials = 20;
+
+const fs::path kRoot = fs::path(PLANECAST_BINARY_DIR) / "testing-reliability" / "crash";
+
+struct AppCase {
+    std::string name;
+    std::function<std::vector<std::string>(const fs::path& work)> argv;
+    bool out_is_folder;  ///< the app creates work/out itself (else the test creates it)
+    bool exact;          ///< every output equals the reference run's byte for byte
+};
+
+// Inputs shared by every case, made once
+class CrashSafety : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        fresh_dir(kRoot);
+        write_small_study(kRoot / "in" / "study");
+        write_small_scene(kRoot / "in" / "scene");
+        std::ofstream(kRoot / "in" / "phantom.json")
+            << R"({"phantom": "head", "seed": 3, "geometry": {"extent": [32, 32, 10],
+                   "spacing": [7.8125, 7.8125, 12]}})";
+        const Outcome imp = run_app({exe("import"), (kRoot / "in" / "study").string(), "--out",
+                                     (kRoot / "in" / "vol.nrrd").string()},
+                                    kRoot / "in" / "log", kRoot / "in" / "tmp");
+        ASSERT_EQ(imp.status, 0) << imp.err;
+    }
+
+    static std::string in(const std::string& rel) { return (kRoot / "in" / rel).string(); }
+
+    static std::vector<AppCase> kill_cases() {
+        auto o = [](const fs::path& w, const char* f) { return (w / "out" / f).string(); };
+        return {
+            {"import",
+             [=](const fs::path& w) {
+                 return std::vector<std::string>{exe("import"),    in("study"), "--out",
+                                                 o(w, "vol.nrrd"), "--threads", "2"};
+             },
+             false, true},
+            {"resample",
+             [=](const fs::path& w) {
+                 return std::vector<std::string>{exe("resample"), in("vol.nrrd"),
+                                                 "--out",         o(w, "res.nii.gz"),
+                                                 "--orient",      "lps",
+                                                 "--sidecar",     o(w, "res.json"),
+                                                 "--threads",     "2"};
+             },
+             false, true},
+            {"render",
+             [=](const fs::path& w) {
+                 return std::vector<std::string>{
+                     exe("render"), "--scene", in("scene/scene.json"), "--out", o(w, "r.png"),
+                     "--threads",   "2"};
+             },
+             false, true},
+            {"bench",
+             [=](const fs::path& w) {
+                 return std::vector<std::string>{exe("bench"),
+                                                 "--scene",
+                                                 in("scene/scene.json"),
+                                                 "--out",
+                                                 (w / "out").string(),
+                                                 "--samplers",
+                                                 "trilinear,plane",
+                                                 "--steps",
+                                                 "4,2",
+                                                 "--threads",
+                                                 "1",
+                                                 "--repeat",
+                                                 "1",
+                                                 "--reference-divisor",
+                                                 "4",
+                                                 "--no-plots"};
+             },
+             true, false},
+            {"report",
+             [=](const fs::path& w) {
+                 return std::vector<std::string>{
+                     exe("report"), in("study"), "--out",      (w / "out").string(), "--size", "32",
+                     "--planes",    "3",         "--no-bench", "--threads",          "2"};
+             },
+             true, false},
+        };
+    }
+};
+
+// A final-named file is complete: equal to the reference, or (for outputs holding timings) a
+// whole file of its kind: JSON that parses, HTML with its end tag, CSV with the reference's line
+// count, PNG ending in IEND. Returns the problem, empty when complete.
+std::string incomplete(const fs::path& file, const fs::path& ref, bool exact) {
+    if (!fs::exists(ref)) return "not written by the reference run";
+    const std::string a = slurp(file), b = slurp(ref);
+    if (a == b) return {};
+    if (exact) return "differs from the reference run";
+    const std::string ext = file.extension().string();
+    if (ext == ".json") return json::accept(a) ? "" : "JSON does not parse";
+    if (ext == ".html") return a.find("</html>") != std::string::npos ? "" : "no </html>";
+    if (ext == ".csv")
+        return std::count(a.begin(), a.end(), '\n') == std::count(b.begin(), b.end(), '\n') &&
+                       !a.empty() && a.back() == '\n'
+                   ? ""
+                   : "CSV rows missing";
+    if (ext == ".png")
+        return a.size() > 12 && a.compare(a.size() - 8, 4, "IEND") == 0 ? "" : "PNG cut short";
+    return "differs from the reference run";
+}
+
+// Checks the finals under `work` against `ref`; returns the number of partial files
+int count_partial(const fs::path& work, const fs::path& ref, bool exact, const std::string& what) {
+    std::vector<fs::path> finals;
+    list_tree(work, &finals, nullptr);
+    int partial = 0;
+    for (const auto& f : finals) {
+        const std::string problem = incomplete(work / f, ref / f, exact);
+        if (!problem.empty()) {
+            ++partial;
+            ADD_FAILURE() << what << ": " << f << ": " << problem;
+        }
+    }
+    return partial;
+}
+
+TEST_F(CrashSafety, KillNineLeavesNoPartialOutputAndRerunsMatchTheReference) {
+    const auto t0 = std::chrono::steady_clock::now();
+    int index = 0;
+    for (const AppCase& c : kill_cases()) {
+        const fs::path base = kRoot / c.name, work = base / "work", ref = base / "ref";
+        fresh_dir(base);
+        auto prepare = [&] {
+            fresh_dir(work);
+            if (!c.out_is_folder) fs::create_directories(work / "out");
+        };
+        prepare();
+        const Outcome r0 = run_app(c.argv(work), base / "log", work / "tmp");
+        ASSERT_EQ(r0.status, 0) << c.name << ": " << r0.err;
+        fs::rename(work, ref);
+        std::vector<fs::path> ref_files;
+        list_tree(ref, &ref_files, nullptr);
+        ASSERT_FALSE(ref_files.empty());
+
+        std::mt19937 rng(1400u + static_cast<unsigned>(index++));  // seeded: reproducible
+        std::uniform_real_distribution<double> when(0.0, 1.2 * r0.seconds);
+        int killed = 0, partial = 0, with_temps = 0, temps_after_rerun = 0, rerun_ok = 0;
+        std::size_t temp_files = 0;
+        for (int trial = 0; trial < kTrials; ++trial) {
+            prepare();
+            const double at = when(rng);
+            const std::string what = c.name + " trial " + std::to_string(trial) + " (kill at " +
+                                     std::to_string(at) + " s)";
+            const Outcome k = run_app(c.argv(work), base / "log", work / "tmp", at);
+            if (k.signal == SIGKILL) ++killed;
+            partial += count_partial(work, ref, c.exact, what);
+            std::vector<fs::path> temps;
+            list_tree(work, nullptr, &temps);
+            if (!temps.empty()) ++with_temps;
+            temp_files += temps.size();
+            // A rerun over what the killed run left: success and the reference's files, complete
+            const Outcome again = run_app(c.argv(work), base / "log", work / "tmp");
+            EXPECT_EQ(again.status, 0) << what << ": rerun: " << again.err;
+            std::vector<fs::path> finals;
+            list_tree(work, &finals, nullptr);
+            EXPECT_EQ(finals, ref_files) << what << ": rerun's files";
+            const int bad = count_partial(work, ref, c.exact, what + ", rerun");
+            if (again.status == 0 && finals == ref_files && bad == 0) ++rerun_ok;
+            temps.clear();
+            list_tree(work, nullptr, &temps);
+            if (!temps.empty()) ++temps_after_rerun;
+        }
+        // The bench cache: every point file parses (checked above) and the cache has them all
+        if (c.name == "bench") {
+            std::size_t points = 0;
+            for (const auto& e : fs::directory_iterator(work / "out" / "cache" / "points")) {
+                EXPECT_TRUE(json::accept(slurp(e.path()))) << e.path();
+                ++points;
+            }
+            EXPECT_EQ(points, 4u);
+        }
+        std::printf(
+            "crash-safety %-8s: %d trials (seed %u, reference run %.2f s), %d killed "
+            "mid-run, partial outputs %d, trials leaving temporaries %d (%zu files), "
+            "temporaries still there after the rerun in %d, rerun == reference %d/%d\n",
+            c.name.c_str(), kTrials, 1400u + static_cast<unsigned>(index - 1), r0.seconds, killed,
+            partial, with_temps, temp_files, temps_after_rerun, rerun_ok, kTrials);
+        EXPECT_EQ(partial, 0) << c.name;
+        EXPECT_EQ(rerun_ok, kTrials) << c.name;
+        EXPECT_GE(killed, kTrials / 2) << c.name << ": most kills must land mid-run";
+    }
+    std::printf("crash-safety total %.1f s\n",
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+}
+
+// --- full disk and read-only output folder -------------------------------------------------
+
+// A 512 KiB tmpfs at `dir`, or the reason it cannot be mounted (not root, no CAP_SYS_ADMIN)
+std::string mount_tmpfs(const fs::path& dir) {
+    fs::create_directories(dir);
+    if (::mount("tmpfs", dir.c_str(), "tmpfs", 0, "size=512k,mode=0755") != 0)
+        return std::string("mount -t tmpfs: ") + std::strerror(errno);
+    return {};
+}
+
+struct WriteCase {
+    std::string name;
+    std::vector<std::string> argv;  ///< output inside the mount
+    fs::path out;                   ///< the output path named in the error
+};
+
+std::vector<WriteCase> write_cases(const fs::path& m, const std::string& in) {
+    const std::string mm = m.string();
+    return {
+        {"import", {exe("import"), in + "/study", "--out", mm + "/vol.nrrd"}, m / "vol.nrrd"},
+        {"resample",
+         {exe("resample"), in + "/vol.nrrd", "--out", mm + "/res.nrrd"},
+         m / "res.nrrd"},
+        {"window",
+         {exe("window"), in + "/vol.nrrd", "--window", "80,40", "--montage", "4", "--out",
+          mm + "/w.png"},
+         m / "w.png"},
+        {"render",
+         {exe("render"), "--scene", in + "/scene/scene.json", "--out", mm + "/r.png"},
+         m / "r.png"},
+        {"bench",
+         {exe("bench"), "--scene", in + "/scene/scene.json", "--out", mm + "/bench", "--steps", "4",
+          "--samplers", "trilinear", "--threads", "1", "--repeat", "1", "--reference-divisor", "2",
+          "--no-plots"},
+         m / "bench"},
+        {"report",
+         {exe("report"), in + "/study", "--out", mm + "/report", "--size", "32", "--planes", "3",
+          "--no-bench"},
+         m / "report"},
+        {"phantom",
+         {exe("phantom"), "--scene", in + "/phantom.json", "--out", mm + "/study"},
+         m / "study"},
+        {"cohort", {exe("cohort"), "plan", in + "/study", "--out", mm + "/cohort"}, m / "cohort"},
+    };
+}
+
+// Runs every case with its output on the mount; `keep` is what was there before
+void expect_refused_cleanly(const fs::path& m, const std::string& in, const std::string& kind,
+                            const std::set<std::string>& keep) {
+    for (const WriteCase& c : write_cases(m, in)) {
+        const Outcome r = run_app(c.argv, kRoot / "disk" / "log", kRoot / "disk" / "tmp", -1, 30);
+        const std::string line = r.err.substr(0, r.err.find('\n'));
+        std::printf("%s %-8s: exit %d: %s\n", kind.c_str(), c.name.c_str(), r.status, line.c_str());
+        EXPECT_EQ(r.status, 6) << kind << " " << c.name << ": " << r.err;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1)
+            << kind << " " << c.name << ": " << r.err;
+        EXPECT_NE(r.err.find(m.string()), std::string::npos)
+            << kind << " " << c.name << ": the error names no output path: " << r.err;
+        for (const auto& e : fs::directory_iterator(m))
+            EXPECT_TRUE(keep.count(e.path().filename().string()))
+                << kind << " " << c.name << " left " << e.path();
+    }
+}
+
+TEST_F(CrashSafety, FullDiskAndReadOnlyFolderAreRefusedWithNothingLeft) {
+    const fs::path m = kRoot / "disk" / "mnt";
+    fresh_dir(kRoot / "disk");
+    const std::string why = mount_tmpfs(m);
+    if (!why.empty()) GTEST_SKIP() << "no tmpfs for the full-disk and read-only cases: " << why;
+    struct Unmount {
+        fs::path m;
+        ~Unmount() { ::umount2(m.c_str(), MNT_DETACH); }
+    } unmount{m};
+    const std::string in = (kRoot / "in").string();
+    // Full: a filler file takes every block
+    {
+        std::ofstream filler(m / "filler", std::ios::binary);
+        const std::string block(4096, 'x');
+        for (int i = 0; i < 1024 && filler; ++i) filler.write(block.data(), 4096);
+    }
+    ASSERT_GT(fs::file_size(m / "filler"), 400000u);
+    expect_refused_cleanly(m, in, "full-disk", {"filler"});
+    // Read-only: the same folder remounted ro
+    fs::remove(m / "filler");
+    ASSERT_EQ(::mount("tmpfs", m.c_str(), "tmpfs", MS_REMOUNT | MS_RDONLY, "size=512k"), 0)
+        << std::strerror(errno);
+    expect_refused_cleanly(m, in, "read-only", {});
+    // planecast-listen refuses a read-only folder before it listens
+    const Outcome l =
+        run_app({exe("listen"), "--aet", "RO", "--port", "0", "--out", (m / "listen").string()},
+                kRoot / "disk" / "log", kRoot / "disk" / "tmp", -1, 5);
+    std::printf("read-only listen  : exit %d: %s\n", l.status,
+                l.err.substr(0, l.err.find('\n')).c_str());
+    EXPECT_EQ(l.status, 6) << l.err;
+    EXPECT_NE(l.err.find(m.string()), std::string::npos) << l.err;
+}
+
+}  // namespace
