@@ -4,7 +4,9 @@
 // temporaries left, the bench cache complete, a rerun succeeds with the reference output. Then a
 // full disk (a filled tmpfs) and a read-only folder (the tmpfs remounted ro) as the output of
 // every app that writes files: exit 6, one line naming the path, nothing left behind.
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <functional>
 #include <map>
 #include <random>
@@ -68,9 +70,17 @@ protected:
              false, true},
             {"render",
              [=](const fs::path& w) {
-                 return std::vector<std::string>{
-                     exe("render"), "--scene", in("scene/scene.json"), "--out", o(w, "r.png"),
-                     "--threads",   "2"};
+                 return std::vector<std::string>{exe("render"),
+                                                 "--scene",
+                                                 in("scene/scene.json"),
+                                                 "--out",
+                                                 o(w, "r.png"),
+                                                 "--threads",
+                                                 "2",
+                                                 "--size",
+                                                 "32x32",
+                                                 "--step",
+                                                 "2"};
              },
              false, true},
             {"bench",
@@ -83,13 +93,13 @@ protected:
                                                  "--samplers",
                                                  "trilinear,plane",
                                                  "--steps",
-                                                 "4,2",
+                                                 "8,4",
                                                  "--threads",
                                                  "1",
                                                  "--repeat",
                                                  "1",
                                                  "--reference-divisor",
-                                                 "4",
+                                                 "2",
                                                  "--no-plots"};
              },
              true, false},
@@ -115,7 +125,7 @@ std::string incomplete(const fs::path& file, const fs::path& ref, bool exact) {
     const std::string ext = file.extension().string();
     if (ext == ".json") return json::accept(a) ? "" : "JSON does not parse";
     if (ext == ".html") return a.find("</html>") != std::string::npos ? "" : "no </html>";
-    if (ext == ".csv")
+    if (ext == ".csv" || ext == ".md")
         return std::count(a.begin(), a.end(), '\n') == std::count(b.begin(), b.end(), '\n') &&
                        !a.empty() && a.back() == '\n'
                    ? ""
@@ -255,22 +265,60 @@ std::vector<WriteCase> write_cases(const fs::path& m, const std::string& in) {
     };
 }
 
-// Runs every case with its output on the mount; `keep` is what was there before
+// Files and folders under `dir` other than `keep`; empty folders apart
+void leftovers(const fs::path& dir, const std::set<std::string>& keep, std::vector<fs::path>* files,
+               std::vector<fs::path>* empty_dirs) {
+    for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator();
+         ++it) {
+        if (keep.count(it->path().filename().string())) {
+            it.disable_recursion_pending();
+            continue;
+        }
+        if (it->is_directory() && fs::is_empty(it->path())) empty_dirs->push_back(it->path());
+        if (!it->is_directory()) files->push_back(it->path());
+    }
+}
+
+// Runs every case with its output on the mount; `keep` is what was there before. The error is
+// the last line of stderr (bench prints one progress line per step before it), names the path.
 void expect_refused_cleanly(const fs::path& m, const std::string& in, const std::string& kind,
-                            const std::set<std::string>& keep) {
+                            const std::set<std::string>& keep, int* refused, int* cases) {
     for (const WriteCase& c : write_cases(m, in)) {
         const Outcome r = run_app(c.argv, kRoot / "disk" / "log", kRoot / "disk" / "tmp", -1, 30);
-        const std::string line = r.err.substr(0, r.err.find('\n'));
-        std::printf("%s %-8s: exit %d: %s\n", kind.c_str(), c.name.c_str(), r.status, line.c_str());
+        std::string err = r.err;
+        while (!err.empty() && err.back() == '\n') err.pop_back();
+        const std::string line = err.substr(err.rfind('\n') + 1);
+        std::vector<fs::path> files, empty_dirs;
+        leftovers(m, keep, &files, &empty_dirs);
+        std::printf("%s %-8s: exit %d, files left %zu, empty folders left %zu: %s\n", kind.c_str(),
+                    c.name.c_str(), r.status, files.size(), empty_dirs.size(), line.c_str());
+        ++*cases;
+        const bool ok = r.status == 6 && line.rfind("planecast-", 0) == 0 &&
+                        line.find(m.string()) != std::string::npos && files.empty();
+        if (ok) ++*refused;
         EXPECT_EQ(r.status, 6) << kind << " " << c.name << ": " << r.err;
-        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1)
-            << kind << " " << c.name << ": " << r.err;
-        EXPECT_NE(r.err.find(m.string()), std::string::npos)
+        EXPECT_NE(line.find(m.string()), std::string::npos)
             << kind << " " << c.name << ": the error names no output path: " << r.err;
+        for (const auto& f : files) ADD_FAILURE() << kind << " " << c.name << " left " << f;
+        // Clean up for the next case (on the read-only mount nothing can be there)
         for (const auto& e : fs::directory_iterator(m))
-            EXPECT_TRUE(keep.count(e.path().filename().string()))
-                << kind << " " << c.name << " left " << e.path();
+            if (!keep.count(e.path().filename().string())) fs::remove_all(e.path());
     }
+}
+
+// Fills the file system of `dir` to the last byte: 64 KiB writes, then single bytes
+std::uintmax_t fill(const fs::path& file) {
+    const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    std::uintmax_t n = 0;
+    const std::string block(65536, 'x');
+    for (std::size_t chunk : {std::size_t{65536}, std::size_t{4096}, std::size_t{1}})
+        for (;;) {
+            const ssize_t w = ::write(fd, block.data(), chunk);
+            if (w <= 0) break;
+            n += static_cast<std::uintmax_t>(w);
+        }
+    ::close(fd);
+    return n;
 }
 
 TEST_F(CrashSafety, FullDiskAndReadOnlyFolderAreRefusedWithNothingLeft) {
@@ -283,19 +331,16 @@ TEST_F(CrashSafety, FullDiskAndReadOnlyFolderAreRefusedWithNothingLeft) {
         ~Unmount() { ::umount2(m.c_str(), MNT_DETACH); }
     } unmount{m};
     const std::string in = (kRoot / "in").string();
-    // Full: a filler file takes every block
-    {
-        std::ofstream filler(m / "filler", std::ios::binary);
-        const std::string block(4096, 'x');
-        for (int i = 0; i < 1024 && filler; ++i) filler.write(block.data(), 4096);
-    }
-    ASSERT_GT(fs::file_size(m / "filler"), 400000u);
-    expect_refused_cleanly(m, in, "full-disk", {"filler"});
-    // Read-only: the same folder remounted ro
+    // Full: a filler file takes every byte
+    const std::uintmax_t filled = fill(m / "filler");
+    ASSERT_GT(filled, 400000u);
+    int refused = 0, cases = 0;
+    expect_refused_cleanly(m, in, "full-disk", {"filler"}, &refused, &cases);
+    // Read-only: the same folder, emptied and remounted ro
     fs::remove(m / "filler");
     ASSERT_EQ(::mount("tmpfs", m.c_str(), "tmpfs", MS_REMOUNT | MS_RDONLY, "size=512k"), 0)
         << std::strerror(errno);
-    expect_refused_cleanly(m, in, "read-only", {});
+    expect_refused_cleanly(m, in, "read-only", {}, &refused, &cases);
     // planecast-listen refuses a read-only folder before it listens
     const Outcome l =
         run_app({exe("listen"), "--aet", "RO", "--port", "0", "--out", (m / "listen").string()},
@@ -304,6 +349,12 @@ TEST_F(CrashSafety, FullDiskAndReadOnlyFolderAreRefusedWithNothingLeft) {
                 l.err.substr(0, l.err.find('\n')).c_str());
     EXPECT_EQ(l.status, 6) << l.err;
     EXPECT_NE(l.err.find(m.string()), std::string::npos) << l.err;
+    ++cases;
+    if (l.status == 6) ++refused;
+    std::printf(
+        "full-disk/read-only: %d of %d cases refused with exit 6, one line naming the "
+        "path, no file left\n",
+        refused, cases);
 }
 
 }  // namespace

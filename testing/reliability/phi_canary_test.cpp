@@ -48,7 +48,7 @@ void add_free_text_canaries(const fs::path& dir) {
             {DCM_RequestingPhysician, "ZQXREQUESTING^DOC"},
             {DCM_InstitutionAddress, "ZQXADDRESS 1, ZQXTOWN"},
             {DCM_PatientAddress, "ZQXPATIENTADDRESS"},
-            {DCM_OtherPatientIDs, "ZQXOTHERID"},
+            {DCM_OtherPatientNames, "ZQXOTHERNAME^ZQX"},
             {DCM_PatientComments, "ZQXPATIENTCOMMENT free text"},
             {DCM_AdditionalPatientHistory, "ZQXHISTORY free text"},
             {DCM_ImageComments, "ZQXIMAGECOMMENT free text"},

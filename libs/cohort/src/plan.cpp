@@ -167,7 +167,11 @@ Plan make_plan(const fs::path& input, const std::vector<std::string>& report_arg
 }
 
 void write_plan(const Plan& plan, const fs::path& out) {
-    fs::create_directories(out);
+    std::error_code ec;
+    fs::create_directories(out, ec);
+    if (ec)
+        throw Error(Errc::WriteFailed,
+                    out.string() + ": cannot create the cohort folder (" + ec.message() + ")");
     ordered_json j;
     j["format"] = "planecast-cohort-plan/1";
     j["inputs"] = ordered_json::array();

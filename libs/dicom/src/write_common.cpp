@@ -316,6 +316,13 @@ void save(DcmFileFormat& file, phantom::TransferSyntax syntax, const std::filesy
     require(file.saveFile(path.c_str(), xfer, EET_ExplicitLength, EGL_recalcGL, EPD_noChange, 0, 0,
                           EWM_fileformat),
             path, "cannot write");
+    // DCMTK's file stream does not report a failed fwrite (a full disk leaves an empty or cut
+    // file and saveFile succeeds): read it back, every element there (issue 14)
+    DcmFileFormat back;
+    if (back.loadFile(path.c_str()).bad() || back.getDataset()->card() != ds->card())
+        throw Error(Errc::WriteFailed, path.string() +
+                                           ": could not be written (the file does "
+                                           "not read back; is the disk full?)");
 }
 
 }  // namespace detail

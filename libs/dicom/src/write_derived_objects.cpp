@@ -104,6 +104,12 @@ void save(DcmFileFormat& ff, const fs::path& file) {
     const OFCondition c = ff.saveFile(file.c_str(), EXS_LittleEndianExplicit, EET_ExplicitLength,
                                       EGL_recalcGL, EPD_withoutPadding, 0, 0, EWM_createNewMeta);
     if (c.bad()) throw Error(Errc::WriteFailed, file.string() + ": " + c.text());
+    // saveFile does not see a failed fwrite (full disk): read the file back (issue 14)
+    DcmFileFormat back;
+    if (back.loadFile(file.c_str()).bad() || back.getDataset()->card() != ff.getDataset()->card())
+        throw Error(Errc::WriteFailed, file.string() +
+                                           ": could not be written (the file does "
+                                           "not read back; is the disk full?)");
 }
 
 std::string number_name(const char* prefix, int n) {

@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 #include <system_error>
+#include <vector>
 
 #include <OpenImageIO/imageio.h>
 
@@ -135,6 +136,28 @@ Image Image::make(int width, int height, int channels, PixelType type) {
     return im;
 }
 
+namespace {
+
+// The whole file decodes to the image's shape (a truncated PNG/TIFF/EXR fails to decode)
+bool reads_back(const std::string& file, const Image& image) {
+    auto in = oiio::ImageInput::open(file);
+    if (!in) {
+        (void)oiio::geterror();  // clear OIIO's pending global error message
+        return false;
+    }
+    const oiio::ImageSpec& spec = in->spec();
+    if (spec.width != image.width || spec.height != image.height ||
+        spec.nchannels != image.channels)
+        return false;
+    std::vector<float> pixels(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels);
+    const bool ok = in->read_image(0, 0, 0, spec.nchannels, oiio::TypeDesc::FLOAT, pixels.data());
+    if (!ok) (void)in->geterror();
+    in->close();
+    return ok;
+}
+
+}  // namespace
+
 void write_image(const fs::path& path, const Image& image) {
     const Format f = format_of(path);
     check_writable(path, image, f);
@@ -169,6 +192,14 @@ void write_image(const fs::path& path, const Image& image) {
     }
     if (!writer->close())
         throw Error(Errc::WriteFailed, path.string() + ": close failed: " + writer->geterror());
+    // OpenImageIO's writers do not report a failed fwrite (a full disk leaves an empty or cut
+    // file and close() succeeds): read the temporary back before it takes the final name
+    // (issue 14, crash_safety_test FullDisk...)
+    if (!reads_back(temp, image))
+        throw Error(Errc::WriteFailed,
+                    path.string() +
+                        ": could not be written (the file does not read back; is the "
+                        "disk full?)");
     out.commit();
 }
 

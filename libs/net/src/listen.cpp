@@ -184,6 +184,15 @@ Listener::~Listener() {
 int Listener::open() {
     auto& m = *m_impl;
     const std::string where = m.o.bind + ":" + std::to_string(m.o.port);
+    // The output folder accepts files before we accept instances (a read-only or missing
+    // folder would refuse every C-STORE later; issue 14)
+    if (!m.o.out.empty()) {
+        std::error_code ec;
+        fs::create_directories(m.o.out, ec);
+        if (ec || ::access(m.o.out.c_str(), W_OK | X_OK) != 0)
+            throw Error(Errc::WriteFailed, m.o.out.string() + ": output folder is not writable (" +
+                                               (ec ? ec.message() : std::strerror(errno)) + ")");
+    }
     sockaddr_in addr{};
     addr.sin_family = AF_INET;
     addr.sin_port = htons(static_cast<std::uint16_t>(m.o.port));
