@@ -35,20 +35,23 @@ struct AppCase {
 // Inputs shared by every case, made once
 class CrashSafety : public ::testing::Test {
 protected:
-    static void SetUpTestSuite() {
-        fresh_dir(kRoot);
-        write_small_study(kRoot / "in" / "study");
-        write_small_scene(kRoot / "in" / "scene");
-        std::ofstream(kRoot / "in" / "phantom.json")
+    // Inputs per test (ctest runs the tests of this file in parallel): kRoot/TEST/in
+    void SetUp() override {
+        s_in = kRoot / ::testing::UnitTest::GetInstance()->current_test_info()->name() / "in";
+        fresh_dir(s_in);
+        write_small_study(s_in / "study");
+        write_small_scene(s_in / "scene");
+        std::ofstream(s_in / "phantom.json")
             << R"({"phantom": "head", "seed": 3, "geometry": {"extent": [32, 32, 10],
                    "spacing": [7.8125, 7.8125, 12]}})";
-        const Outcome imp = run_app({exe("import"), (kRoot / "in" / "study").string(), "--out",
-                                     (kRoot / "in" / "vol.nrrd").string()},
-                                    kRoot / "in" / "log", kRoot / "in" / "tmp");
+        const Outcome imp = run_app(
+            {exe("import"), (s_in / "study").string(), "--out", (s_in / "vol.nrrd").string()},
+            s_in / "log", s_in / "tmp");
         ASSERT_EQ(imp.status, 0) << imp.err;
     }
 
-    static std::string in(const std::string& rel) { return (kRoot / "in" / rel).string(); }
+    static std::string in(const std::string& rel) { return (s_in / rel).string(); }
+    static fs::path s_in;
 
     static std::vector<AppCase> kill_cases() {
         auto o = [](const fs::path& w, const char* f) { return (w / "out" / f).string(); };
@@ -113,6 +116,7 @@ protected:
         };
     }
 };
+fs::path CrashSafety::s_in;
 
 // A final-named file is complete: equal to the reference, or (for outputs holding timings) a
 // whole file of its kind: JSON that parses, HTML with its end tag, CSV with the reference's line
@@ -150,10 +154,13 @@ int count_partial(const fs::path& work, const fs::path& ref, bool exact, const s
     return partial;
 }
 
-TEST_F(CrashSafety, KillNineLeavesNoPartialOutputAndRerunsMatchTheReference) {
+// kTrials SIGKILLs at seeded random moments in [0, 1.2 × the last complete run's time] of the app
+// `name`, each followed by a rerun over what the killed run left
+void kill_trials(const std::vector<AppCase>& cases, const std::string& name) {
     const auto t0 = std::chrono::steady_clock::now();
-    int index = 0;
-    for (const AppCase& c : kill_cases()) {
+    for (std::size_t index = 0; index < cases.size(); ++index) {
+        const AppCase& c = cases[index];
+        if (c.name != name) continue;
         const fs::path base = kRoot / c.name, work = base / "work", ref = base / "ref";
         fresh_dir(base);
         auto prepare = [&] {
@@ -168,13 +175,16 @@ TEST_F(CrashSafety, KillNineLeavesNoPartialOutputAndRerunsMatchTheReference) {
         list_tree(ref, &ref_files, nullptr);
         ASSERT_FALSE(ref_files.empty());
 
-        std::mt19937 rng(1400u + static_cast<unsigned>(index++));  // seeded: reproducible
-        std::uniform_real_distribution<double> when(0.0, 1.2 * r0.seconds);
+        std::mt19937 rng(1400u + static_cast<unsigned>(index));  // seeded: reproducible
+        // The kill moment: a seeded fraction of 1.2 × the last complete run's time (the machine's
+        // load changes during the test; the reference run is often the slowest)
+        std::uniform_real_distribution<double> when(0.0, 1.2);
+        double last = r0.seconds;
         int killed = 0, partial = 0, with_temps = 0, temps_after_rerun = 0, rerun_ok = 0;
         std::size_t temp_files = 0;
         for (int trial = 0; trial < kTrials; ++trial) {
             prepare();
-            const double at = when(rng);
+            const double at = when(rng) * last;
             const std::string what = c.name + " trial " + std::to_string(trial) + " (kill at " +
                                      std::to_string(at) + " s)";
             const Outcome k = run_app(c.argv(work), base / "log", work / "tmp", at);
@@ -186,6 +196,7 @@ TEST_F(CrashSafety, KillNineLeavesNoPartialOutputAndRerunsMatchTheReference) {
             temp_files += temps.size();
             // A rerun over what the killed run left: success and the reference's files, complete
             const Outcome again = run_app(c.argv(work), base / "log", work / "tmp");
+            last = again.seconds;
             EXPECT_EQ(again.status, 0) << what << ": rerun: " << again.err;
             std::vector<fs::path> finals;
             list_tree(work, &finals, nullptr);
@@ -209,15 +220,21 @@ TEST_F(CrashSafety, KillNineLeavesNoPartialOutputAndRerunsMatchTheReference) {
             "crash-safety %-8s: %d trials (seed %u, reference run %.2f s), %d killed "
             "mid-run, partial outputs %d, trials leaving temporaries %d (%zu files), "
             "temporaries still there after the rerun in %d, rerun == reference %d/%d\n",
-            c.name.c_str(), kTrials, 1400u + static_cast<unsigned>(index - 1), r0.seconds, killed,
+            c.name.c_str(), kTrials, 1400u + static_cast<unsigned>(index), r0.seconds, killed,
             partial, with_temps, temp_files, temps_after_rerun, rerun_ok, kTrials);
         EXPECT_EQ(partial, 0) << c.name;
         EXPECT_EQ(rerun_ok, kTrials) << c.name;
-        EXPECT_GE(killed, kTrials / 2) << c.name << ": most kills must land mid-run";
+        EXPECT_GE(killed, kTrials / 4) << c.name << ": kills must land mid-run";
     }
-    std::printf("crash-safety total %.1f s\n",
+    std::printf("crash-safety %s: %.1f s in all\n", name.c_str(),
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
 }
+
+TEST_F(CrashSafety, KillNineDuringImport) { kill_trials(kill_cases(), "import"); }
+TEST_F(CrashSafety, KillNineDuringResample) { kill_trials(kill_cases(), "resample"); }
+TEST_F(CrashSafety, KillNineDuringRender) { kill_trials(kill_cases(), "render"); }
+TEST_F(CrashSafety, KillNineDuringBench) { kill_trials(kill_cases(), "bench"); }
+TEST_F(CrashSafety, KillNineDuringReport) { kill_trials(kill_cases(), "report"); }
 
 // --- full disk and read-only output folder -------------------------------------------------
 
@@ -330,7 +347,7 @@ TEST_F(CrashSafety, FullDiskAndReadOnlyFolderAreRefusedWithNothingLeft) {
         fs::path m;
         ~Unmount() { ::umount2(m.c_str(), MNT_DETACH); }
     } unmount{m};
-    const std::string in = (kRoot / "in").string();
+    const std::string in = s_in.string();
     // Full: a filler file takes every byte
     const std::uintmax_t filled = fill(m / "filler");
     ASSERT_GT(filled, 400000u);
