@@ -23,11 +23,17 @@ namespace {
 
 using namespace reliability_test;
 
-const fs::path kRoot = fs::path(PLANECAST_BINARY_DIR) / "testing-reliability" / "phi";
+// testing-reliability/phi/TEST: one folder per test, as ctest runs them in parallel
+fs::path kRoot;
 
-// Every identifying canary starts with ZQX (searched case-insensitively), plus the birth and
+// Every canary value (searched case-insensitively): whole words, so that base64 or compressed
+// bytes cannot match by chance (three letters do, about once per 30 kB), plus the birth and
 // study dates (the study time is left out: six digits can occur in a printed timing)
-const std::vector<std::string> kCanaries{"zqx", "19230817", "20190923"};
+const std::vector<std::string> kCanaries{
+    "zqxcanaryname",   "zqxid4711",         "zqxacc0815",   "zqxinstitut",       "zqxreferring",
+    "zqxperforming",   "zqxreading",        "zqxoperator",  "zqxrequesting",     "zqxaddress",
+    "zqxtown",         "zqxpatientaddress", "zqxothername", "zqxpatientcomment", "zqxhistory",
+    "zqximagecomment", "zqxstation",        "19230817",     "20190923"};
 
 bool have(const char* tool) {
     return std::system((std::string("command -v ") + tool + " > /dev/null 2>&1").c_str()) == 0;
@@ -139,8 +145,11 @@ std::string get(DcmItem& ds, const DcmTagKey& tag) {
 
 class PhiCanary : public ::testing::Test {
 protected:
-    static void SetUpTestSuite() {
+    void SetUp() override {
+        kRoot = fs::path(PLANECAST_BINARY_DIR) / "testing-reliability" / "phi" /
+                ::testing::UnitTest::GetInstance()->current_test_info()->name();
         fresh_dir(kRoot);
+        fs::create_directories(kRoot / "out");
         write_small_study(kRoot / "cohort" / "study", kCanaryIdentity);
         add_free_text_canaries(kRoot / "cohort" / "study");
         DcmFileFormat ff;
@@ -155,13 +164,18 @@ protected:
     }
     // Runs one app; its stdout and stderr join the searched text
     Outcome run(const std::string& what, const std::vector<std::string>& argv, int expect = 0) {
-        const Outcome r = run_app(argv, kRoot / "logs" / what, kRoot / "tmp", -1, 240);
+        const Outcome r = run_app(argv, kRoot / "logs" / what, tmp(), -1, 240);
         EXPECT_EQ(r.status, expect) << what << ": " << r.err;
         logs.text(what + " stdout", r.out);
         logs.text(what + " stderr", r.err);
         ++runs;
         return r;
     }
+    // TMPDIR of the apps, searched too: short (Chromium's socket path must fit in 108 bytes)
+    static fs::path tmp() {
+        return fs::temp_directory_path() / ("pc14-" + std::to_string(::getpid()));
+    }
+    void TearDown() override { fs::remove_all(tmp()); }
     static std::string study() { return (kRoot / "cohort" / "study").string(); }
     static std::string out(const std::string& rel) { return (kRoot / "out" / rel).string(); }
 
@@ -269,6 +283,7 @@ TEST_F(PhiCanary, NoCanaryInAnyOutputOfAnyApp) {
     }
     Search files;
     files.tree(kRoot / "out");
+    files.tree(tmp());
     std::string decoders;
     for (const auto& d : files.decoders) decoders += (decoders.empty() ? "" : ", ") + d;
     std::printf(
