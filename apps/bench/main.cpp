@@ -40,14 +40,33 @@ std::vector<T> parse_list(const std::string& flag, const std::string& text, Pars
     return out;
 }
 
-std::vector<double> parse_steps(const std::string& text) {
+// Steps in mm; "knots" sets `knots` (the plane samplers' knot-exact mode) instead
+std::vector<double> parse_steps(const std::string& text, bool& knots) {
     std::vector<double> out;
     for (const std::string& item : split(text)) {
+        if (item == "knots") {
+            knots = true;
+            continue;
+        }
         char* end = nullptr;
         const double v = std::strtod(item.c_str(), &end);
         if (end == item.c_str() || *end != '\0' || !std::isfinite(v) || !(v > 0.0))
-            throw Error(Errc::Usage, "--steps: \"" + item + "\" is not a positive number of mm");
+            throw Error(Errc::Usage, "--steps: \"" + item +
+                                         "\" is neither a positive number of mm nor \"knots\"");
         out.push_back(v);
+    }
+    return out;
+}
+
+std::vector<int> parse_strides(const std::string& text) {
+    std::vector<int> out;
+    for (const std::string& item : split(text)) {
+        char* end = nullptr;
+        const long v = std::strtol(item.c_str(), &end, 10);
+        if (end == item.c_str() || *end != '\0' || v < 1 || v > render::kMaxPlaneStride)
+            throw Error(Errc::Usage, "--plane-strides: \"" + item + "\" is not a stride in [1, " +
+                                         std::to_string(render::kMaxPlaneStride) + "]");
+        out.push_back(static_cast<int>(v));
     }
     return out;
 }
@@ -77,17 +96,23 @@ void print_summary(const bench::SweepResult& r, const std::string& out) {
     if (r.reference.vs_truth)
         std::printf("reference vs analytic truth: RMSE %.3g, PSNR %.2f dB\n",
                     r.reference.vs_truth->rmse, r.reference.vs_truth->psnr_db);
-    std::printf("%-28s %9s %3s %10s %10s %9s %9s\n", "curve", "step", "thr", "median_s",
+    std::printf("%-34s %9s %3s %10s %10s %9s %9s\n", "curve", "step", "thr", "median_s",
                 "Msamples/s", "rmse", "psnr_db");
     for (const auto& p : r.points)
-        std::printf("%-28s %9s %3d %10.4f %10.1f %9.3g %9.2f\n", p.curve_label().c_str(),
+        std::printf("%-34s %9s %3d %10.4f %10.1f %9.3g %9.2f\n", p.curve_label().c_str(),
                     p.step_label().c_str(), p.threads_used, p.seconds.median,
                     p.samples_per_second / 1e6, p.error.rmse, p.error.psnr_db);
+    for (const auto& n : r.skipped) std::printf("skipped: %s\n", n.c_str());
+    auto at = [](const std::optional<bench::TimeAtError>& x) {
+        return x ? std::to_string(x->seconds).substr(0, 6) + " s " + x->label + " @ " + x->at
+                 : std::string("not reached");
+    };
     for (const auto& t : r.speedup) {
-        std::printf("equal-error speed-up (%s, threads %d):", render::to_string(t.classification),
-                    t.threads);
+        std::printf("equal-error speed-up vs %s (%s, threads %d):", t.against.c_str(),
+                    t.classification ? render::to_string(*t.classification) : "any", t.threads);
         for (const auto& row : t.rows) std::printf(" %.3g:%.2fx", row.error, row.speedup);
-        std::printf("\n");
+        std::printf("\n  8-bit level: trilinear %s; plane %s\n", at(t.eight_bit_trilinear).c_str(),
+                    at(t.eight_bit_plane).c_str());
     }
     std::printf("results: %s/results.csv, %s/results.json, %s/plots\n", out.c_str(), out.c_str(),
                 out.c_str());
@@ -101,7 +126,7 @@ int main(int argc, char** argv) {
         "samples/s and error against the reference (docs/bench.md)",
         "planecast-bench"};
     bench::SweepConfig c;
-    std::string scene, out, samplers = "trilinear,plane", families = "most",
+    std::string scene, out, samplers = "trilinear,plane", families = "most", strides = "1",
                             steps = "1,0.5,0.3,0.15,0.075", classes = "post", threads = "1,0",
                             truth;
     bool json = false, no_plots = false;
@@ -115,8 +140,14 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     cli.add_option("--plane-families", families, "comma list: most,fewest,x,y,z")
         ->capture_default_str();
-    cli.add_option("--steps", steps, "comma list of steps in mm")->capture_default_str();
-    cli.add_option("--classification", classes, "comma list: post,pre")->capture_default_str();
+    cli.add_option("--plane-strides", strides,
+                   "comma list of plane strides (knots every N-th plane)")
+        ->capture_default_str();
+    cli.add_option("--steps", steps, "comma list of steps in mm; \"knots\": plane knot-exact mode")
+        ->capture_default_str();
+    cli.add_option("--classification", classes,
+                   "comma list of classifications planecast-render accepts (post, pre, ...)")
+        ->capture_default_str();
     cli.add_option("--threads", threads, "comma list of thread counts (0 or N = all cores)")
         ->capture_default_str();
     cli.add_option("--repeat", c.repeat, "timed renders per point after one warm-up")
@@ -144,9 +175,11 @@ int main(int argc, char** argv) {
                                                 "trilinear, plane, plane-paper, plane-crossings");
         c.families = parse_list<render::PlaneFamily>(
             "--plane-families", families, render::parse_plane_family, "most, fewest, x, y, z");
-        c.steps = parse_steps(steps);
+        c.plane_strides = parse_strides(strides);
+        c.steps = parse_steps(steps, c.step_knots);
         c.classifications = parse_list<render::Classification>(
-            "--classification", classes, render::parse_classification, "post, pre");
+            "--classification", classes, render::parse_classification,
+            "a classification the scene format accepts");
         c.threads = parse_threads(threads);
         if (!truth.empty()) {
             const auto a = planecast::phantom::parse_anatomy(truth);

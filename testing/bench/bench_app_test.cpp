@@ -79,9 +79,11 @@ TEST_F(BenchApp, WritesCsvAndJsonForEveryPoint) {
     std::vector<std::string> lines;
     for (std::string l; std::getline(csv, l);) lines.push_back(l);
     ASSERT_EQ(lines.size(), 5u);
-    EXPECT_EQ(lines[0].rfind("scene,sampler,plane_family,step_mm,classification,threads", 0), 0u);
-    EXPECT_EQ(lines[1].rfind("scene,trilinear,-,4,post,1,1,", 0), 0u) << lines[1];
-    EXPECT_EQ(lines[3].rfind("scene,plane,most,4,post,1,1,", 0), 0u) << lines[3];
+    EXPECT_EQ(
+        lines[0].rfind("scene,sampler,plane_family,plane_stride,step_mm,classification,threads", 0),
+        0u);
+    EXPECT_EQ(lines[1].rfind("scene,trilinear,-,1,4,post,1,1,", 0), 0u) << lines[1];
+    EXPECT_EQ(lines[3].rfind("scene,plane,most,1,4,post,1,1,", 0), 0u) << lines[3];
     const json j = json::parse(slurp(out / "results.json"));
     EXPECT_TRUE(j.at("complete").get<bool>());
     ASSERT_EQ(j.at("points").size(), 4u);
@@ -99,7 +101,86 @@ TEST_F(BenchApp, WritesCsvAndJsonForEveryPoint) {
     EXPECT_LT(j["points"][1]["error"]["rmse"].get<double>(),
               j["points"][0]["error"]["rmse"].get<double>());
     EXPECT_EQ(j.at("truth").at("phantom"), "head");
+    // The truth is not the scan grid: refined 2x (63³ here)
+    EXPECT_EQ(j.at("truth").at("refine").get<int>(), 2);
+    EXPECT_EQ(j.at("truth").at("extent"), json::array({63, 63, 63}));
     EXPECT_TRUE(fs::exists(out / "images" / "reference.png"));
+    // Equal-error tables: any classification against the reference, then against the truth
+    ASSERT_EQ(j.at("equal_error_speedup").size(), 2u);
+    EXPECT_EQ(j["equal_error_speedup"][0]["classification"], "any");
+    EXPECT_EQ(j["equal_error_speedup"][0]["against"], "reference");
+    EXPECT_EQ(j["equal_error_speedup"][1]["against"], "truth");
+}
+
+// Strides × knots: one point per stride and step setting, stride and step mode in every output;
+// a configuration the renderer refuses is skipped with a note, not a failed sweep
+TEST_F(BenchApp, SweepsPlaneStridesAndKnotsAndSkipsRefusedConfigurations) {
+    const fs::path dir = s_dir / "mip";
+    fs::create_directories(dir);
+    std::ofstream(dir / "scene.json") << R"({"volume": "../vol.nrrd", "camera": {"view":
+        "anterior", "azimuth": 30, "elevation": 20}, "image": {"width": 64, "height": 64},
+        "transfer_function": "CT-Bone", "mode": "mip"})";
+    const std::string args =
+        " --samplers trilinear,plane --steps 4,2,knots --plane-strides 1,2"
+        " --threads 1 --repeat 1 --reference-divisor 4 --no-plots";
+    const fs::path out = s_dir / "o-strides";
+    std::string err;
+    ASSERT_EQ(
+        run("--scene " + (dir / "scene.json").string() + " --out " + out.string() + args, &err), 0)
+        << err;
+    const json j = json::parse(slurp(out / "results.json"));
+    // trilinear 2 steps; plane 2 strides × (2 steps + knots)
+    ASSERT_EQ(j.at("points").size(), 8u);
+    std::vector<std::string> labels;
+    for (const json& p : j.at("points"))
+        labels.push_back(p.at("sampler").get<std::string>() + "/" +
+                         std::to_string(p.at("plane_stride").get<int>()) + "/" +
+                         (p.at("step_mm").is_string()
+                              ? p.at("step_mm").get<std::string>()
+                              : std::to_string(p.at("step_mm").get<int>())));
+    EXPECT_EQ(labels, (std::vector<std::string>{"trilinear/1/4", "trilinear/1/2", "plane/1/4",
+                                                "plane/1/2", "plane/1/knots", "plane/2/4",
+                                                "plane/2/2", "plane/2/knots"}));
+    // Stride 2 and knots are other images than stride 1 at a step
+    EXPECT_NE(j["points"][2]["error"]["rmse"], j["points"][5]["error"]["rmse"]);
+    EXPECT_TRUE(j.at("skipped").empty());
+    const std::string csv = slurp(out / "results.csv");
+    EXPECT_NE(csv.find("scene,plane,most,2,knots,post,1,"), std::string::npos) << csv;
+    const std::string md = slurp(out / "results.md");
+    EXPECT_NE(md.find("plane/most/s2/knots/post"), std::string::npos);
+
+    // Composite: knots is refused by this renderer build or rendered; either way the sweep ends
+    const fs::path out2 = s_dir / "o-strides-composite";
+    ASSERT_EQ(
+        run("--scene " + (s_dir / "scene.json").string() + " --out " + out2.string() + args, &err),
+        0)
+        << err;
+    const json k = json::parse(slurp(out2 / "results.json"));
+    const std::size_t knots_points = 8 - k.at("points").size();
+    EXPECT_EQ(k.at("skipped").size(), knots_points);
+    for (const json& n : k.at("skipped")) {
+        EXPECT_NE(n.get<std::string>().find("knots"), std::string::npos) << n;
+        EXPECT_NE(err.find("skipped " + n.get<std::string>()), std::string::npos) << err;
+    }
+}
+
+// The cache key names the stride and the step mode: stride 2 is never served stride 1's point
+TEST_F(BenchApp, CacheKeyIncludesStrideAndStepMode) {
+    const fs::path out = s_dir / "o-cache-stride";
+    const std::string common = "--scene " + (s_dir / "scene.json").string() + " --out " +
+                               out.string() +
+                               " --samplers plane --steps 4 --threads 1 --repeat 1"
+                               " --reference-divisor 4 --no-plots";
+    ASSERT_EQ(run(common + " --plane-strides 1"), 0);
+    ASSERT_EQ(run(common + " --plane-strides 2"), 0);
+    const json j = json::parse(slurp(out / "results.json"));
+    EXPECT_EQ(j.at("points_computed").get<int>(), 1);
+    EXPECT_EQ(j.at("points_from_cache").get<int>(), 0);
+    ASSERT_EQ(run(common + " --plane-strides 1,2"), 0);
+    const json both = json::parse(slurp(out / "results.json"));
+    EXPECT_EQ(both.at("points_computed").get<int>(), 0);
+    EXPECT_EQ(both.at("points_from_cache").get<int>(), 2);
+    EXPECT_NE(both["points"][0]["key"], both["points"][1]["key"]);
 }
 
 TEST_F(BenchApp, RerunIsServedFromTheCache) {
@@ -144,6 +225,14 @@ TEST_F(BenchApp, BadInputGivesOneLineAndNonZeroExit) {
     expect_one_line(err, "--steps");
     EXPECT_EQ(run(scene + " --out " + (s_dir / "o-bad").string() + " --samplers cubic", &err), 2);
     expect_one_line(err, "cubic");
+    EXPECT_EQ(run(scene + " --out " + (s_dir / "o-bad").string() + " --plane-strides 1,0", &err),
+              2);
+    expect_one_line(err, "--plane-strides: \"0\"");
+    EXPECT_EQ(run(scene + " --out " + (s_dir / "o-bad").string() + " --steps knots", &err), 2);
+    expect_one_line(err, "--steps: \"knots\" alone");
+    EXPECT_EQ(run(scene + " --out " + (s_dir / "o-bad").string() + " --classification nope", &err),
+              2);
+    expect_one_line(err, "--classification: unknown value \"nope\"");
     // An output folder below a regular file cannot be created
     std::ofstream(s_dir / "a-file") << "x";
     EXPECT_EQ(run(scene + " --out " + (s_dir / "a-file" / "out").string(), &err), 6);

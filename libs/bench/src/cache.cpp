@@ -148,7 +148,8 @@ json to_json(const Point& p) {
     json j = {
         {"sampler", to_string(p.variant)},
         {"plane_family", is_plane(p.variant) ? render::to_string(p.family) : "-"},
-        {"step_mm", p.step_mm ? json(*p.step_mm) : json("crossings")},
+        {"step_mm", p.step_mm ? json(*p.step_mm) : json(p.step_label())},
+        {"plane_stride", p.plane_stride},
         {"classification", render::to_string(p.classification)},
         {"threads", p.threads},
         {"threads_used", p.threads_used},
@@ -173,7 +174,11 @@ Point point_from_json(const json& j) {
         if (!f) throw std::runtime_error("bad family");
         p.family = *f;
     }
-    if (j.at("step_mm").is_number()) p.step_mm = j.at("step_mm").get<double>();
+    if (j.at("step_mm").is_number())
+        p.step_mm = j.at("step_mm").get<double>();
+    else
+        p.knots = j.at("step_mm").get<std::string>() == "knots";
+    p.plane_stride = j.value("plane_stride", 1);
     const auto cl = render::parse_classification(j.at("classification").get<std::string>());
     if (!cl) throw std::runtime_error("bad classification");
     p.classification = *cl;

@@ -3,6 +3,7 @@
 #include "outputs.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -33,7 +34,19 @@ void stats_csv(std::ostringstream& o, const metrics::ErrorStats& e) {
 
 json time_json(const std::optional<TimeAtError>& t) {
     if (!t) return nullptr;
-    return {{"seconds", t->seconds}, {"curve", t->label}};
+    return {{"seconds", t->seconds}, {"curve", t->label}, {"at", t->at}};
+}
+
+std::string classification_name(const SpeedupTable& t) {
+    return t.classification ? render::to_string(*t.classification) : "any";
+}
+
+// "0.123 s (plane/most/knots/post, knots)" or "not reached"
+std::string time_text(const std::optional<TimeAtError>& x) {
+    if (!x) return "not reached";
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3f", x->seconds);
+    return std::string(b) + " s (" + x->label + (x->at.empty() ? "" : " @ " + x->at) + ")";
 }
 
 std::string quote_shell(const std::string& s) {
@@ -60,21 +73,41 @@ bool run_gnuplot(const fs::path& dir, const std::string& script,
     return true;
 }
 
-// Line style of a curve: colour by sampler and family, dashed with open points when pre-classified
+// Line style of a curve: colour by sampler and family, point type by stride (filled for
+// stride 1), dashed when pre-classified, dotted when pre-integrated; knot-exact points are
+// one-point curves drawn as large diamonds
 std::string style(const std::string& label) {
     static const char* colours[] = {"#1b9e77", "#d95f02", "#7570b3", "#e7298a",
                                     "#66a61e", "#e6ab02", "#a6761d", "#666666"};
-    const std::string key = label.substr(0, label.rfind('/'));
+    std::vector<std::string> parts;
+    for (std::size_t at = 0, next; at <= label.size(); at = next + 1) {
+        next = label.find('/', at);
+        if (next == std::string::npos) next = label.size();
+        parts.push_back(label.substr(at, next - at));
+    }
+    const std::string cls = parts.back();
+    std::string key = parts.front(), stride = "s1";
+    bool knots = false;
+    for (std::size_t i = 1; i + 1 < parts.size(); ++i) {
+        if (parts[i] == "knots")
+            knots = true;
+        else if (parts[i].size() > 1 && parts[i][0] == 's' && std::isdigit(parts[i][1]))
+            stride = parts[i];
+        else
+            key += "/" + parts[i];
+    }
     static const char* known[] = {
         "trilinear",    "plane/most",         "plane-paper/most",      "plane-crossings/most",
         "plane/fewest", "plane-paper/fewest", "plane-crossings/fewest"};
     std::size_t idx = 7;
     for (std::size_t i = 0; i < std::size(known); ++i)
         if (key == known[i]) idx = i;
-    if (idx == 7) idx = 7 - (fnv1a(key) % 2);  // x, y, z families share the last colours
-    const bool pre = label.size() >= 4 && label.compare(label.size() - 4, 4, "/pre") == 0;
-    return std::string("lw 1.5 ps 0.9 lc rgb '") + colours[idx] + "' " +
-           (pre ? "dt 2 pt 6" : "dt 1 pt 7");
+    if (idx == 7) idx = 7 - (fnv1a(key) % 2);   // x, y, z families share the last colours
+    const char* pts[] = {"7", "5", "9", "11"};  // stride 1, 2, 4, 8+: circle, square, triangle, ...
+    const int si = stride == "s1" ? 0 : stride == "s2" ? 1 : stride == "s4" ? 2 : 3;
+    const std::string dt = cls == "post" ? "1" : cls == "pre" ? "2" : "3";
+    return std::string("lw 1.5 ps ") + (knots ? "1.6" : "0.9") + " lc rgb '" + colours[idx] +
+           "' dt " + dt + " pt " + (knots ? "13" : pts[si]);
 }
 
 // Both terminals from one script: PNG first, then the same plot as SVG
@@ -93,16 +126,18 @@ std::string terminals(const std::string& stem, int w, int h, const std::string& 
 
 std::string results_csv(const SweepResult& r) {
     std::ostringstream o;
-    o << "scene,sampler,plane_family,step_mm,classification,threads,threads_used,median_s,min_s,"
+    o << "scene,sampler,plane_family,plane_stride,step_mm,classification,threads,threads_used,"
+         "median_s,min_s,"
          "max_s,prepare_s,samples,samples_per_s,rmse,psnr_db,max_abs,p99_abs,ssim_luma,"
          "psnr_db_vs_check_reference,truth_rmse,truth_psnr_db,truth_max_abs,truth_p99_abs,"
          "truth_ssim_luma,cached\n";
     for (const Point& p : r.points) {
         o << r.scene_name << ',' << to_string(p.variant) << ','
-          << (is_plane(p.variant) ? render::to_string(p.family) : "-") << ',' << p.step_label()
-          << ',' << render::to_string(p.classification) << ',' << p.threads << ',' << p.threads_used
-          << ',' << num(p.seconds.median) << ',' << num(p.seconds.min) << ',' << num(p.seconds.max)
-          << ',' << num(p.prepare_seconds) << ',' << p.samples << ',' << num(p.samples_per_second);
+          << (is_plane(p.variant) ? render::to_string(p.family) : "-") << ',' << p.plane_stride
+          << ',' << p.step_label() << ',' << render::to_string(p.classification) << ',' << p.threads
+          << ',' << p.threads_used << ',' << num(p.seconds.median) << ',' << num(p.seconds.min)
+          << ',' << num(p.seconds.max) << ',' << num(p.prepare_seconds) << ',' << p.samples << ','
+          << num(p.samples_per_second);
         stats_csv(o, p.error);
         o << ',' << num(p.error_check.psnr_db);
         if (p.truth_error)
@@ -154,24 +189,30 @@ std::string results_md(const SweepResult& r) {
           << sci(p.error.max_abs) << " | " << sci(p.error.p99_abs) << " | "
           << fixed(p.error.ssim_luma, 4) << " | "
           << (p.truth_error ? fixed(p.truth_error->psnr_db, 2) : std::string("–")) << " |\n";
+    if (!r.skipped.empty()) {
+        o << "\nConfigurations the renderer refused (skipped):\n\n";
+        for (const std::string& n : r.skipped) o << "- " << n << "\n";
+    }
     for (const SpeedupTable& t : r.speedup) {
-        o << "\nEqual-error speed-up (" << render::to_string(t.classification) << ", "
-          << threads_text(t.threads) << "), RMSE levels both samplers reach:\n\n";
+        o << "\nEqual-error speed-up against the " << t.against << " (classification "
+          << classification_name(t) << ", " << threads_text(t.threads)
+          << "): the fastest plane configuration over the fastest trilinear one at RMSE levels "
+             "both reach:\n\n";
         if (t.rows.empty()) {
             o << "no common RMSE level: the curves do not overlap\n";
         } else {
-            o << "| RMSE | fastest trilinear s | fastest plane s (curve) | speed-up |\n"
-                 "|---|---|---|---|\n";
+            o << "| RMSE | fastest trilinear s (curve @ step) | fastest plane s (curve @ step) | "
+                 "speed-up |\n|---|---|---|---|\n";
             for (const SpeedupRow& row : t.rows)
-                o << "| " << sci(row.error) << " | " << fixed(row.trilinear.seconds, 3) << " | "
-                  << fixed(row.plane.seconds, 3) << " (" << row.plane.label << ") | "
-                  << fixed(row.speedup, 2) << "x |\n";
+                o << "| " << sci(row.error) << " | " << time_text(row.trilinear) << " | "
+                  << time_text(row.plane) << " | " << fixed(row.speedup, 2) << "x |\n";
         }
-        auto at = [&](const std::optional<TimeAtError>& x) {
-            return x ? fixed(x->seconds, 3) + " s (" + x->label + ")" : std::string("not reached");
-        };
-        o << "\n8-bit level (max error < 0.5/255): trilinear " << at(t.eight_bit_trilinear)
-          << "; plane " << at(t.eight_bit_plane) << ".\n";
+        o << "\n8-bit level (max error against the " << t.against << " < 0.5/255): trilinear "
+          << time_text(t.eight_bit_trilinear) << "; plane " << time_text(t.eight_bit_plane);
+        if (t.eight_bit_trilinear && t.eight_bit_plane)
+            o << "; plane/trilinear time " +
+                     fixed(t.eight_bit_plane->seconds / t.eight_bit_trilinear->seconds, 2);
+        o << ".\n";
     }
     return o.str();
 }
@@ -190,6 +231,8 @@ std::string results_json(const SweepConfig& c, const SweepResult& r) {
     for (const auto v : c.variants) cfg["samplers"].push_back(to_string(v));
     for (const auto f : c.families) cfg["plane_families"].push_back(render::to_string(f));
     cfg["steps_mm"] = c.steps;
+    cfg["step_knots"] = c.step_knots;
+    cfg["plane_strides"] = c.plane_strides;
     for (const auto cl : c.classifications) cfg["classification"].push_back(render::to_string(cl));
     cfg["threads"] = c.threads;
     cfg["repeat"] = c.repeat;
@@ -225,7 +268,8 @@ std::string results_json(const SweepConfig& c, const SweepResult& r) {
     }
     j["equal_error_speedup"] = json::array();
     for (const SpeedupTable& t : r.speedup) {
-        json tj = {{"classification", render::to_string(t.classification)},
+        json tj = {{"classification", classification_name(t)},
+                   {"against", t.against},
                    {"threads", t.threads},
                    {"metric", "rmse"},
                    {"eight_bit_max_error", kEightBitMaxError},
@@ -249,6 +293,7 @@ std::string results_json(const SweepConfig& c, const SweepResult& r) {
                                   {"speedup", row.speedup}});
         j["equal_error_speedup"].push_back(tj);
     }
+    j["skipped"] = r.skipped;
     j["outputs"] = json::array();
     for (const auto& o : r.outputs) j["outputs"].push_back(o.generic_string());
     return j.dump(1) + "\n";

@@ -13,15 +13,15 @@ constexpr double kFloor = 1e-12;
 
 double clamp_error(double e) { return std::max(e, kFloor); }
 
-// Fastest time one curve reaches `error`: measured points first, then segment crossings
-std::optional<double> curve_time(const Curve& c, double error) {
-    std::optional<double> best;
-    auto offer = [&](double t) {
-        if (std::isfinite(t) && t > 0.0 && (!best || t < *best)) best = t;
+// Fastest time one curve reaches `error` and where: measured points first, then segment crossings
+std::optional<std::pair<double, std::string>> curve_time(const Curve& c, double error) {
+    std::optional<std::pair<double, std::string>> best;
+    auto offer = [&](double t, const std::string& at) {
+        if (std::isfinite(t) && t > 0.0 && (!best || t < best->first)) best = {t, at};
     };
     const double le = std::log(clamp_error(error));
     for (const CurvePoint& p : c.points)
-        if (clamp_error(p.error) <= clamp_error(error)) offer(p.seconds);
+        if (clamp_error(p.error) <= clamp_error(error)) offer(p.seconds, p.step);
     for (std::size_t i = 0; i + 1 < c.points.size(); ++i) {
         const CurvePoint& a = c.points[i];
         const CurvePoint& b = c.points[i + 1];
@@ -29,7 +29,8 @@ std::optional<double> curve_time(const Curve& c, double error) {
         if (la == lb || le < std::min(la, lb) || le > std::max(la, lb)) continue;
         // Interpolate log time linearly in log error between the two measured points
         const double f = (le - la) / (lb - la);
-        offer(std::exp(std::log(a.seconds) + f * (std::log(b.seconds) - std::log(a.seconds))));
+        offer(std::exp(std::log(a.seconds) + f * (std::log(b.seconds) - std::log(a.seconds))),
+              a.step.empty() && b.step.empty() ? std::string() : a.step + "-" + b.step);
     }
     return best;
 }
@@ -50,7 +51,8 @@ std::optional<TimeAtError> time_at_error(std::span<const Curve> group, double er
     std::optional<TimeAtError> best;
     for (const Curve& c : group) {
         const auto t = curve_time(c, error);
-        if (t && (!best || *t < best->seconds)) best = TimeAtError{*t, c.label};
+        if (t && (!best || t->first < best->seconds))
+            best = TimeAtError{t->first, c.label, t->second};
     }
     return best;
 }

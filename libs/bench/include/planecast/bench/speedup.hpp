@@ -5,14 +5,19 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace planecast::bench {
 
 /// One measured point of an error-against-time curve.
 struct CurvePoint {
+    CurvePoint() = default;
+    CurvePoint(double s, double e, std::string at = {})
+        : seconds(s), error(e), step(std::move(at)) {}
     double seconds = 0.0;  ///< render time (median), > 0
     double error = 0.0;    ///< an error metric (RMSE or max), >= 0
+    std::string step;      ///< what the point is ("0.3", "knots"), for the tables; may be empty
 };
 
 /// The points of one configuration (e.g. "plane/most/post") in sweep order, coarse step first;
@@ -26,6 +31,9 @@ struct Curve {
 struct TimeAtError {
     double seconds = 0.0;
     std::string label;  ///< the curve that gets there first
+    /// Where on that curve: the point's step ("0.15") when a measured point is fastest, or
+    /// "0.3-0.15" when the time is interpolated between two consecutive points
+    std::string at;
 };
 
 /// Fastest time at which any curve reaches error <= `error`: a measured point at or below it,

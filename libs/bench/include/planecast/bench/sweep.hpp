@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0 — planecast/bench/sweep.hpp: the benchmark sweep of
-// planecast-bench (docs/bench.md): samplers × plane families × steps × classification × threads,
-// timed and compared against the SPEC §7 reference, cached per point so a sweep resumes.
+// planecast-bench (docs/bench.md): samplers × plane families × plane strides × steps (incl. the
+// plane sampler's knot-exact mode) × classification × threads, timed and compared against the
+// SPEC §7 reference and the analytic truth, cached per point so a sweep resumes.
 #pragma once
 
 #include <array>
@@ -41,17 +42,27 @@ struct SweepConfig {
     std::filesystem::path cache;  ///< cache folder; empty = out/cache (may be shared by runs)
     std::vector<Variant> variants{Variant::Trilinear, Variant::Plane};
     std::vector<render::PlaneFamily> families{render::PlaneFamily::Most};
-    std::vector<double> steps{1.0, 0.5, 0.3, 0.15, 0.075};  ///< mm, each > 0
+    std::vector<double> steps{1.0, 0.5, 0.3, 0.15, 0.075};  ///< mm, each > 0; at least one
+    /// "knots" in --steps: the plane samplers' knot-exact mode, one point per family and stride
+    bool step_knots = false;
+    std::vector<int> plane_strides{1};  ///< plane samplers: knots on every N-th plane (N >= 1)
     std::vector<render::Classification> classifications{render::Classification::Post};
     std::vector<int> threads{1, 0};         ///< 0 = all cores
     int repeat = 5;                         ///< timed renders after one warm-up
     int reference_divisor = 16;             ///< reference step = smallest step / divisor (SPEC §7)
     std::optional<phantom::Anatomy> truth;  ///< analytic phantom the volume was made from
-    int truth_refine = 0;                   ///< truth grid spacing / N; 0 = 2 if it fits, else 1
-    double heatmap_step = 0.3;              ///< difference maps at the listed step nearest this
-    std::int64_t max_points = -1;           ///< stop after computing N points (>= 0); testing
-    bool plots = true;                      ///< run gnuplot when it is installed
+    /// Truth grid spacing / N; 0 = 2 when the refined grid has at most kMaxTruthVoxels voxels,
+    /// else 1 (then the truth shares the scan grid: results say so)
+    int truth_refine = 0;
+    double heatmap_step = 0.3;     ///< difference maps at the listed step nearest this
+    std::int64_t max_points = -1;  ///< stop after computing N points (>= 0); testing
+    bool plots = true;             ///< run gnuplot when it is installed
 };
+
+/// Largest truth grid refine 0 picks 2 for (2^30 voxels: 2 GiB as int16, see docs/bench.md).
+inline constexpr std::int64_t kMaxTruthVoxels = std::int64_t{1} << 30;
+/// Truth grids above this many voxels are stored as int16 (HU rounded), below as float32.
+inline constexpr std::int64_t kMaxFloatTruthVoxels = std::int64_t{1} << 27;
 
 /// Throws Error{Usage} naming the flag: empty lists, steps <= 0 or not finite, repeat < 1, a
 /// smallest step whose reference (and its check at half the reference step) would fall below the
@@ -73,7 +84,9 @@ struct Timing {
 struct Point {
     Variant variant = Variant::Trilinear;
     render::PlaneFamily family = render::PlaneFamily::Most;  ///< plane variants only
-    std::optional<double> step_mm;                           ///< nullopt: crossings
+    std::optional<double> step_mm;                           ///< nullopt: crossings or knots
+    bool knots = false;    ///< plane variants: knot-exact (step "knots")
+    int plane_stride = 1;  ///< plane variants: knots on every N-th plane
     render::Classification classification = render::Classification::Post;
     int threads = 0;       ///< as requested (0 = all)
     int threads_used = 1;  ///< as reported by the renderer
@@ -87,9 +100,10 @@ struct Point {
     bool cached = false;  ///< loaded from the cache, not computed in this run
     std::string key;      ///< cache key (hex)
 
-    /// "trilinear/post", "plane/most/post", "plane-crossings/fewest/pre", ...
+    /// "trilinear/post", "plane/most/post", "plane/most/s2/post" (stride 2),
+    /// "plane/most/knots/pre" (knot-exact), "plane-crossings/fewest/s4/pre", ...
     std::string curve_label() const;
-    std::string step_label() const;  ///< "0.3" or "crossings"
+    std::string step_label() const;  ///< "0.3", "crossings" or "knots"
 };
 
 /// The reference renders and their convergence check (acceptance 3).
@@ -107,9 +121,14 @@ struct ReferenceInfo {
     std::optional<metrics::ErrorStats> vs_truth;
 };
 
-/// Equal-error speed-up and the 8-bit level for one classification and thread count.
+/// Equal-error speed-up and the 8-bit level for one thread count: the fastest plane
+/// configuration over the fastest trilinear one, over one classification or all of them.
 struct SpeedupTable {
-    render::Classification classification = render::Classification::Post;
+    /// nullopt: every classification (the best configuration of each sampler, any
+    /// classification, stride and step, both against the same reference)
+    std::optional<render::Classification> classification;
+    /// "reference" (SPEC §7) or "truth" (the analytic truth render): what the errors are against
+    std::string against = "reference";
     int threads = 0;
     std::vector<SpeedupRow> rows;                                     ///< on RMSE
     std::optional<TimeAtError> eight_bit_trilinear, eight_bit_plane;  ///< max error < 0.5/255
@@ -122,6 +141,8 @@ struct SweepResult {
     ReferenceInfo reference;
     std::vector<Point> points;
     std::vector<SpeedupTable> speedup;
+    /// Configurations the renderer refused (e.g. knots with a mode it lacks): "label step: why"
+    std::vector<std::string> skipped;
     bool complete = true;  ///< false when --max-points stopped the sweep
     std::int64_t computed = 0, from_cache = 0;
     std::vector<std::filesystem::path> outputs;  ///< files written, relative to out
