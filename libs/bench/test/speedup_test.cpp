@@ -96,7 +96,7 @@ TEST(EqualErrorSpeedup, RatioOfFastestTimes) {
 // steps a time is interpolated between
 TEST(TimeAtError, NamesThePointOrTheSegment) {
     const std::vector<pb::Curve> g{{"plane/most/post", {{0.1, 1e-2, "1"}, {1.0, 1e-3, "0.5"}}},
-                                   {"plane/most/knots/post", {{0.5, 2e-3, "knots"}}}};
+                                   {"plane/most/knots/post", {{0.4, 2e-3, "knots"}}}};
     const auto between = pb::time_at_error(g, std::pow(10.0, -2.5));
     ASSERT_TRUE(between);
     EXPECT_EQ(between->label, "plane/most/post");
@@ -105,5 +105,5 @@ TEST(TimeAtError, NamesThePointOrTheSegment) {
     ASSERT_TRUE(knots);
     EXPECT_EQ(knots->label, "plane/most/knots/post");
     EXPECT_EQ(knots->at, "knots");
-    EXPECT_DOUBLE_EQ(knots->seconds, 0.5);
+    EXPECT_DOUBLE_EQ(knots->seconds, 0.4);
 }
