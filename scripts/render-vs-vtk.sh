@@ -11,7 +11,14 @@
 # planecast dependencies, so scripts/bootstrap.sh does not install them. Prints one Markdown
 # table: VTK's median frame time, planecast's median (trilinear and plane samplers; composite
 # with empty-space skipping + early termination at 0.99 like VTK's space leaping, MIP brute
-# force), and the plane/VTK time ratio. Nothing is written outside WORKDIR.
+# force), and the plane/VTK time ratio. The planecast numbers come from one planecast-bench run
+# per workload and thread count: trilinear and plane at VTK's 0.3 mm, and the plane sampler's
+# best configuration (knots and strides for MIP; steps, strides, knots and pre-integrated
+# segments where the renderer has them for composite): the fastest whose RMSE against the SPEC §7
+# reference (trilinear, post, 0.3/16 mm) is at most trilinear's at 0.3 mm ("equal or lower
+# error"; scripts/vtk_row.py). Its time over VTK's is printed against issue 12's targets
+# (<= 0.15x head MIP, <= 0.25x head bone and heart soft, 2 threads). Nothing is written outside
+# WORKDIR.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 peer=$(cd "$root/../shared/peers/vtk-cpu" && pwd)
@@ -31,10 +38,12 @@ cmake --build "$work/peer-build" -j"$(nproc)" >"$work/out/peer-build.log"
 for v in head heart; do
   [ -f "$work/data/$v.raw" ] || "$work/peer-build/gen_volume" "$v" "$work/data" >&2
 done
-[ -x "$root/build/bin/planecast-render" ] || "$root/scripts/build.sh" "$root/build" >&2
+[ -x "$root/build/bin/planecast-bench" ] || "$root/scripts/build.sh" "$root/build" >&2
 
 xvfb_pid=""
-trap '[ -n "$xvfb_pid" ] && kill "$xvfb_pid" 2>/dev/null || true' EXIT
+# planecast-bench's cache lives for this run only: every time in the table is from this session
+cache="$work/out/cache-run-$$"
+trap '[ -n "$xvfb_pid" ] && kill "$xvfb_pid" 2>/dev/null; rm -rf "$cache" "$work/out/probe"' EXIT
 display=:$((90 + RANDOM % 100))
 Xvfb "$display" -screen 0 1280x1024x24 -nolisten tcp >"$work/out/xvfb.log" 2>&1 &
 xvfb_pid=$!
@@ -70,8 +79,16 @@ EOF
 
 json_field() { python3 -c "import json,sys; print(json.loads(sys.stdin.readline())['$1'])"; }
 
-echo "| workload | threads | VTK FixedPoint s | planecast trilinear s | planecast plane s | plane / VTK | trilinear / plane |"
-echo "|---|---|---|---|---|---|---|"
+# Pre-integrated classification when this build has it (planecast-bench: unknown = exit 2, before
+# it reads the missing scene = exit 3)
+rc=0
+"$root/build/bin/planecast-bench" --scene "$work/out/none.json" --out "$work/out/probe" \
+  --classification preintegrated >/dev/null 2>&1 || rc=$?
+pi=""
+[ "$rc" = 3 ] && pi=",preintegrated"
+
+echo "| workload | threads | VTK FixedPoint s | planecast trilinear 0.3 mm s (RMSE) | planecast plane 0.3 mm s (RMSE) | plane best config | its s (RMSE) | plane best / VTK | target | met | trilinear / plane best |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|"
 for threads in $threads_list; do
   for wl in head:bone head:mip heart:soft heart:mip; do
     vol=${wl%%:*} preset=${wl##*:}
@@ -82,14 +99,18 @@ for threads in $threads_list; do
       >"$work/out/vtk-$vol-$preset-t$threads.log" 2>&1
     vtk=$(head -n 1 "$work/out/vtk.jsonl" | json_field median_s)
     sc=$(scene "$vol" "$preset")
-    t_tri=$("$root/build/bin/planecast-render" --scene "$sc" --out "$work/out/$vol-$preset-tri.png" \
-      --sampler trilinear --threads "$threads" --repeat "$frames" --json | json_field seconds)
-    t_pl=$("$root/build/bin/planecast-render" --scene "$sc" --out "$work/out/$vol-$preset-plane.png" \
-      --sampler plane --threads "$threads" --repeat "$frames" --json | json_field seconds)
-    python3 - "$vol $preset" "$threads" "$vtk" "$t_tri" "$t_pl" <<'EOF'
-import sys
-wl, th, vtk, tri, pl = sys.argv[1], sys.argv[2], *map(float, sys.argv[3:])
-print(f"| {wl} | {th} | {vtk:.3f} | {tri:.3f} | {pl:.3f} | {pl / vtk:.2f} | {tri / pl:.2f} |")
-EOF
+    # planecast: trilinear at VTK's 0.3 mm and the plane sampler's configurations (steps,
+    # strides, knots; pre-integrated when built in), each against the SPEC §7 reference
+    # (trilinear, post, 0.3 / 16 mm), in one planecast-bench run
+    if [ "$preset" = mip ]; then
+      args=(--steps 0.3,knots --plane-strides 1,2,4,8 --classification post)
+    else
+      args=(--steps 0.6,0.3,knots --plane-strides 1,2,4 --classification "post$pi")
+    fi
+    res="$work/out/bench-$vol-$preset-t$threads"
+    "$root/build/bin/planecast-bench" --scene "$sc" --out "$res" --cache "$cache" \
+      --samplers trilinear,plane,plane-crossings --threads "$threads" --repeat "$frames" \
+      --reference-divisor 16 --no-plots "${args[@]}" >"$res.log" 2>&1
+    python3 "$root/scripts/vtk_row.py" "$vol $preset" "$threads" "$vtk" "$res/results.json"
   done
 done
