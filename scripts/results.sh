@@ -87,8 +87,8 @@ bench() {  # name out-subdir args...
     --repeat "$repeat" --reference-divisor 8 "$@" > "$out/$sub.txt"
 }
 # Table 1: the paper's step on 1 thread (the paper's setting); the sweeps run on all cores
-bench head-paper head-paper-1t --samplers trilinear,plane,plane-paper --steps 0.3 --threads 1 --truth head
-bench heart-paper heart-paper-1t --samplers trilinear,plane,plane-paper --steps 0.3 --threads 1 --truth heart
+bench head-paper head-paper-1t --samplers trilinear,plane,plane-paper --steps 0.3 --threads 1
+bench heart-paper heart-paper-1t --samplers trilinear,plane,plane-paper --steps 0.3 --threads 1
 # Sweeps: error against time on all cores; knots = the plane sampler's knot-exact mode, where the
 # renderer has it for the mode (a refused configuration is listed as skipped)
 sweep="--samplers trilinear,plane,plane-crossings --threads 0"
