@@ -493,7 +493,8 @@ bool measure_point(const Run& run, const References& refs, Point& p, const fs::p
 // The sweep: each point is timed, compared and cached on its own; returns the heat maps wanted
 std::vector<detail::HeatMap> run_points(const Run& run, const References& refs, SweepResult& res) {
     const SweepConfig& c = run.c;
-    const std::string point_base = run.base + "reference " +
+    // "points v2": keys name the stride and the step mode (v1 points are never reused)
+    const std::string point_base = run.base + "points v2\nreference " +
                                    detail::format_number(res.reference.step_mm) + "\n" +
                                    refs.truth_tag + "\nrepeat " + std::to_string(c.repeat) + "\n";
     const double heat_step =
@@ -606,7 +607,7 @@ SweepResult run_sweep(const SweepConfig& config) {
     res.width = sc.settings.width;
     res.height = sc.settings.height;
     res.volume_voxels = vol.geometry().voxel_count();
-    const std::string base = "planecast-bench cache v2\nbuild " + res.build_id + "\nscene\n" +
+    const std::string base = "planecast-bench cache v1\nbuild " + res.build_id + "\nscene\n" +
                              text + "\nvolume " + detail::volume_hash(vol) + "\n";
     render::Renderer renderer(vol);
 
