@@ -10,9 +10,11 @@
 #   scripts/results.sh [BUILD_DIR] [OUT_DIR]
 #   REPEAT=3 IMAGE=512 DOC=docs/results.md scripts/results.sh    (the defaults)
 #
-# Runtime: about 25 minutes on 2 quiet cores at IMAGE=512 (the head's 2x-refined analytic truth,
-# 616 M voxels, is sampled once and cached); IMAGE=256 takes about a quarter of that. Rerunning
-# reuses OUT_DIR/cache (a different build recomputes everything).
+# Runtime (OUT_DIR/machine.txt records it): measured 18 minutes at IMAGE=128 REPEAT=1 on 2 cores
+# under load 12 (fixed costs dominate there: the head's 2x-refined analytic truth, 616 M int16
+# voxels, is sampled twice (composite, MIP) and the heart's three times); at IMAGE=512 REPEAT=3
+# expect about an hour on 2 quiet cores (an estimate: the renders scale with the pixels).
+# Rerunning reuses OUT_DIR/cache (a different build recomputes everything).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-"$root/build"}
