@@ -18,3 +18,10 @@ target_link_libraries(planecast_render_noeffects PUBLIC planecast::core planecas
 add_executable(planecast_bench_render_noeffects render_bench.cpp)
 target_link_libraries(planecast_bench_render_noeffects PRIVATE planecast_render_noeffects
                       planecast::phantom benchmark::benchmark planecast_warnings planecast_options)
+
+# planecast_bench_render_kernel: one crossing against one trilinear sample, brute-force head MIP
+# on one thread, per CPU second, plus the machine's read bandwidth and gather throughput (the
+# roofline of docs/render.md).
+add_executable(planecast_bench_render_kernel kernel_bench.cpp)
+target_link_libraries(planecast_bench_render_kernel PRIVATE planecast::render planecast::phantom
+                      benchmark::benchmark planecast_warnings planecast_options)

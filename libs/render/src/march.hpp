@@ -477,6 +477,39 @@ public:
     float tau_of(int k) const noexcept {
         return (static_cast<float>(plane_of(k)) - m_fr.p0[m_pa.a]) * m_inv_da;
     }
+    /// The crossing kernel: the values of knots k0, k0 + dk, ... (cnt <= 8 of them, dk = ±1),
+    /// as crossing() computes them, into out. Eight knots on interior planes of an int16
+    /// volume are one AVX2 call (two 32-bit pair gathers when x is an in-plane axis).
+    void knots8(int k0, int dk, int cnt, Value* out) const noexcept {
+#if PLANECAST_RENDER_X86
+        if constexpr (kIsInt16Field<F>) {
+            const int k7 = k0 + 7 * dk;
+            if (m_simd && cnt == kBatch && std::min(k0, k7) >= m_jlo && std::max(k0, k7) <= m_jhi) {
+                simd::plane8_i16<kPaper>(m_f.p, plane_params(), plane_of(k0), dk * m_n, out);
+                return;
+            }
+        }
+#endif
+        for (int i = 0; i < cnt; ++i) {
+            const int j = plane_of(k0 + i * dk);
+            const float tau = (static_cast<float>(j) - m_fr.p0[m_pa.a]) * m_inv_da;
+            out[i] = in_plane<kPaper>(m_f, m_pa, j, m_fr.p0[m_pa.u] + tau * m_fr.d[m_pa.u],
+                                      m_fr.p0[m_pa.v] + tau * m_fr.d[m_pa.v]);
+        }
+    }
+    /// Starts loading the voxels of knots k0, k0 + dk, ... (cnt <= 8 of them).
+    void prefetch8(int k0, int dk, int cnt) const noexcept {
+        if (cnt <= 0) return;
+#if PLANECAST_RENDER_X86
+        if constexpr (kIsInt16Field<F>) {
+            if (m_simd) {
+                simd::plane_prefetch8_i16(m_f.p, plane_params(), plane_of(k0), dk * m_n);
+                return;
+            }
+        }
+#endif
+        for (int i = 0; i < cnt; ++i) prefetch(k0 + i * dk);
+    }
 
 private:
     /// Makes crossings n_near and n_near + 1 available in the ring, and one batch beyond them
@@ -508,25 +541,9 @@ private:
     }
     void fill_batch(int count) noexcept {
         const int from = m_ring_hi, to = std::min(from + kBatch, count);
-#if PLANECAST_RENDER_X86
-        if constexpr (kIsInt16Field<F>) {
-            if (m_simd && to - from == kBatch) {  // interior crossings: j <= E_a - 2
-                alignas(32) float buf[kBatch];
-                simd::plane8_i16<kPaper>(m_f.p, plane_params(), plane_of(j_of(from)), m_dir_j * m_n,
-                                         buf);
-                for (int i = 0; i < kBatch; ++i) m_ring[(from + i) & kRingMask] = buf[i];
-                m_ring_hi = to;
-                return;
-            }
-        }
-#endif
-        for (int n = from; n < to; ++n) {
-            const int j = plane_of(j_of(n));
-            const float tau = (static_cast<float>(j) - m_fr.p0[m_pa.a]) * m_inv_da;
-            m_ring[n & kRingMask] =
-                in_plane<kPaper>(m_f, m_pa, j, m_fr.p0[m_pa.u] + tau * m_fr.d[m_pa.u],
-                                 m_fr.p0[m_pa.v] + tau * m_fr.d[m_pa.v]);
-        }
+        alignas(32) Value buf[kBatch];
+        knots8(j_of(from), m_dir_j, to - from, buf);
+        for (int n = from; n < to; ++n) m_ring[n & kRingMask] = buf[n - from];
         m_ring_hi = to;
     }
     int j_of(int n) const noexcept { return m_dir_j > 0 ? m_jlo + n : m_jhi - n; }
@@ -597,6 +614,33 @@ private:
     int m_ring_lo = 0, m_ring_hi = 0;  ///< ring holds crossings n in [lo, hi) (n & mask)
     int m_refill_at = std::numeric_limits<int>::min();  ///< n_near from which to fill again
     Value m_ring[kRing];
+};
+
+/// The knots of one ray in its direction (knot k = first + dir·n for n = 0 .. count − 1), each
+/// computed once by the crossing kernel, 8 at a time, the batch kAhead batches beyond
+/// prefetched so that its memory latency overlaps this batch's work.
+template <class Line>
+class KnotRing {
+public:
+    using Value = typename Line::Value;
+    KnotRing(int first, int dir, int count) noexcept : m_first(first), m_dir(dir), m_count(count) {}
+    [[gnu::always_inline]] Value get(const Line& line, int n) noexcept {
+        if (static_cast<unsigned>(n - m_n0) >= static_cast<unsigned>(kBatch)) [[unlikely]]
+            refill(line, n);
+        return m_buf[n - m_n0];
+    }
+
+private:
+    void refill(const Line& line, int n) noexcept {
+        m_n0 = n;
+        line.knots8(m_first + m_dir * n, m_dir, std::min(kBatch, m_count - n), m_buf);
+        const int p = n + kAhead * kBatch;
+        line.prefetch8(m_first + m_dir * p, m_dir, std::min(kBatch, m_count - p));
+    }
+    static constexpr int kBatch = 8, kAhead = 2;
+    int m_first, m_dir, m_count;
+    int m_n0 = -(1 << 29);
+    alignas(32) Value m_buf[kBatch];
 };
 
 /// Plane sampler at the regular step: every sample is the blend of its two knots.
@@ -692,6 +736,7 @@ public:
         m_dir = m_line.da() > 0 ? 1 : -1;
         m_first = m_dir > 0 ? jlo : jhi;
         m_h = m_line.spacing();
+        m_ring = KnotRing<PlaneLine<F, kPaper>>(m_first, m_dir, m_count);
     }
     float margin() const noexcept { return m_line.spacing(); }
 
@@ -713,7 +758,7 @@ public:
             }
             const float dt = std::min(tau + 0.5f * m_h, m_end) - std::max(tau - 0.5f * m_h, 0.0f);
             m_next = n + 1;
-            if (dt > 0.0f && !consume(tau, dt, m_line.crossing(j))) return false;
+            if (dt > 0.0f && !consume(tau, dt, m_ring.get(m_line, n))) return false;
         }
         m_next = m_count;
         return true;
@@ -724,6 +769,7 @@ private:
     float m_end, m_p0a = 0;
     int m_count = 0, m_dir = 1, m_first = 0, m_next = 0;
     float m_h = 0;
+    KnotRing<PlaneLine<F, kPaper>> m_ring{0, 1, 0};
 };
 
 /// `knots` step mode (SPEC §6, MIP/MinIP/average): the plane reconstruction is piecewise linear
@@ -750,6 +796,7 @@ public:
         m_count = std::max(0, jhi - jlo + 1);
         m_dir = m_line.da() > 0 ? 1 : -1;
         m_first = m_dir > 0 ? jlo : jhi;
+        m_ring = KnotRing<PlaneLine<F, kPaper>>(m_first, m_dir, m_count);
     }
     float margin() const noexcept { return m_line.spacing(); }
 
@@ -772,7 +819,7 @@ public:
             m_next = n + 1;
             const Value v = n == 0      ? m_line.at(m_p0a)
                             : n == last ? m_line.at(m_p0a + m_end * m_line.da())
-                                        : m_line.crossing(m_first + m_dir * (n - 1));
+                                        : m_ring.get(m_line, n - 1);
             if (!consume(tau, dt, v)) return false;
         }
         m_next = last + 1;
@@ -788,6 +835,7 @@ private:
     PlaneLine<F, kPaper> m_line;
     float m_end, m_p0a = 0;
     int m_count = 0, m_dir = 1, m_first = 0, m_next = 0;
+    KnotRing<PlaneLine<F, kPaper>> m_ring{0, 1, 0};
 };
 
 }  // namespace planecast::render::detail

@@ -1,0 +1,179 @@
+// SPDX-License-Identifier: Apache-2.0 — libs/render/bench/kernel_bench.cpp: the cost of one
+// crossing against one trilinear sample (issue 12 point 4). Brute-force MIP of the SPEC §8 head
+// (512×512×295 int16, 512² perspective, azimuth 30°, elevation 20°), 1 thread: trilinear and
+// plane at 0.3 mm, `crossings` and `knots`, reported as samples (crossings) per CPU second of
+// the process, so that a loaded machine slows the numbers less than wall time would. With
+// --benchmark_enable_random_interleaving=true the configurations are interleaved, so their
+// ratios come from the same run. Roofline helpers: sequential read bandwidth over the volume,
+// and the throughput of AVX2 32-bit gathers from an L1-resident buffer and from the volume.
+#include <algorithm>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include <planecast/phantom/phantom.hpp>
+#include <planecast/render/render.hpp>
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define KB_X86 1
+#else
+#define KB_X86 0
+#endif
+
+namespace {
+
+using namespace planecast;
+
+double cpu_seconds() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+const core::Volume& head() {
+    static core::Volume v = [] {
+        core::Geometry g;
+        g.extent = {512, 512, 295};
+        g.spacing = {0.486, 0.486, 0.7};
+        if (const char* dir = std::getenv("PLANECAST_BENCH_DATA")) {
+            std::ifstream in(std::string(dir) + "/head.raw", std::ios::binary);
+            core::Volume h = core::Volume::make_int16(g);
+            auto d = h.int16();
+            if (in && in.read(reinterpret_cast<char*>(d.data()),
+                              static_cast<std::streamsize>(d.size_bytes())))
+                return h;
+        }
+        g.origin = {-0.5 * 511 * 0.486, -0.5 * 511 * 0.486, -0.5 * 294 * 0.7};
+        const core::Volume f = phantom::sample(phantom::Anatomy::Head, g);
+        core::Volume h = core::Volume::make_int16(g);
+        auto src = f.float32();
+        auto dst = h.int16();
+        for (std::size_t i = 0; i < src.size(); ++i)
+            dst[i] = static_cast<std::int16_t>(std::clamp(std::lround(src[i]), -32768L, 32767L));
+        return h;
+    }();
+    return v;
+}
+
+struct Config {
+    render::SamplerKind sampler;
+    bool crossings, knots;
+};
+
+void mip(benchmark::State& state, Config c) {
+    const core::Volume& v = head();
+    static render::Renderer r(v);
+    const render::Camera cam = render::patient_view_camera(
+        v.geometry(), render::PatientView::Anterior, 30, 20, render::Projection::Perspective);
+    const window::TransferFunction tf = *window::tf_preset("CT-MIP");
+    render::RenderSettings s;
+    s.width = s.height = 512;
+    s.step_mm = 0.3;
+    s.sampler = c.sampler;
+    s.step_crossings = c.crossings;
+    s.step_knots = c.knots;
+    s.mode = render::Mode::Mip;
+    s.threads = 1;
+    std::int64_t samples = 0;
+    double cpu = 0;
+    for (auto _ : state) {
+        const double c0 = cpu_seconds();
+        const render::RenderResult res = r.render(cam, tf, s);
+        const double dt = cpu_seconds() - c0;
+        state.SetIterationTime(dt);
+        cpu += dt;
+        samples = res.samples;
+    }
+    state.counters["Msamples"] = static_cast<double>(samples) * 1e-6;
+    state.counters["M_per_cpu_s"] =
+        static_cast<double>(samples) * static_cast<double>(state.iterations()) / cpu * 1e-6;
+}
+
+/// Sequential read of the whole volume (155 MB), summed with AVX2 so the loop is load-bound.
+#if KB_X86
+__attribute__((target("avx2"))) void bandwidth(benchmark::State& state) {
+    const auto d = head().int16();
+    const auto* p = reinterpret_cast<const __m256i*>(d.data());
+    const std::size_t n = d.size_bytes() / 32;
+    for (auto _ : state) {
+        const double c0 = cpu_seconds();
+        __m256i acc = _mm256_setzero_si256();
+        for (std::size_t i = 0; i < n; ++i) acc = _mm256_add_epi16(acc, _mm256_loadu_si256(p + i));
+        benchmark::DoNotOptimize(acc);
+        state.SetIterationTime(cpu_seconds() - c0);
+    }
+    state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
+                            static_cast<std::int64_t>(n * 32));
+}
+
+/// 8-lane 32-bit gathers, independent of each other: from a 16 KB buffer (L1, the gather
+/// unit's own limit) or at random positions of the volume (every lane a likely cache miss).
+__attribute__((target("avx2"))) void gathers(benchmark::State& state) {
+    const bool in_l1 = state.range(0) == 0;
+    const auto d = head().int16();
+    const std::int32_t span =
+        in_l1 ? 8192 - 2 : static_cast<std::int32_t>(std::min<std::size_t>(d.size(), 1u << 30) - 2);
+    std::mt19937 rng(1);
+    std::vector<std::int32_t> idx(1 << 16);
+    for (auto& i : idx) i = static_cast<std::int32_t>(rng() % static_cast<std::uint32_t>(span));
+    const int* base = reinterpret_cast<const int*>(d.data());
+    std::int64_t count = 0;
+    for (auto _ : state) {
+        const double c0 = cpu_seconds();
+        __m256i acc = _mm256_setzero_si256();
+        for (std::size_t i = 0; i < idx.size(); i += 8) {
+            const __m256i ix = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&idx[i]));
+            acc = _mm256_add_epi32(acc, _mm256_i32gather_epi32(base, ix, 2));
+        }
+        benchmark::DoNotOptimize(acc);
+        state.SetIterationTime(cpu_seconds() - c0);
+        count += static_cast<std::int64_t>(idx.size() / 8);
+    }
+    state.counters["Mgathers_per_s"] =
+        benchmark::Counter(static_cast<double>(count) * 1e-6, benchmark::Counter::kIsRate);
+}
+#endif
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    using K = render::SamplerKind;
+    const struct {
+        const char* name;
+        Config c;
+    } configs[] = {{"mip/trilinear-0.3mm", {K::Trilinear, false, false}},
+                   {"mip/plane-0.3mm", {K::Plane, false, false}},
+                   {"mip/plane-crossings", {K::Plane, true, false}},
+                   {"mip/plane-knots", {K::Plane, false, true}}};
+    for (const auto& c : configs)
+        benchmark::RegisterBenchmark(c.name, mip, c.c)
+            ->Iterations(3)
+            ->UseManualTime()
+            ->Unit(benchmark::kMillisecond);
+#if KB_X86
+    if (__builtin_cpu_supports("avx2")) {
+        benchmark::RegisterBenchmark("roofline/read_bandwidth", bandwidth)
+            ->Iterations(5)
+            ->UseManualTime()
+            ->Unit(benchmark::kMillisecond);
+        benchmark::RegisterBenchmark("roofline/gather32x8", gathers)
+            ->Arg(0)
+            ->Arg(1)
+            ->Iterations(200)
+            ->UseManualTime()
+            ->Unit(benchmark::kMicrosecond);
+    }
+#endif
+    benchmark::Initialize(&argc, argv);
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}
