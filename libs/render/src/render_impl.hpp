@@ -103,15 +103,18 @@ inline void gradient(const GF& f, const Job& job, const float p[3], float out[3]
                  job.grad_m[3 * r + 2] * gi[2];
 }
 
-/// Front-to-back compositing, specialised for the declared effects (kFlags), the step mode
-/// (kVar: opacity corrected per sample for its own length) and the classification.
+/// Front-to-back compositing, specialised for the step mode (kVar: opacity corrected per sample
+/// for its own length), the classification and the effect code built in (kFlags): a scene that
+/// declares no effect gets kFlags = 0, a loop with no effect code at all; one that declares
+/// any gets every effect built in (kFlagsAll) and the declared set (job.flags) chosen per
+/// sample by branches that always go the same way (measured within noise of a loop specialised
+/// for each set, docs/render.md: the 8 effect sets were 16 of the 19 loops per cursor).
 template <class V, class GF, int kFlags, bool kVar, bool kPre>
 struct CompositeComp {
-    static constexpr bool kShade = (kFlags & kFlagShade) != 0;
-    static constexpr bool kGop = (kFlags & kFlagGop) != 0;
-    static constexpr bool kEt = (kFlags & kFlagEt) != 0;
-    static constexpr bool kGrad = kShade || kGop;
-    static constexpr bool kPerSample = kVar || kGop;
+    static constexpr bool kShadeBuilt = (kFlags & kFlagShade) != 0;
+    static constexpr bool kGopBuilt = (kFlags & kFlagGop) != 0;
+    static constexpr bool kEtBuilt = (kFlags & kFlagEt) != 0;
+    static constexpr bool kGradBuilt = kShadeBuilt || kGopBuilt;
 
     const Job& job;
     const GF& gf;
@@ -123,6 +126,11 @@ struct CompositeComp {
 
     static constexpr bool kExtremum = false;
     bool needs(float, float) const noexcept { return true; }
+
+    // The declared effects (a subset of those built in)
+    const bool shade_on = kShadeBuilt && (job.flags & kFlagShade) != 0;
+    const bool gop_on = kGopBuilt && (job.flags & kFlagGop) != 0;
+    const bool et_on = kEtBuilt && (job.flags & kFlagEt) != 0;
 
     CompositeComp(const Job& j, const GF& g, const RayFrame& f, const core::Ray& r) noexcept
         : job(j), gf(g), fr(f) {
@@ -142,28 +150,36 @@ struct CompositeComp {
             a = std::min(v.a * (1.0f / 255.0f), 1.0f);
         } else {
             float e[4];
-            (kPerSample ? job.lut_raw : job.lut_corr).at(v, e);
+            (kVar || (kGopBuilt && gop_on) ? job.lut_raw : job.lut_corr).at(v, e);
             if (!(e[3] > 0.0f)) return true;
             rgb[0] = e[0], rgb[1] = e[1], rgb[2] = e[2], a = e[3];
         }
         [[maybe_unused]] float g[3] = {0, 0, 0};
-        if constexpr (kGrad) {
-            const float p[3] = {fr.p0[0] + tau * fr.d[0], fr.p0[1] + tau * fr.d[1],
-                                fr.p0[2] + tau * fr.d[2]};
-            gradient(gf, job, p, g);
+        if constexpr (kGradBuilt) {
+            if (shade_on || gop_on) {
+                const float p[3] = {fr.p0[0] + tau * fr.d[0], fr.p0[1] + tau * fr.d[1],
+                                    fr.p0[2] + tau * fr.d[2]};
+                gradient(gf, job, p, g);
+            }
         }
-        if constexpr (kGop) a *= job.gop.at(std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]));
+        if constexpr (kGopBuilt) {
+            if (gop_on) a *= job.gop.at(std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]));
+        }
         // Opacity correction for the sample's length: 1 - (1 - a)^(dt / unit)
-        if constexpr (kPerSample) {
+        if (kVar || (kGopBuilt && gop_on)) {
             a = 1.0f - std::exp(std::log1p(-std::min(a, 1.0f)) * (dt * job.unit_inv));
         } else if constexpr (kPre) {
             a = job.alpha_corr.at(a);
         }
-        if constexpr (kShade) shade(rgb, g);
+        if constexpr (kShadeBuilt) {
+            if (shade_on) shade(rgb, g);
+        }
         const float w = (1.0f - acc) * a;
         c[0] += w * rgb[0], c[1] += w * rgb[1], c[2] += w * rgb[2];
         acc += w;
-        if constexpr (kEt) return acc < job.et;
+        if constexpr (kEtBuilt) {
+            if (et_on) return acc < job.et;
+        }
         return true;
     }
 
@@ -370,38 +386,18 @@ void cast_image(const Job& job, const F& field, const GF& gfield) {
     });
 }
 
+/// The effect code a compositor is built with: none when the image declares no effect, else
+/// all of it (CompositeComp picks the declared set at run time).
+inline constexpr int kFlagsAll = kFlagShade | kFlagGop | kFlagEt;
 template <class Fn>
 void with_flags(int flags, Fn&& fn) {
     if constexpr (!kEffectsBuilt) {
         (void)flags;
         fn(std::integral_constant<int, 0>{});
+    } else if ((flags & kFlagsAll) == 0) {
+        fn(std::integral_constant<int, 0>{});
     } else {
-        switch (flags & 7) {
-            case 0:
-                fn(std::integral_constant<int, 0>{});
-                break;
-            case 1:
-                fn(std::integral_constant<int, 1>{});
-                break;
-            case 2:
-                fn(std::integral_constant<int, 2>{});
-                break;
-            case 3:
-                fn(std::integral_constant<int, 3>{});
-                break;
-            case 4:
-                fn(std::integral_constant<int, 4>{});
-                break;
-            case 5:
-                fn(std::integral_constant<int, 5>{});
-                break;
-            case 6:
-                fn(std::integral_constant<int, 6>{});
-                break;
-            default:
-                fn(std::integral_constant<int, 7>{});
-                break;
-        }
+        fn(std::integral_constant<int, kFlagsAll>{});
     }
 }
 
