@@ -63,20 +63,43 @@ const core::Volume& head() {
     return v;
 }
 
+/// The same anatomy at a quarter of the resolution (128×128×74, 2.4 MB): its voxels stay in
+/// L2/L3, so the same camera's knots show what a crossing costs when memory is not the limit.
+const core::Volume& small_head() {
+    static core::Volume v = [] {
+        core::Geometry g;
+        g.extent = {128, 128, 74};
+        g.spacing = {4 * 0.486, 4 * 0.486, 4 * 0.7};
+        g.origin = {-0.5 * 127 * g.spacing.x, -0.5 * 127 * g.spacing.y, -0.5 * 73 * g.spacing.z};
+        const core::Volume f = phantom::sample(phantom::Anatomy::Head, g);
+        core::Volume h = core::Volume::make_int16(g);
+        auto src = f.float32();
+        auto dst = h.int16();
+        for (std::size_t i = 0; i < src.size(); ++i)
+            dst[i] = static_cast<std::int16_t>(std::clamp(std::lround(src[i]), -32768L, 32767L));
+        return h;
+    }();
+    return v;
+}
+
 struct Config {
     render::SamplerKind sampler;
     bool crossings, knots;
+    bool small = false;
+    double step = 0.3;
 };
 
 void mip(benchmark::State& state, Config c) {
-    const core::Volume& v = head();
-    static render::Renderer r(v);
+    const core::Volume& v = c.small ? small_head() : head();
+    static render::Renderer big(head());
+    static render::Renderer little(small_head());
+    render::Renderer& r = c.small ? little : big;
     const render::Camera cam = render::patient_view_camera(
         v.geometry(), render::PatientView::Anterior, 30, 20, render::Projection::Perspective);
     const window::TransferFunction tf = *window::tf_preset("CT-MIP");
     render::RenderSettings s;
     s.width = s.height = 512;
-    s.step_mm = 0.3;
+    s.step_mm = c.step;
     s.sampler = c.sampler;
     s.step_crossings = c.crossings;
     s.step_knots = c.knots;
@@ -152,7 +175,9 @@ int main(int argc, char** argv) {
     } configs[] = {{"mip/trilinear-0.3mm", {K::Trilinear, false, false}},
                    {"mip/plane-0.3mm", {K::Plane, false, false}},
                    {"mip/plane-crossings", {K::Plane, true, false}},
-                   {"mip/plane-knots", {K::Plane, false, true}}};
+                   {"mip/plane-knots", {K::Plane, false, true}},
+                   {"mip-cached/trilinear-1.2mm", {K::Trilinear, false, false, true, 1.2}},
+                   {"mip-cached/plane-knots", {K::Plane, false, true, true}}};
     for (const auto& c : configs)
         benchmark::RegisterBenchmark(c.name, mip, c.c)
             ->Iterations(3)

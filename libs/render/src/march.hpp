@@ -629,6 +629,16 @@ public:
             refill(line, n);
         return m_buf[n - m_n0];
     }
+    /// Copies the values of knots n, n + 1, ... up to the end of n's batch (at most `max`) to
+    /// out, returns how many. A consumer that reads them from its own local array keeps its
+    /// running state in registers (no possible aliasing with the ring, no call in its loop).
+    [[gnu::always_inline]] int batch(const Line& line, int n, int max, Value* out) noexcept {
+        if (static_cast<unsigned>(n - m_n0) >= static_cast<unsigned>(kBatch)) [[unlikely]]
+            refill(line, n);
+        const int off = n - m_n0, cnt = std::min(kBatch - off, max);
+        for (int i = 0; i < cnt; ++i) out[i] = m_buf[off + i];
+        return cnt;
+    }
 
 private:
     void refill(const Line& line, int n) noexcept {
@@ -748,17 +758,22 @@ public:
             const float tau = 0.5f * m_end;
             return m_end > 0.0f ? consume(tau, m_end, m_line.at(m_p0a + tau * m_line.da())) : true;
         }
-        for (int n = m_next; n < m_count; ++n) {
-            const int j = m_first + m_dir * n;
-            const float tau = std::clamp(m_line.tau_of(j), 0.0f, m_end);
-            if (tau < ta) continue;
-            if (tau > tb) {
-                m_next = n;
-                return true;
+        for (int n = m_next; n < m_count;) {
+            Value v8[8];
+            const int cnt = m_ring.batch(m_line, n, m_count - n, v8);
+            for (int i = 0; i < cnt; ++i, ++n) {
+                const int j = m_first + m_dir * n;
+                const float tau = std::clamp(m_line.tau_of(j), 0.0f, m_end);
+                if (tau < ta) continue;
+                if (tau > tb) {
+                    m_next = n;
+                    return true;
+                }
+                const float dt =
+                    std::min(tau + 0.5f * m_h, m_end) - std::max(tau - 0.5f * m_h, 0.0f);
+                m_next = n + 1;
+                if (dt > 0.0f && !consume(tau, dt, v8[i])) return false;
             }
-            const float dt = std::min(tau + 0.5f * m_h, m_end) - std::max(tau - 0.5f * m_h, 0.0f);
-            m_next = n + 1;
-            if (dt > 0.0f && !consume(tau, dt, m_ring.get(m_line, n))) return false;
         }
         m_next = m_count;
         return true;
@@ -808,19 +823,39 @@ public:
             m_next = last + 1;
             return consume(0.0f, 1.0f, m_line.at(m_p0a));
         }
-        for (int n = m_next; n <= last; ++n) {
-            const float tau = tau_at(n);
-            if (tau < ta) continue;
-            if (tau > tb) {
-                m_next = n;
-                return true;
+        for (int n = m_next; n <= last;) {
+            if (n == 0 || n == last) {  // a segment end: the face knot or the blend at the clip
+                const float tau = tau_at(n);
+                if (tau < ta) {
+                    ++n;
+                    continue;
+                }
+                if (tau > tb) {
+                    m_next = n;
+                    return true;
+                }
+                const float dt =
+                    0.5f * (tau_at(std::min(n + 1, last)) - tau_at(std::max(n - 1, 0)));
+                m_next = n + 1;
+                const Value v = n == 0 ? m_line.at(m_p0a) : m_line.at(m_p0a + m_end * m_line.da());
+                if (!consume(tau, dt, v)) return false;
+                ++n;
+                continue;
             }
-            const float dt = 0.5f * (tau_at(std::min(n + 1, last)) - tau_at(std::max(n - 1, 0)));
-            m_next = n + 1;
-            const Value v = n == 0      ? m_line.at(m_p0a)
-                            : n == last ? m_line.at(m_p0a + m_end * m_line.da())
-                                        : m_ring.get(m_line, n - 1);
-            if (!consume(tau, dt, v)) return false;
+            // Interior knots n .. n + cnt − 1, from one batch of the ring
+            Value v8[8];
+            const int cnt = m_ring.batch(m_line, n - 1, last - n, v8);
+            for (int i = 0; i < cnt; ++i, ++n) {
+                const float tau = tau_at(n);
+                if (tau < ta) continue;
+                if (tau > tb) {
+                    m_next = n;
+                    return true;
+                }
+                const float dt = 0.5f * (tau_at(n + 1) - tau_at(n - 1));
+                m_next = n + 1;
+                if (!consume(tau, dt, v8[i])) return false;
+            }
         }
         m_next = last + 1;
         return true;
