@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
                    "knots on every N-th plane (plane sampler, 1 .. 64, default 1)");
     cli.add_option("--step", o.step,
                    "sample spacing in mm, or 'crossings' / 'knots' (plane sampler)");
-    cli.add_option("--classification", o.classification, "post|pre");
+    cli.add_option("--classification", o.classification, "post|pre|preintegrated");
     cli.add_option("--mode", o.mode, "composite|mip|minip|average");
     cli.add_option("--threads", o.threads, "threads (0 = all cores)");
     cli.add_option("--size", o.size, "image size WxH");
@@ -69,12 +69,14 @@ int main(int argc, char** argv) {
         render::Renderer renderer(vol);
         const render::Camera cam = planecast::scene::resolve_camera(sc.camera, vol.geometry());
         // One warm-up when repeating, then the median of the timed renders
-        if (o.repeat > 1) (void)renderer.render(cam, sc.tf, s);
+        double preint_build = 0;  // the pre-integration table is built by the first render
+        if (o.repeat > 1) preint_build = renderer.render(cam, sc.tf, s).preint_build_seconds;
         std::vector<double> times;
         render::RenderResult res;
         for (int i = 0; i < o.repeat; ++i) {
             res = renderer.render(cam, sc.tf, s);
             times.push_back(res.seconds);
+            preint_build = std::max(preint_build, res.preint_build_seconds);
         }
         std::vector<double> sorted = times;
         std::sort(sorted.begin(), sorted.end());
@@ -105,7 +107,8 @@ int main(int argc, char** argv) {
                 "\"seconds\": %.6f, \"seconds_all\": [%s], \"prepare_seconds\": %.6f, "
                 "\"samples\": %lld, \"rays_hit\": %lld, \"samples_per_second\": %.6g, "
                 "\"samples_per_second_per_thread\": %.6g, \"volume_bytes\": %zu, "
-                "\"extra_bytes\": %zu, \"nonfinite_replaced\": %lld}\n",
+                "\"extra_bytes\": %zu, \"nonfinite_replaced\": %lld, \"preint_table_bytes\": %zu, "
+                "\"preint_build_seconds\": %.6f}\n",
                 out_path.c_str(), render::to_string(s.sampler), render::to_string(s.plane_interp),
                 render::to_string(s.plane_family), s.plane_stride,
                 s.step_crossings ? "\"crossings\""
@@ -115,7 +118,8 @@ int main(int argc, char** argv) {
                 res.threads, median, all.c_str(), res.prepare_seconds,
                 static_cast<long long>(res.samples), static_cast<long long>(res.rays_hit),
                 res.samples / median, res.samples / median / res.threads, vol.bytes(),
-                renderer.extra_bytes(), static_cast<long long>(renderer.nonfinite_replaced()));
+                renderer.extra_bytes(), static_cast<long long>(renderer.nonfinite_replaced()),
+                res.preint_table_bytes, preint_build);
         }
         return 0;
     });

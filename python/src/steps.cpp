@@ -351,7 +351,7 @@ bool bench(const std::string& scene, const std::string& out, const std::string& 
                         "--steps: \"" + std::to_string(v) + "\" is not a positive number of mm");
     c.steps = steps;
     c.classifications = parse_list<render::Classification>(
-        "--classification", classes, render::parse_classification, "post, pre");
+        "--classification", classes, render::parse_classification, "post, pre, preintegrated");
     for (int t : threads)
         if (t < 0 || t > 1024)
             throw Error(Errc::Usage,

@@ -37,6 +37,7 @@ std::optional<PlaneFamily> parse_plane_family(std::string_view s) noexcept {
 std::optional<Classification> parse_classification(std::string_view s) noexcept {
     if (s == "post") return Classification::Post;
     if (s == "pre") return Classification::Pre;
+    if (s == "preintegrated") return Classification::Preintegrated;
     return std::nullopt;
 }
 std::optional<Mode> parse_mode(std::string_view s) noexcept {
@@ -57,7 +58,8 @@ const char* to_string(PlaneFamily v) noexcept {
     return n[static_cast<int>(v)];
 }
 const char* to_string(Classification v) noexcept {
-    return v == Classification::Post ? "post" : "pre";
+    constexpr const char* n[] = {"post", "pre", "preintegrated"};
+    return n[static_cast<int>(v)];
 }
 const char* to_string(Mode v) noexcept {
     constexpr const char* n[] = {"composite", "mip", "minip", "average"};
@@ -75,9 +77,18 @@ void validate(const RenderSettings& s) {
         throw Error(Errc::Usage, "step is either \"knots\" or \"crossings\"");
     if (s.step_knots && s.sampler != SamplerKind::Plane)
         throw Error(Errc::Usage, "step \"knots\" needs the plane sampler");
-    if (s.step_knots && s.mode == Mode::Composite)
+    // Composite over knots is the exact integral of the piecewise-linear reconstruction: only
+    // pre-integrated segments give it (a post-classified point per knot would not)
+    if (s.step_knots && s.mode == Mode::Composite &&
+        s.classification != Classification::Preintegrated)
         throw Error(Errc::Usage,
-                    "step \"knots\" is implemented for mip, minip and average, not composite");
+                    "step \"knots\" composites pre-integrated segments: it needs classification "
+                    "\"preintegrated\" (or mode mip, minip, average)");
+    if (s.step_crossings && s.mode == Mode::Composite &&
+        s.classification == Classification::Preintegrated)
+        throw Error(Errc::Usage,
+                    "classification \"preintegrated\" with the plane sampler takes step \"knots\" "
+                    "(segments knot to knot) or a step in mm, not \"crossings\"");
     if (!s.step_crossings && !s.step_knots && !(s.step_mm >= 1e-4 && std::isfinite(s.step_mm)))
         throw Error(Errc::Usage,
                     "step must be a finite number >= 0.0001 mm, got " + std::to_string(s.step_mm));
@@ -115,6 +126,9 @@ struct Renderer::State {
     // Pre-classified RGBA8, keyed by the LUT it was built from
     std::vector<std::array<std::uint8_t, 4>> rgba;
     std::vector<float> rgba_key;
+    // Pre-integration table, keyed by the LUT (and its grid and unit distance) it was built from
+    detail::PreintTable preint;
+    std::vector<float> preint_key;
 
     const void* voxels() const noexcept {
         return volume->type() == core::VoxelType::Int16
@@ -219,7 +233,8 @@ std::int64_t Renderer::nonfinite_replaced() const noexcept { return m_state->rep
 
 std::size_t Renderer::extra_bytes() const noexcept {
     const State& st = *m_state;
-    return st.sanitized.bytes() + st.cmin.size() * 8 + st.occ.size() + st.rgba.size() * 4;
+    return st.sanitized.bytes() + st.cmin.size() * 8 + st.occ.size() + st.rgba.size() * 4 +
+           st.preint.bytes();
 }
 
 namespace {
@@ -327,6 +342,22 @@ RenderResult Renderer::render(const Camera& camera, const window::TransferFuncti
         }
         job.rgba = st.rgba.data();
     }
+    // Pre-integrated classification: the table, built once per TF (cached while it is the same)
+    double preint_s = 0.0;
+    if (composite && s.classification == Classification::Preintegrated) {
+        std::vector<float> key = job.lut_raw.rgba;
+        key.insert(key.end(), {job.lut_raw.hu_min, job.lut_raw.inv_step, job.unit_inv});
+        if (st.preint.v.empty() || st.preint_key != key) {
+            const auto t_pi = std::chrono::steady_clock::now();
+            st.preint =
+                detail::build_preint_table(job.lut_raw.rgba, job.lut_raw.n, job.lut_raw.hu_min,
+                                           job.lut_raw.inv_step, 1.0 / tf.unit_distance_mm);
+            st.preint_key = std::move(key);
+            preint_s =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t_pi).count();
+        }
+        job.preint = &st.preint;
+    }
     // Empty-space skipping. Composite: a cell is empty when the TF is transparent over every
     // value its interpolation can reach. MIP/MinIP: a cell whose max ≤ the ray's running max
     // (MinIP: min ≥ running min) is skipped, whatever the TF (exact). Average: every sample.
@@ -382,7 +413,9 @@ RenderResult Renderer::render(const Camera& camera, const window::TransferFuncti
     job.tile_hits = &th;
 
     const auto t0 = std::chrono::steady_clock::now();
-    if (s.sampler == SamplerKind::Trilinear)
+    if (job.preint)
+        detail::render_preintegrated(job);
+    else if (s.sampler == SamplerKind::Trilinear)
         detail::render_trilinear(job);
     else if (s.step_crossings)
         detail::render_crossings(job);
@@ -392,6 +425,8 @@ RenderResult Renderer::render(const Camera& camera, const window::TransferFuncti
         detail::render_plane(job);
     res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     res.prepare_seconds = prep_s;
+    res.preint_table_bytes = job.preint ? job.preint->bytes() : 0;
+    res.preint_build_seconds = preint_s;
     res.warnings = std::move(warnings);
     for (std::size_t i = 0; i < ts.size(); ++i) res.samples += ts[i], res.rays_hit += th[i];
     res.threads = s.threads > 0 ? s.threads : core::default_thread_count();

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "march.hpp"
+#include "preintegrate.hpp"
 
 #include <planecast/core/parallel.hpp>
 
@@ -77,6 +78,8 @@ struct Job {
     int width = 0, height = 0, tile = 16, tiles_x = 1, tiles_y = 1;
     std::vector<std::int64_t>* tile_samples = nullptr;
     std::vector<std::int64_t>* tile_hits = nullptr;
+    // Pre-integrated classification (composite, classification "preintegrated")
+    const PreintTable* preint = nullptr;
 };
 
 /// Central-difference gradient of the trilinear field (one voxel each side, clamped to the
@@ -168,6 +171,101 @@ struct CompositeComp {
     }
 
     // Blinn-Phong with a headlight (light = view, so the half vector is the light), two-sided
+    void shade(float rgb[3], const float g[3]) const noexcept {
+        const float n2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+        float ndl = 0.0f;
+        if (n2 > 1e-12f)
+            ndl = std::abs(g[0] * light[0] + g[1] * light[1] + g[2] * light[2]) / std::sqrt(n2);
+        const float diff = job.ka + job.kd * ndl;
+        const float spec = ndl > 0.0f ? job.ks * std::pow(ndl, job.power) : 0.0f;
+        for (int k = 0; k < 3; ++k) rgb[k] = std::min(rgb[k] * diff + spec, 1.0f);
+    }
+
+    void finish(float out[4]) const noexcept {
+        out[0] = c[0], out[1] = c[1], out[2] = c[2], out[3] = acc;
+    }
+};
+
+/// Pre-integrated compositing (classification "preintegrated", SPEC §6): the reconstruction
+/// between two consecutive samples (or knots) is taken as linear, and that segment is
+/// composited whole from the pre-integration table (`PreintTable::segment`). The previous value
+/// is kept here, so the cursors are the ones of post-classification. A gap longer than
+/// `max_gap` between two samples is a stretch that empty-space skipping left out (transparent):
+/// no segment spans it. kFull: shading, gradient opacity and early termination as declared in
+/// job.flags (tested at run time, per non-transparent segment); otherwise early termination
+/// only when kEt, and no gradient at all.
+template <class GF, bool kEt, bool kFull, bool kKnots>
+struct PreintComp {
+    const Job& job;
+    const GF& gf;
+    RayFrame fr;
+    float light[3];
+    float c[3] = {0, 0, 0};
+    float acc = 0;
+    std::int64_t count = 0;
+    float max_gap = 0;
+    bool have = false;
+    float prev_tau = 0, prev_v = 0;
+    double prev_i[4] = {0, 0, 0, 0};
+
+    static constexpr bool kExtremum = false;
+    bool needs(float, float) const noexcept { return true; }
+
+    PreintComp(const Job& j, const GF& g, const RayFrame& f, const core::Ray& r) noexcept
+        : job(j), gf(g), fr(f) {
+        light[0] = static_cast<float>(-r.direction.x);
+        light[1] = static_cast<float>(-r.direction.y);
+        light[2] = static_cast<float>(-r.direction.z);
+        if constexpr (kKnots) {  // consecutive points are at most one knot spacing apart
+            const int a = choose_family(j.grid, f.d, j.s->plane_family);
+            const float spacing =
+                static_cast<float>(std::max(j.grid.plane_stride, 1)) * std::abs(1.0f / f.d[a]);
+            max_gap = 1.001f * spacing + 1e-4f;
+        } else {  // regular samples are one step apart; a skipped sample makes it two
+            max_gap = 1.5f * j.step;
+        }
+    }
+
+    [[gnu::always_inline]] bool operator()(float tau, float, float v) noexcept {
+        ++count;
+        double iv[4];
+        job.preint->integral(v, iv);
+        const float d = tau - prev_tau;
+        const bool segment = have && d > 0.0f && d <= max_gap;
+        const float sf = prev_v;
+        double i_front[4];
+        for (int k = 0; k < 4; ++k) i_front[k] = prev_i[k], prev_i[k] = iv[k];
+        const float tau_front = prev_tau;
+        prev_tau = tau, prev_v = v, have = true;
+        // Nothing behind an opaque front is visible: skip the segment (its splitting would cost)
+        if (!segment || acc >= 1.0f - 1e-7f) return true;
+        float e[4];
+        job.preint->segment(sf, i_front, v, iv, d, e);
+        if (!(e[3] > 0.0f)) return true;
+        if constexpr (kFull) {
+            const bool shade_on = (job.flags & kFlagShade) != 0;
+            const bool gop_on = (job.flags & kFlagGop) != 0;
+            if (shade_on || gop_on) {
+                const float tm = 0.5f * (tau_front + tau);  // gradient at the segment's middle
+                const float p[3] = {fr.p0[0] + tm * fr.d[0], fr.p0[1] + tm * fr.d[1],
+                                    fr.p0[2] + tm * fr.d[2]};
+                float g[3];
+                gradient(gf, job, p, g);
+                if (gop_on) e[3] *= job.gop.at(std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]));
+                if (shade_on) shade(e, g);
+            }
+        }
+        const float w = (1.0f - acc) * e[3];
+        c[0] += w * e[0], c[1] += w * e[1], c[2] += w * e[2];
+        acc += w;
+        if constexpr (kFull) {
+            if ((job.flags & kFlagEt) != 0) return acc < job.et;
+        }
+        if constexpr (kEt) return acc < job.et;
+        return true;
+    }
+
+    // Blinn-Phong with a headlight, as CompositeComp::shade
     void shade(float rgb[3], const float g[3]) const noexcept {
         const float n2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
         float ndl = 0.0f;
@@ -489,5 +587,6 @@ void render_trilinear(const Job& job);
 void render_plane(const Job& job);
 void render_crossings(const Job& job);
 void render_knots(const Job& job);
+void render_preintegrated(const Job& job);
 
 }  // namespace planecast::render::detail

@@ -57,7 +57,7 @@ TEST_P(HardCases, AxisAlignedRaysIncludingNegativeZeroComponents) {
          {core::Vec3{nz, nz, 1}, core::Vec3{1, nz, 0}, core::Vec3{nz, -1, nz}, core::Vec3{0, 0, -1},
           core::Vec3{nz, 0.6, 0.8}, core::Vec3{-0.6, nz, 0.8}}) {
         const core::Ray ray{vol.geometry().index_to_patient().apply({3.3, 2.7, 2.2}) - 50.0 * d, d};
-        EXPECT_GT(check_ray(vol, ray), GetParam().crossings ? 3u : 5u);
+        EXPECT_GT(check_ray(vol, ray), (GetParam().crossings || GetParam().knots) ? 3u : 5u);
     }
     check_image(vol, ortho_at(vol.geometry(), {nz, nz, 1}, {0, 1, nz}, 4.0));
 }
@@ -66,14 +66,14 @@ TEST_P(HardCases, RaysThroughVoxelCornersAndAlongEdges) {
     const core::Volume vol = make_field({6, 6, 6}, {1, 1, 1}, lin);
     // Through the corners (i, i, i): the main diagonal, from corner to corner
     EXPECT_GT(check_ray(vol, ray_through(vol.geometry(), {0, 0, 0}, {1, 1, 1}, 10.0)),
-              GetParam().crossings ? 4u : 10u);
+              (GetParam().crossings || GetParam().knots) ? 4u : 10u);
     // Along interior voxel edges and along the domain's own edges
     EXPECT_GT(check_ray(vol, ray_through(vol.geometry(), {2, 3, 0}, {0, 0, 1}, 10.0)),
-              GetParam().crossings ? 4u : 10u);
+              (GetParam().crossings || GetParam().knots) ? 4u : 10u);
     EXPECT_GT(check_ray(vol, ray_through(vol.geometry(), {0, 0, 2}, {0, 0, 1}, 10.0)),
-              GetParam().crossings ? 4u : 10u);
+              (GetParam().crossings || GetParam().knots) ? 4u : 10u);
     EXPECT_GT(check_ray(vol, ray_through(vol.geometry(), {5, 5, 2}, {0, 1, 0}, 10.0)),
-              GetParam().crossings ? 4u : 10u);
+              (GetParam().crossings || GetParam().knots) ? 4u : 10u);
     // Through a corner in a face diagonal
     EXPECT_GT(check_ray(vol, ray_through(vol.geometry(), {1, 1, 3}, {1, 1, 0}, 10.0)), 5u);
 }
@@ -167,7 +167,8 @@ TEST_P(HardCases, AnisotropicSpacing03x03x5) {
     const core::Volume vol = make_field({20, 20, 6}, {0.3, 0.3, 5.0}, lin);
     for (core::Vec3 d :
          {core::Vec3{0.47, -0.81, 0.34}, core::Vec3{0.05, 0.02, 1}, core::Vec3{1, 0.01, 0.001}})
-        EXPECT_GT(check_ray(vol, ray_through(vol.geometry(), {9.5, 9.7, 2.5}, d), 0.05), 5u);
+        EXPECT_GT(check_ray(vol, ray_through(vol.geometry(), {9.5, 9.7, 2.5}, d), 0.05),
+                  GetParam().knots ? 1u : 5u);  // knots: at least the two ends
     check_image(vol, ortho_at(vol.geometry(), {0.47, -0.81, 0.34}, {0, 0, 1}, 15.0));
 }
 
@@ -175,7 +176,7 @@ TEST_P(HardCases, RaysOverTenThousandSteps) {
     const core::Volume vol = make_field({40, 40, 40}, {1, 1, 1}, lin);
     const std::size_t n =
         check_ray(vol, ray_through(vol.geometry(), {0, 0, 0}, {1, 1, 1}, 5.0), 0.005);
-    if (!GetParam().crossings) {
+    if (!GetParam().crossings && !GetParam().knots) {
         EXPECT_GT(n, 10000u);
     }
 }
@@ -279,6 +280,8 @@ TEST_P(HardCases, OrthographicMipOfASphereMatchesTheAnalyticDisc) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllSamplers, HardCases, ::testing::ValuesIn(all_configs()),
+                         [](const auto& p) { return p.param.name; });
+INSTANTIATE_TEST_SUITE_P(Preintegrated, HardCases, ::testing::ValuesIn(preintegrated_configs()),
                          [](const auto& p) { return p.param.name; });
 
 }  // namespace

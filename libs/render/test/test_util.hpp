@@ -47,6 +47,8 @@ struct SamplerConfig {
     PlaneFamily family = PlaneFamily::Most;
     bool crossings = false;
     int stride = 1;
+    Classification classification = Classification::Post;
+    bool knots = false;  ///< step "knots" (plane sampler)
     RenderSettings settings(double step) const {
         RenderSettings s;
         s.sampler = sampler;
@@ -55,6 +57,8 @@ struct SamplerConfig {
         s.step_mm = step;
         s.step_crossings = crossings;
         s.plane_stride = stride;
+        s.classification = classification;
+        s.step_knots = knots;
         return s;
     }
 };
@@ -74,6 +78,21 @@ inline std::vector<SamplerConfig> all_configs() {
             {"plane_stride2", K::Plane, PlaneInterp::Bilinear, F::Most, false, 2},
             {"plane_stride8_fewest", K::Plane, PlaneInterp::Bilinear, F::Fewest, false, 8},
             {"plane_paper_stride4", K::Plane, PlaneInterp::Paper, F::Most, false, 4}};
+}
+
+/// The pre-integrated configurations (classification "preintegrated"): both samplers at the
+/// regular step and the plane sampler over knots (composite knot to knot).
+inline std::vector<SamplerConfig> preintegrated_configs() {
+    using K = SamplerKind;
+    using F = PlaneFamily;
+    using I = PlaneInterp;
+    const auto P = Classification::Preintegrated;
+    return {{"trilinear_preint", K::Trilinear, I::Bilinear, F::Most, false, 1, P},
+            {"plane_most_preint", K::Plane, I::Bilinear, F::Most, false, 1, P},
+            {"plane_paper_preint", K::Plane, I::Paper, F::Most, false, 1, P},
+            {"knots_most_preint", K::Plane, I::Bilinear, F::Most, false, 1, P, true},
+            {"knots_fewest_preint", K::Plane, I::Bilinear, F::Fewest, false, 1, P, true},
+            {"knots_paper_preint", K::Plane, I::Paper, F::Most, false, 1, P, true}};
 }
 
 /// Asserts every traced sample lies inside the domain (with float slack) and is finite.

@@ -321,7 +321,7 @@ Scene parse_scene(std::string_view text, std::string_view source,
         }
     }
     s.classification = n.choice("classification", render::Classification::Post,
-                                render::parse_classification, "post, pre");
+                                render::parse_classification, "post, pre, preintegrated");
     s.sampler = n.choice("sampler", render::SamplerKind::Trilinear, render::parse_sampler,
                          "trilinear, plane");
     s.plane_interp = n.choice("plane_interp", render::PlaneInterp::Bilinear,

@@ -20,7 +20,10 @@ namespace planecast::render {
 enum class SamplerKind { Trilinear, Plane };
 enum class PlaneInterp { Bilinear, Paper };  ///< 4-vertex bilinear or eq. 10's 3-vertex formula
 enum class PlaneFamily { Most, Fewest, X, Y, Z };
-enum class Classification { Post, Pre };
+/// post: interpolate HU, then classify; pre: interpolate per-voxel classified RGBA;
+/// preintegrated: composite each segment between consecutive samples (or knots) whole, its HU
+/// taken as linear, from a pre-integration table (composite only; SPEC §6).
+enum class Classification { Post, Pre, Preintegrated };
 enum class Mode { Composite, Mip, Minip, Average };
 
 std::optional<SamplerKind> parse_sampler(std::string_view s) noexcept;
@@ -94,6 +97,10 @@ struct RenderResult {
     std::int64_t rays_hit = 0;     ///< rays whose clipped segment is non-empty
     double seconds = 0.0;          ///< wall time of the ray casting alone
     double prepare_seconds = 0.0;  ///< macro cells / pre-classification built for this call
+    /// Pre-integrated classification: the table's size (0 otherwise) and the time spent building
+    /// it for this call (0 when it was cached from an earlier call with the same TF).
+    std::size_t preint_table_bytes = 0;
+    double preint_build_seconds = 0.0;
     int threads = 1;
     /// Things the caller should tell the user (e.g. a TF too wide for a fine lookup table).
     std::vector<std::string> warnings;

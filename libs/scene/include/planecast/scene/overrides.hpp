@@ -17,7 +17,7 @@ struct RenderOverrides {
     std::string step;          ///< --step MM | crossings | knots
     int plane_stride = 1;      ///< --plane-stride N (1 .. 64), used when plane_stride_given
     bool plane_stride_given = false;
-    std::string classification;  ///< --classification post|pre
+    std::string classification;  ///< --classification post|pre|preintegrated
     std::string mode;            ///< --mode composite|mip|minip|average
     std::string size;            ///< --size WxH
     int threads = 0;             ///< --threads (0 = all cores), used when threads_given
