@@ -45,7 +45,8 @@ chain() {
   "transfer_function": "$tf",
   "camera": {"view": "anterior", "azimuth": 30, "elevation": 20},
   "image": {"width": $size, "height": $size},
-  "step": 0.3
+  "step": 0.3,
+  "classification": "preintegrated"
 }
 JSON
   for sampler in trilinear plane; do
