@@ -50,4 +50,20 @@ JSON
   "$bin/planecast-render" --scene "$dir/scene.json" --sampler plane --step knots \
     --classification preintegrated --out "$dir/knots-preintegrated.exr" >/dev/null
 done
-echo "woodgrain: renders under $out"
+# Errors against the reference and 2x crops (docs/images/woodgrain-*.png are copies of these)
+g++ -O2 -std=c++20 -o "$out/woodgrain-tool" "$root/scripts/woodgrain-tool.cpp" \
+  -I"$root/libs/imageio/include" -I"$root/libs/metrics/include" -I"$root/libs/core/include" \
+  "$build/libs/metrics/libplanecast_metrics.a" "$build/libs/imageio/libplanecast_imageio.a" \
+  "$build/libs/core/libplanecast_core.a" -lOpenImageIO -lOpenImageIO_Util
+: > "$out/errors.txt"
+for spec in "heart-paper 280 110" "head-paper 180 300"; do
+  set -- $spec
+  study=$1 dir="$out/$1"
+  for r in trilinear-post trilinear-preintegrated plane-post plane-preintegrated \
+    knots-preintegrated; do
+    echo "$study $r: $("$out/woodgrain-tool" "$dir/reference.exr" "$dir/$r.exr" "$dir/$r.png" \
+      "$out/woodgrain-${study%-paper}-$r.png" "$2" "$3" 128 128)" >> "$out/errors.txt"
+  done
+done
+cat "$out/errors.txt"
+echo "woodgrain: renders, crops and errors.txt under $out"

@@ -11,7 +11,8 @@
 
 int main(int argc, char** argv) {
     if (argc != 9) {
-        std::fprintf(stderr, "usage: woodgrain-tool REF.exr TEST.exr TEST.png CROP.png X0 Y0 W H\n");
+        std::fprintf(stderr,
+                     "usage: woodgrain-tool REF.exr TEST.exr TEST.png CROP.png X0 Y0 W H\n");
         return 2;
     }
     namespace io = planecast::imageio;
