@@ -60,7 +60,8 @@ TEST_P(Convergence, EachSamplerConvergesToItsOwnLimitAndPlaneResidualLevelsOff) 
     const core::Volume vol = small_phantom(c.anatomy, c.ext, c.spacing);
     double lo = 1e30, hi = -1e30;
     for (float v : vol.float32()) lo = std::min<double>(lo, v), hi = std::max<double>(hi, v);
-    if (hi - lo < 1.0) GTEST_SKIP() << "phantom is blank (placeholder): nothing to converge";
+    // A blank phantom would make every comparison below pass trivially: that is a failure.
+    ASSERT_GT(hi - lo, 1.0) << c.name << " phantom is blank: nothing to converge";
     Renderer r(vol);
     const Camera cam = patient_view_camera(vol.geometry(), PatientView::Anterior, 30, 20,
                                            Projection::Orthographic);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0 — libs/render/test/sampler_contract_test.cpp: exactness
 // contracts every sampler keeps (constant and linear fields) and the plane sampler's own
 // (bilinear-in-plane fields; the paper's 3-vertex formula is exact on linear fields only).
+#include <algorithm>
 #include <cmath>
 
 #include "test_util.hpp"
@@ -52,8 +53,9 @@ TEST_P(SamplerContract, SamplesAreOrderedAndCoverTheSegment) {
     const core::Volume vol =
         make_field({10, 10, 10}, {1, 1, 1}, [](double i, double, double) { return i; });
     Renderer r(vol);
-    const auto ss = r.trace(ray_through(vol.geometry(), {4.5, 4.5, 4.5}, {0.3, 0.5, 0.8}),
-                            GetParam().settings(0.25));
+    const double step = 0.25;
+    const core::Ray ray = ray_through(vol.geometry(), {4.5, 4.5, 4.5}, {0.3, 0.5, 0.8});
+    const auto ss = r.trace(ray, GetParam().settings(step));
     ASSERT_GT(ss.size(), 4u);
     double total = 0;
     for (std::size_t i = 0; i < ss.size(); ++i) {
@@ -63,11 +65,27 @@ TEST_P(SamplerContract, SamplesAreOrderedAndCoverTheSegment) {
         EXPECT_GT(ss[i].dt, 0.0);
         total += ss[i].dt;
     }
-    // The segment through a 9 mm cube along this direction is at most 9·√3 mm
-    EXPECT_LE(ss.back().t - ss.front().t, 9.0 * std::sqrt(3.0) + 1e-3);
+    // The ray's segment inside the 9 mm cube [0, 9]³ (unit spacing, origin 0), by slabs.
+    double t_in = -1e30, t_out = 1e30;
+    const double o[3] = {ray.origin.x, ray.origin.y, ray.origin.z};
+    const double d[3] = {ray.direction.x, ray.direction.y, ray.direction.z};
+    for (int a = 0; a < 3; ++a) {
+        const double t0 = (0.0 - o[a]) / d[a], t1 = (9.0 - o[a]) / d[a];
+        t_in = std::max(t_in, std::min(t0, t1));
+        t_out = std::min(t_out, std::max(t0, t1));
+    }
+    const double length = t_out - t_in;
+    ASSERT_GT(length, 9.0);
+    // Every sample lies on the segment, and the lengths the samples stand for add up to it: in
+    // crossings mode exactly (each crossing its spacing), with a fixed step to within one step
+    // (n samples at spacing `step` cover n·step).
+    EXPECT_GE(ss.front().t, t_in - 1e-4);
+    EXPECT_LE(ss.back().t, t_out + 1e-4);
     if (GetParam().crossings) {
-        EXPECT_GE(total, ss.back().t - ss.front().t - 1e-4);  // each crossing: its spacing
-        EXPECT_LE(total, 9.0 * std::sqrt(3.0) + 1e-3);
+        EXPECT_NEAR(total, length, 1e-3) << GetParam().name;
+    } else {
+        EXPECT_NEAR(total, length, step + 1e-6) << GetParam().name;
+        for (const auto& s : ss) EXPECT_NEAR(s.dt, step, 1e-6) << GetParam().name << " t=" << s.t;
     }
 }
 
