@@ -72,6 +72,18 @@ int main(int argc, char** argv) {
         for (const auto& w : imported.warnings)
             std::fprintf(stderr, "planecast-import: warning: %s: %s\n", dicom::to_string(w.kind),
                          w.message.c_str());
+        // Unreadable files of no known series might have been slices of this one: name them
+        // (the first three; planecast-scan lists every one)
+        int unreadable = 0;
+        for (const auto& sk : report.skipped)
+            if (sk.code == Errc::BadDicom && sk.series_uid.empty() && ++unreadable <= 3)
+                std::fprintf(stderr, "planecast-import: warning: unreadable file skipped: %s\n",
+                             sk.reason.c_str());
+        if (unreadable > 3)
+            std::fprintf(stderr,
+                         "planecast-import: warning: %d more unreadable files skipped in %s "
+                         "(planecast-scan lists them)\n",
+                         unreadable - 3, dir.c_str());
         const bool nifti = out.size() > 4 && (out.compare(out.size() - 4, 4, ".nii") == 0 ||
                                               out.compare(out.size() - 3, 3, ".gz") == 0);
         if (nifti && !imported.volume.geometry().is_orthonormal(1e-6))

@@ -12,3 +12,20 @@ if(PLANECAST_BUILD_TESTS AND TARGET planecast-import AND TARGET planecast-scan)
     add_dependencies(planecast_dicom_app_tests planecast-window)
   endif()
 endif()
+
+# The corrupt-data corpus (issue 14 point 2, docs/reliability.md): generated from ../shared/dicom
+# under the build tree, every case run through planecast-scan and planecast-import bounded in
+# time and address space. Label slow (a few minutes on 2 cores); CI runs every label.
+if(PLANECAST_BUILD_TESTS AND TARGET planecast-import AND TARGET planecast-scan)
+  planecast_add_test(planecast_corrupt_corpus_tests LABEL slow SOURCES corrupt_corpus_test.cpp
+                     DEPS DCMTK::dcmdata)
+  add_dependencies(planecast_corrupt_corpus_tests planecast-import planecast-scan)
+  # What the corpus found, one fast test each (named after the finding).
+  planecast_add_test(planecast_corrupt_findings_tests LABEL fast SOURCES corrupt_findings_test.cpp
+                     DEPS planecast::dicom DCMTK::dcmdata)
+  target_include_directories(planecast_corrupt_findings_tests PRIVATE
+                             ${PROJECT_SOURCE_DIR}/libs/dicom/test)
+  target_compile_definitions(planecast_corrupt_findings_tests PRIVATE
+    PLANECAST_IMPORT_EXE="$<TARGET_FILE:planecast-import>")
+  add_dependencies(planecast_corrupt_findings_tests planecast-import)
+endif()

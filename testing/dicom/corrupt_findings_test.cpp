@@ -1,0 +1,87 @@
+// SPDX-License-Identifier: Apache-2.0 — testing/dicom/corrupt_findings_test.cpp: regression tests
+// for what the corrupt-data corpus (corrupt_corpus_test.cpp, docs/reliability.md) found, each
+// named after its finding.
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "synthetic_fixture.hpp"
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+using planecast::dicom::test::cat;
+using planecast::dicom::test::Slice;
+using planecast::dicom::test::TempDir;
+
+struct Outcome {
+    int code = -1;
+    std::string err;
+};
+
+Outcome run(const std::string& command, const fs::path& err_file) {
+    Outcome r;
+    const std::string full = cat(command, " >/dev/null 2>'", err_file.string(), "'");
+    const int st = std::system(full.c_str());
+    r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    std::ifstream f(err_file);
+    r.err.assign(std::istreambuf_iterator<char>(f), {});
+    return r;
+}
+
+std::string q(const fs::path& p) { return cat("'", p.string(), "'"); }
+
+void write_stack(const fs::path& dir, int n) {
+    for (int k = 0; k < n; ++k) {
+        Slice s;
+        s.z = k;
+        planecast::dicom::test::write_slice(dir / cat("s", std::to_string(k), ".dcm"), s);
+    }
+}
+
+void truncate_file(const fs::path& p, std::size_t size) {
+    std::ifstream in(p, std::ios::binary);
+    std::vector<char> b(std::istreambuf_iterator<char>(in), {});
+    in.close();
+    b.resize(std::min(b.size(), size));
+    std::ofstream(p, std::ios::binary | std::ios::trunc)
+        .write(b.data(), static_cast<std::streamsize>(b.size()));
+}
+
+// Finding: a file truncated inside its header (its series UID unreadable) was dropped from the
+// folder without a word, and the rest imported with exit 0 and an empty stderr.
+TEST(CorruptCorpusFindings, ImportNamesAnUnreadableFileItSkipped) {
+    TempDir in, out;
+    write_stack(in.path(), 4);
+    truncate_file(in.path() / "s3.dcm", 200);
+    const Outcome r =
+        run(cat(PLANECAST_IMPORT_EXE, " ", q(in.path()), " --out ", q(out.path() / "v.nrrd")),
+            out.path() / "err.txt");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("planecast-import: warning: unreadable file skipped: "), std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find("s3.dcm"), std::string::npos) << r.err;
+}
+
+// The same with many unreadable files: three named, the rest counted in one line.
+TEST(CorruptCorpusFindings, ImportGroupsManyUnreadableFilesInOneLine) {
+    TempDir in, out;
+    write_stack(in.path(), 3);
+    for (int k = 0; k < 7; ++k)
+        std::ofstream(in.path() / cat("junk", std::to_string(k), ".dcm")) << "not dicom " << k;
+    const Outcome r =
+        run(cat(PLANECAST_IMPORT_EXE, " ", q(in.path()), " --out ", q(out.path() / "v.nrrd")),
+            out.path() / "err.txt");
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::size_t named = 0;
+    for (std::size_t at = 0;
+         (at = r.err.find("unreadable file skipped: ", at)) != std::string::npos; ++at)
+        ++named;
+    EXPECT_EQ(named, 3u) << r.err;
+    EXPECT_NE(r.err.find("4 more unreadable files skipped"), std::string::npos) << r.err;
+}
+
+}  // namespace
