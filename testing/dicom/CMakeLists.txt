@@ -14,12 +14,13 @@ if(PLANECAST_BUILD_TESTS AND TARGET planecast-import AND TARGET planecast-scan)
 endif()
 
 # The corrupt-data corpus (issue 14 point 2, docs/reliability.md): generated from ../shared/dicom
-# under the build tree, every case run through planecast-scan and planecast-import bounded in
+# under the build tree, every case run through planecast-scan and planecast-import (corrupted
+# NRRD/NIfTI/MHA files through planecast-resample) bounded in
 # time and address space. Label slow (a few minutes on 2 cores); CI runs every label.
 if(PLANECAST_BUILD_TESTS AND TARGET planecast-import AND TARGET planecast-scan)
   planecast_add_test(planecast_corrupt_corpus_tests LABEL slow SOURCES corrupt_corpus_test.cpp
                      DEPS DCMTK::dcmdata)
-  add_dependencies(planecast_corrupt_corpus_tests planecast-import planecast-scan)
+  add_dependencies(planecast_corrupt_corpus_tests planecast-import planecast-scan planecast-resample)
   # What the corpus found, one fast test each (named after the finding).
   planecast_add_test(planecast_corrupt_findings_tests LABEL fast SOURCES corrupt_findings_test.cpp
                      DEPS planecast::dicom DCMTK::dcmdata)

@@ -120,6 +120,26 @@ std::optional<NiftiUnscaled> nifti_zero_slope(const fs::path& path) {
     return r;
 }
 
+// ITK's NiftiImageIO hands the header's affine to VNL, which calls abort() on a non-finite
+// element: check the fields the affine is built from first (corrupt-corpus finding).
+void check_nifti_header_finite(const fs::path& path) {
+    nifti_image* nim = nifti_image_read(path.c_str(), 0);
+    if (!nim) return;  // ITK reports what is wrong with it
+    bool finite = true;
+    for (int d = 1; d <= 3; ++d) finite = finite && std::isfinite(nim->pixdim[d]);
+    for (float v : {nim->quatern_b, nim->quatern_c, nim->quatern_d, nim->qoffset_x, nim->qoffset_y,
+                    nim->qoffset_z, nim->qfac})
+        finite = finite && std::isfinite(v);
+    if (nim->sform_code > 0)
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 4; ++c) finite = finite && std::isfinite(nim->sto_xyz.m[r][c]);
+    nifti_image_free(nim);
+    if (!finite)
+        throw Error(Errc::BadInput, path.string() +
+                                        ": non-finite value in the NIfTI header's geometry "
+                                        "(pixdim, quatern/qoffset or srow)");
+}
+
 template <class T>
 void write_as(const fs::path& temp, itk::ImageIOBase* io, const core::Volume& volume,
               const std::string& offsets) {
@@ -174,6 +194,7 @@ core::Volume read_impl(const fs::path& path, std::string* offsets) {
         if (!io)
             throw Error(Errc::BadInput, path.string() + ": not a NRRD, NIfTI or MetaImage volume");
         io->SetFileName(path.string());
+        if (dynamic_cast<itk::NiftiImageIO*>(io.GetPointer())) check_nifti_header_finite(path);
         io->ReadImageInformation();
         if (io->GetNumberOfComponents() != 1)
             throw Error(Errc::BadInput, path.string() + ": not a scalar volume (" +
