@@ -13,6 +13,7 @@ packages=(
   time                                    # /usr/bin/time for peak-memory figures
   clang-format                            # formatting check (hygiene test)
   clang libclang-rt-14-dev                # libFuzzer targets (scripts/fuzz.sh)
+  gcovr                                   # per-library line coverage (scripts/coverage.sh)
   gnuplot-nox                             # plots of planecast-bench (libs/bench)
   chromium poppler-utils                  # planecast-report: headless PDF/screenshot, pdftoppm/pdftotext
   slurm-wlm munge                         # planecast-cohort --engine slurm; its test runs a loopback cluster

@@ -4,6 +4,7 @@
 # the run, and the input that did it is kept in build-fuzz/artifacts/.
 # Usage: scripts/fuzz.sh [HOURS]      a long campaign: HOURS per target (e.g. 0.5)
 #        FUZZ_SECONDS=N scripts/fuzz.sh   N seconds per target (CI: 30)
+# Without HOURS the presets target (small grammar, saturates fast) runs at most 20 s.
 # Prints one line per target: executions, executions/s, corpus size, coverage (edges, features).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -24,7 +25,7 @@ fi
 CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DPLANECAST_FUZZ=ON -DPLANECAST_BUILD_BENCHMARKS=OFF \
   "${launcher[@]}" >/dev/null
-targets=(dicom scene tf)
+targets=(dicom scene tf presets)
 cmake --build "$build" --parallel "$(nproc)" --target "${targets[@]/#/planecast_fuzz_}"
 
 mkdir -p "$build/artifacts"
@@ -38,11 +39,14 @@ for t in "${targets[@]}"; do
   case $t in
     dicom) [ -d "$shared" ] && seeds+=("$shared"); dict=(-dict="$root/testing/fuzz/dicom.dict") ;;
     scene | tf) dict=(-dict="$root/testing/fuzz/json.dict") ;;
+    presets) dict=(-dict="$root/testing/fuzz/xml.dict") ;;
   esac
+  run_seconds=$seconds
+  if [ $# -eq 0 ] && [ "$t" = presets ] && [ "$seconds" -gt 20 ]; then run_seconds=20; fi
   log="$build/fuzz-$t.log"
   if ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
     "$build/bin/planecast_fuzz_$t" "$corpus" "${seeds[@]}" "${dict[@]}" \
-    -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+    -max_total_time="$run_seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="$build/artifacts/$t-" >"$log" 2>&1; then
     result=ok
   else
@@ -53,7 +57,7 @@ for t in "${targets[@]}"; do
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
   cov=$(grep -Eo 'cov: [0-9]+ ft: [0-9]+' "$log" | tail -1)
   files=$(find "$corpus" -type f | wc -l)
-  echo "fuzz $t: $result, ${runs:-?} inputs in ${seconds} s (${rate:-?}/s), corpus $files files, ${cov:-cov ?}"
+  echo "fuzz $t: $result, ${runs:-?} inputs in ${run_seconds} s (${rate:-?}/s), corpus $files files, ${cov:-cov ?}"
   if [ "$result" = FAILED ]; then
     grep -E 'ERROR|SUMMARY|Test unit written' "$log" | head -5 >&2
   fi

@@ -4,6 +4,7 @@
 #   planecast_fuzz_dicom  one DICOM file: header parse, series assembly, pixel decode (every codec)
 #   planecast_fuzz_scene  render-scene JSON, camera resolution, the TF lookup table
 #   planecast_fuzz_tf     transfer-function JSON and Slicer presets.xml
+#   planecast_fuzz_presets  Slicer presets.xml (every VolumeProperty) and window-presets JSON
 option(PLANECAST_FUZZ "Build the libFuzzer targets (requires clang)" OFF)
 if(PLANECAST_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
@@ -35,4 +36,7 @@ if(PLANECAST_FUZZ)
 
   planecast_add_fuzzer(tf tf_fuzz.cpp)
   target_link_libraries(planecast_fuzz_tf PRIVATE planecast::window planecast_warnings)
+
+  planecast_add_fuzzer(presets presets_fuzz.cpp)
+  target_link_libraries(planecast_fuzz_presets PRIVATE planecast::window planecast_warnings)
 endif()
