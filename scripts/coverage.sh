@@ -5,6 +5,8 @@
 # generated files are excluded. Prints the table and writes build-coverage/coverage.txt.
 # Usage: scripts/coverage.sh [LABEL]        LABEL: fast (default), slow or all
 #        COVERAGE_BUILD=DIR scripts/coverage.sh
+#        COVERAGE_TARGETS="planecast_core_tests planecast_render_tests" scripts/coverage.sh
+#            only those test binaries (built and run directly): a quicker partial table
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${COVERAGE_BUILD:-"$root/build-coverage"}
@@ -21,13 +23,24 @@ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DPLANECAST_WERRO
   -DCMAKE_CXX_FLAGS="--coverage -O0" -DCMAKE_C_FLAGS="--coverage -O0" \
   -DCMAKE_EXE_LINKER_FLAGS=--coverage -DPLANECAST_BUILD_BENCHMARKS=OFF \
   -DPLANECAST_BUILD_PYTHON=OFF "${launcher[@]}" >/dev/null
-cmake --build "$build" --parallel "$jobs" -- -l "$((jobs + 1))"
+targets=()
+[ -n "${COVERAGE_TARGETS:-}" ] && read -r -a targets <<<"$COVERAGE_TARGETS"
+cmake --build "$build" --parallel "$jobs" ${targets[@]:+--target "${targets[@]}"} -- -l "$((jobs + 1))"
 find "$build" -name '*.gcda' -delete
-labels=()
-[ "$label" = all ] || labels=(-L "$label")
-ctest --test-dir "$build" "${labels[@]}" --parallel "$jobs" --timeout 900 >"$build/ctest.log" 2>&1 ||
-  echo "coverage.sh: some tests failed (coverage still reported; see $build/ctest.log)" >&2
-grep -E "tests passed|tests failed" "$build/ctest.log" | tail -1
+if [ ${#targets[@]} -gt 0 ]; then
+  : >"$build/ctest.log"
+  for t in "${targets[@]}"; do
+    (cd "$build" && "$build/bin/$t" --gtest_brief=1) >>"$build/ctest.log" 2>&1 ||
+      echo "coverage.sh: $t failed (coverage still reported)" >&2
+  done
+  grep -E "tests? from .* ran" "$build/ctest.log"
+else
+  labels=()
+  [ "$label" = all ] || labels=(-L "$label")
+  ctest --test-dir "$build" "${labels[@]}" --parallel "$jobs" --timeout 900 >"$build/ctest.log" 2>&1 ||
+    echo "coverage.sh: some tests failed (coverage still reported; see $build/ctest.log)" >&2
+  grep -E "tests passed|tests failed" "$build/ctest.log" | tail -1
+fi
 # One row per library: gcovr's per-file table summed by the top two path components.
 gcovr --root "$root" --object-directory "$build" --filter "$root/libs/" --filter "$root/apps/" \
   --exclude '.*/test/.*' --exclude '.*/bench/.*' --gcov-executable gcov-12 \
