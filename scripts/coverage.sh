@@ -44,16 +44,18 @@ fi
 # One row per library: gcovr's per-file table summed by the top two path components.
 gcovr --root "$root" --object-directory "$build" --filter "$root/libs/" --filter "$root/apps/" \
   --exclude '.*/test/.*' --exclude '.*/bench/.*' --gcov-executable gcov-12 \
-  -j "$jobs" --csv --output "$build/coverage.csv" >/dev/null
-awk -F, 'NR > 1 {
-    split($1, p, "/"); key = (p[1] == "apps") ? "apps" : p[1] "/" p[2]
-    total[key] += $2; covered[key] += $3; all += $2; hit += $3
-  }
-  END {
-    printf "| %-14s | %7s | %7s | %6s |\n", "target", "lines", "covered", "line %"
-    printf "|%s|%s|%s|%s|\n", "----------------", "---------", "---------", "--------"
-    n = asorti(total, keys)
-    for (i = 1; i <= n; ++i) { k = keys[i]
-      printf "| %-14s | %7d | %7d | %5.1f%% |\n", k, total[k], covered[k], 100 * covered[k] / total[k] }
-    printf "| %-14s | %7d | %7d | %5.1f%% |\n", "total", all, hit, 100 * hit / all
-  }' "$build/coverage.csv" | tee "$build/coverage.txt"
+  --gcov-ignore-parse-errors -j "$jobs" --csv --output "$build/coverage.csv" >/dev/null 2>&1
+# (POSIX awk: no asorti; rows sorted by sort)
+{
+  printf "| %-14s | %7s | %7s | %6s |\n" target lines covered "line %"
+  printf "|%s|%s|%s|%s|\n" ---------------- --------- --------- --------
+  awk -F, 'NR > 1 {
+      split($1, p, "/"); key = (p[1] == "apps") ? "apps" : p[1] "/" p[2]
+      total[key] += $2; covered[key] += $3
+    }
+    END { for (k in total) printf "| %-14s | %7d | %7d | %5.1f%% |\n", k, total[k], covered[k], 100 * covered[k] / total[k] }' \
+    "$build/coverage.csv" | sort
+  awk -F, 'NR > 1 { all += $2; hit += $3 }
+    END { printf "| %-14s | %7d | %7d | %5.1f%% |\n", "total", all, hit, all ? 100 * hit / all : 0 }' \
+    "$build/coverage.csv"
+} | tee "$build/coverage.txt"
