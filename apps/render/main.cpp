@@ -14,6 +14,7 @@
 #include <planecast/render/render.hpp>
 #include <planecast/scene/overrides.hpp>
 #include <planecast/scene/scene.hpp>
+#include <planecast/volume/source.hpp>
 
 namespace {
 
@@ -64,8 +65,11 @@ int main(int argc, char** argv) {
         if (ext != ".png" && ext != ".exr") bad(out_path + ": output must end in .png or .exr");
         planecast::core::check_output_paths({sp, sc.volume}, {{out_path, "--out"}});
         // Volume: a gridded volume file, or a DICOM folder imported and resampled on the fly
-        const planecast::core::Volume vol =
-            planecast::scene::load_scene_volume(sc.volume, s.threads, sc.notes);
+        planecast::volume::SourceOptions so;
+        so.threads = s.threads;
+        planecast::volume::VolumeSource src = planecast::volume::load_volume_source(sc.volume, so);
+        sc.notes.insert(sc.notes.end(), src.provenance.notes.begin(), src.provenance.notes.end());
+        const planecast::core::Volume& vol = src.volume;
         render::Renderer renderer(vol);
         const render::Camera cam = planecast::scene::resolve_camera(sc.camera, vol.geometry());
         // One warm-up when repeating, then the median of the timed renders

@@ -1,4 +1,3 @@
 # planecast-window: a windowed 2-D plane (or montage) of a volume file or a DICOM series folder.
 planecast_add_app(planecast-window SOURCES main.cpp
-  DEPS planecast::window planecast::imageio planecast::volume planecast::dicom
-       nlohmann_json::nlohmann_json)
+  DEPS planecast::window planecast::imageio planecast::volume)

@@ -6,7 +6,7 @@ file(GLOB _volume_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*_tes
 file(GLOB _volume_slow_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/slow/*_test.cpp)
 planecast_add_module(volume
   SOURCES ${_volume_sources}
-  DEPS planecast::core
+  DEPS planecast::core planecast::dicom
   PRIVATE_DEPS ${ITK_LIBRARIES}
   TEST_SOURCES ${_volume_tests}
   SLOW_TEST_SOURCES ${_volume_slow_tests}

@@ -2,7 +2,7 @@
 # gridded volume, volume-rendering transfer functions. No I/O: parsers take strings.
 planecast_add_module(window
   SOURCES src/transfer.cpp src/transfer_presets.cpp src/voi.cpp src/presets.cpp src/mpr.cpp
-          src/file_window.cpp
+          src/file_window.cpp src/request.cpp
   DEPS planecast::core
   PRIVATE_DEPS nlohmann_json::nlohmann_json
   TEST_SOURCES test/transfer_test.cpp test/voi_test.cpp test/presets_test.cpp test/mpr_test.cpp

@@ -91,9 +91,9 @@ def _input_volume(volume, series, threads, what):
     path = os.fspath(volume)
     if not os.path.exists(path):
         raise _error("InputMissing", 3, path + ": no such file or folder")
-    if os.path.isdir(path):
-        return import_series(path, series, threads)
-    return read(path)
+    # The one volume source, as planecast-window reads IN (volume::load_volume_source)
+    which = "" if series is None else str(series)
+    return _pc._load_window_input(path, which, threads)
 
 
 def read(path):
@@ -194,8 +194,9 @@ def bench(volume, scene, out=None, samplers=("trilinear", "plane"), plane_famili
           reference_divisor=16, truth=None, truth_refine=0, heatmap_step=0.3, plots=False,
           cache=None, max_points=-1):
     """planecast-bench: the accuracy-versus-time sweep; returns results.json as a dict (plus
-    "complete"). ``volume`` None benches the scene's own volume; a Volume is written to a
-    temporary NRRD the scene points at. ``out`` None: a temporary folder, removed after."""
+    "complete"). ``volume`` None benches the scene's own volume; a Volume is benched with the
+    scene in memory (nothing is written for the engine to read back). ``out`` None: a temporary
+    folder, removed after."""
     tmp = tempfile.mkdtemp(prefix="planecast-bench-")
     try:
         if isinstance(scene, dict):
@@ -212,16 +213,14 @@ def bench(volume, scene, out=None, samplers=("trilinear", "plane"), plane_famili
                 d["volume"] = os.path.join(os.path.dirname(os.path.abspath(path)), d["volume"])
             if d is None:
                 d = text
-        if volume is not None:
-            vpath = os.path.join(tmp, "volume.nrrd")
-            volume.write(vpath)
-            d["volume"] = vpath
+        if volume is not None and isinstance(d, dict):
+            d["volume"] = "<planecast.Volume>"  # the scene's own volume is not read
         scene_path = os.path.join(tmp, name + ".json")
         with open(scene_path, "w") as f:
             f.write(d if isinstance(d, str) else json.dumps(d))
         outdir = os.fspath(out) if out is not None else os.path.join(tmp, "out")
         thr = [0 if t in ("N", "all") else int(t) for t in _listify(threads)]
-        complete = _pc._bench(scene_path, outdir, os.fspath(cache) if cache else "",
+        complete = _pc._bench(volume, scene_path, outdir, os.fspath(cache) if cache else "",
                               _listify(samplers), _listify(plane_families),
                               [float(s) for s in _listify(steps)], _listify(classification), thr,
                               int(repeat), int(reference_divisor), truth or "", int(truth_refine),

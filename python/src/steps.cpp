@@ -22,6 +22,7 @@
 #include <planecast/scene/overrides.hpp>
 #include <planecast/scene/scene.hpp>
 #include <planecast/volume/resample.hpp>
+#include <planecast/volume/source.hpp>
 #include <planecast/window/file_window.hpp>
 #include <planecast/window/mpr.hpp>
 #include <planecast/window/presets.hpp>
@@ -70,6 +71,32 @@ std::shared_ptr<PyVolume> import_series(const std::string& dir, const std::strin
     out->volume = std::move(imported.volume);
     out->source = dir;
     out->dicom = true;
+    return out;
+}
+
+// planecast-window's IN: the one volume source (volume::load_volume_source): a volume file as it
+// is, a DICOM series as acquired unless its slice positions are irregular (then resampled to LPS
+// at the true positions), the series chosen as the app chooses it.
+std::shared_ptr<PyVolume> load_window_input(const std::string& path, const std::string& which,
+                                            int threads) {
+    auto out = std::make_shared<PyVolume>();
+    py::gil_scoped_release nogil;
+    volume::SourceOptions so;
+    so.threads = threads;
+    so.series = which;
+    so.grid = volume::SourceGrid::AcquiredUnlessIrregular;
+    volume::VolumeSource src = volume::load_volume_source(path, so);
+    const volume::VolumeProvenance& p = src.provenance;
+    out->volume = std::move(src.volume);
+    out->source = path;
+    out->dicom = p.dicom;
+    out->positions = p.slice_positions;
+    out->warnings = warnings_of(p.import_warnings);
+    for (const auto& w : p.resample_warnings) out->warnings.push_back({"resample", w});
+    out->centers = p.meta.window_centers;
+    out->widths = p.meta.window_widths;
+    out->slice_centers = p.slice_window_centers;
+    out->slice_widths = p.slice_window_widths;
     return out;
 }
 
@@ -262,7 +289,14 @@ py::tuple render(std::shared_ptr<PyVolume> vol, const std::string& text, const s
     std::int64_t nonfinite = 0;
     {
         py::gil_scoped_release nogil;
-        if (!vol) loaded = scene::load_scene_volume(sc.volume, s.threads, sc.notes);
+        if (!vol) {
+            volume::SourceOptions so;
+            so.threads = s.threads;
+            volume::VolumeSource src = volume::load_volume_source(sc.volume, so);
+            sc.notes.insert(sc.notes.end(), src.provenance.notes.begin(),
+                            src.provenance.notes.end());
+            loaded = std::move(src.volume);
+        }
         const core::Volume& v = vol ? vol->volume : loaded;
         render::Renderer renderer(v);
         const render::Camera cam = scene::resolve_camera(sc.camera, v.geometry());
@@ -330,13 +364,14 @@ std::vector<T> parse_list(const std::string& flag, const std::vector<std::string
     return out;
 }
 
-// planecast-bench: bench::run_sweep on a scene file; returns whether the sweep completed.
-bool bench(const std::string& scene, const std::string& out, const std::string& cache,
-           const std::vector<std::string>& samplers, const std::vector<std::string>& families,
-           const std::vector<double>& steps, const std::vector<std::string>& classes,
-           const std::vector<int>& threads, int repeat, int reference_divisor,
-           const std::string& truth, int truth_refine, double heatmap_step, bool plots,
-           long long max_points) {
+// planecast-bench: bench::run_sweep on a scene file (and its volume), or on the scene file's text
+// and a Volume in memory (nothing written to be read back); returns whether it completed.
+bool bench(std::shared_ptr<PyVolume> vol, const std::string& scene, const std::string& out,
+           const std::string& cache, const std::vector<std::string>& samplers,
+           const std::vector<std::string>& families, const std::vector<double>& steps,
+           const std::vector<std::string>& classes, const std::vector<int>& threads, int repeat,
+           int reference_divisor, const std::string& truth, int truth_refine, double heatmap_step,
+           bool plots, long long max_points) {
     bench::SweepConfig c;
     c.scene = scene;
     c.out = out;
@@ -369,6 +404,11 @@ bool bench(const std::string& scene, const std::string& out, const std::string& 
     c.heatmap_step = heatmap_step;
     c.plots = plots;
     c.max_points = max_points;
+    if (vol) {
+        const std::string text = scene::read_scene_file(c.scene);
+        py::gil_scoped_release nogil;
+        return bench::run_sweep(c, vol->volume, text).complete;
+    }
     py::gil_scoped_release nogil;
     return bench::run_sweep(c).complete;
 }
@@ -433,6 +473,7 @@ void bind_steps(py::module_& m) {
     using namespace pybind11::literals;
     m.def("_scan", &scan, "folder"_a, "threads"_a = 0);
     m.def("_import_series", &import_series, "folder"_a, "which"_a, "threads"_a = 0);
+    m.def("_load_window_input", &load_window_input, "path"_a, "which"_a, "threads"_a = 0);
     m.def("_resample", &resample, "volume"_a, "spacing"_a, "interp"_a, "orient"_a, "pad"_a,
           "padding_value"_a, "threads"_a, "positions"_a);
     m.def("_window", &window, "volume"_a, "preset"_a, "window"_a, "file_window"_a, "function"_a,
@@ -453,9 +494,10 @@ void bind_steps(py::module_& m) {
         .def_readwrite("repeat", &scene::RenderOverrides::repeat);
     m.def("_render", &render, "volume"_a.none(true), "text"_a, "source"_a, "base_dir"_a,
           "overrides"_a);
-    m.def("_bench", &bench, "scene"_a, "out"_a, "cache"_a, "samplers"_a, "families"_a, "steps"_a,
-          "classifications"_a, "threads"_a, "repeat"_a, "reference_divisor"_a, "truth"_a,
-          "truth_refine"_a, "heatmap_step"_a, "plots"_a, "max_points"_a);
+    m.def("_bench", &bench, "volume"_a.none(true), "scene"_a, "out"_a, "cache"_a, "samplers"_a,
+          "families"_a, "steps"_a, "classifications"_a, "threads"_a, "repeat"_a,
+          "reference_divisor"_a, "truth"_a, "truth_refine"_a, "heatmap_step"_a, "plots"_a,
+          "max_points"_a);
     m.def("_report", &report, "dicom_dir"_a, "out"_a, "region"_a, "pdf"_a, "dicom_out"_a,
           "show_phi"_a, "series"_a, "size"_a, "planes"_a, "bench"_a, "bench_size"_a,
           "bench_steps"_a, "bench_repeat"_a, "chromium"_a, "threads"_a);

@@ -12,9 +12,11 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include <planecast/bench/sweep.hpp>
 #include <planecast/dicom/write.hpp>
 #include <planecast/phantom/phantom.hpp>
 #include <planecast/phantom/scene.hpp>
+#include <planecast/volume/source.hpp>
 #include <planecast/volume/volume_io.hpp>
 
 namespace {
@@ -304,6 +306,61 @@ TEST_F(BenchApp, SceneWithADicomFolderVolumeIsBenchmarked) {
     const json j = json::parse(slurp(out / "results.json"));
     EXPECT_EQ(j.at("points").size(), 1u);
     EXPECT_GT(j.at("volume_voxels").get<long long>(), 0);
+}
+
+// Issue 13, point 1: bench takes a volume and a scene in memory; a scene naming a DICOM folder,
+// loaded by the one volume source, is benchmarked without any file written for bench to read
+// back, and the same sweep from the scene file then finds every point in the cache (same scene
+// text, same voxels and geometry, so the same keys)
+TEST_F(BenchApp, InMemoryVolumeAndSceneOfADicomFolderHitTheFilesCache) {
+    const auto ph = planecast::phantom::parse_scene(
+        R"({"phantom": "head", "geometry": {"extent": [32, 32, 16], "spacing": [7, 7, 14]},
+            "storage": {"rescale_intercept": -1024}})",
+        "tiny-head", "tiny-head");
+    const fs::path study = s_dir / "dicom-memory-study";
+    fs::create_directories(study);
+    planecast::dicom::write_study(ph, study, 1);
+    const std::string text =
+        R"({"volume": "dicom-memory-study", "camera": {"view": "anterior"},
+            "image": {"width": 32, "height": 32}, "transfer_function": "CT-Bone"})";
+    std::ofstream(s_dir / "memory-scene.json") << text;
+    const planecast::volume::VolumeSource src = planecast::volume::load_volume_source(study);
+    ASSERT_TRUE(src.provenance.dicom);
+    ASSERT_TRUE(src.provenance.resample.has_value());
+    planecast::bench::SweepConfig c;
+    c.scene = s_dir / "memory-scene.json";  // names the scene; not read
+    c.out = s_dir / "o-memory";
+    c.cache = s_dir / "memory-cache";
+    c.variants = {planecast::bench::Variant::Trilinear};
+    c.steps = {4.0, 2.0};
+    c.threads = {1};
+    c.repeat = 1;
+    c.reference_divisor = 2;
+    c.plots = false;
+    const auto files = [&] {
+        return std::distance(fs::directory_iterator(study), fs::directory_iterator{});
+    };
+    const auto before = files();
+    const planecast::bench::SweepResult r = planecast::bench::run_sweep(c, src.volume, text);
+    EXPECT_TRUE(r.complete);
+    EXPECT_EQ(r.points.size(), 2u);
+    EXPECT_EQ(r.computed, 2);
+    EXPECT_EQ(r.scene_name, "memory-scene");
+    EXPECT_EQ(r.volume_voxels, src.volume.geometry().voxel_count());
+    EXPECT_EQ(files(), before);  // nothing written beside the study
+    // The same sweep from the file: the scene names the folder, bench loads it the same way
+    std::string err;
+    ASSERT_EQ(run("--scene " + c.scene.string() + " --out " + (s_dir / "o-memory-file").string() +
+                      " --cache " + c.cache.string() +
+                      " --samplers trilinear --steps 4,2 --threads 1 --repeat 1 "
+                      "--reference-divisor 2 --no-plots",
+                  &err),
+              0)
+        << err;
+    EXPECT_NE(err.find("imported and resampled"), std::string::npos) << err;
+    const json j = json::parse(slurp(s_dir / "o-memory-file" / "results.json"));
+    ASSERT_EQ(j.at("points").size(), 2u);
+    for (const auto& p : j.at("points")) EXPECT_TRUE(p.at("cached").get<bool>()) << p.dump();
 }
 
 // Issue 19, point 13: a cached rerun with another --heatmap-step draws the maps of that step

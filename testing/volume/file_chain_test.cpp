@@ -9,6 +9,7 @@
 #include <fstream>
 #include <initializer_list>
 #include <string>
+#include <vector>
 
 #include "slice_truth.hpp"
 #include <gtest/gtest.h>
@@ -20,6 +21,7 @@
 #include <planecast/dicom/write.hpp>
 #include <planecast/phantom/scene.hpp>
 #include <planecast/volume/resample.hpp>
+#include <planecast/volume/source.hpp>
 #include <planecast/volume/volume_io.hpp>
 
 namespace fs = std::filesystem;
@@ -248,4 +250,52 @@ TEST(FileChain, RealSeriesThroughTheFile) {
         }
         expect_chain_right(dir, ".nrrd", name, 3);
     }
+}
+
+// Issue 13, point 1: the one volume source. A real irregular series (the pancreas CT, slices
+// reversed, one missing) imported to a file + sidecar by planecast-import, then gridded from the
+// file with the sidecar's positions (volume::grid_stack, the step load_volume_source runs), is
+// voxel for voxel the volume load_volume_source makes straight from the DICOM folder; the file's
+// grid taken as even (the positions dropped) is not.
+TEST(FileChain, SidecarPositionsGridTheImportedFileAsTheFolderIsGridded) {
+    const fs::path dir =
+        fs::path(PLANECAST_SHARED_DIR) / "dicom" / "ct_tcia_pancreas_reversed_missing_slice";
+    if (!fs::exists(dir)) GTEST_SKIP() << dir << " not present";
+    TempDir tmp("source");
+    const fs::path stack = tmp.path / "stack.mha", side = tmp.path / "stack.json";
+    const Outcome imp = run(cmd({PLANECAST_IMPORT_EXE, q(dir), "--out", q(stack)}));
+    ASSERT_EQ(imp.code, 0) << imp.out;
+
+    volume::SourceOptions so;
+    so.threads = 2;
+    const volume::VolumeSource direct = volume::load_volume_source(dir, so);
+    ASSERT_TRUE(direct.provenance.dicom);
+    ASSERT_TRUE(direct.provenance.resample.has_value());
+    EXPECT_TRUE(direct.provenance.resample->irregular);
+    EXPECT_EQ(direct.provenance.resample->gaps.size(), 1u);
+
+    const auto j = nlohmann::json::parse(std::ifstream(side));
+    std::vector<Vec3> positions;
+    for (const auto& p : j.at("slice_positions_lps_mm"))
+        positions.push_back({p[0].get<double>(), p[1].get<double>(), p[2].get<double>()});
+    ASSERT_EQ(positions, direct.provenance.slice_positions);
+    bool resampled = false;
+    const auto from_file = volume::grid_stack(volume::read_volume(stack), positions, so, resampled);
+    EXPECT_TRUE(resampled);
+    const auto& a = from_file.volume.geometry();
+    const auto& b = direct.volume.geometry();
+    ASSERT_EQ(a.extent, b.extent);
+    EXPECT_EQ(a.spacing, b.spacing);
+    EXPECT_EQ(a.origin, b.origin);
+    const double diff = max_difference(from_file.volume, direct.volume);
+    const auto even = volume::grid_stack(volume::read_volume(stack), {}, so, resampled);
+    const double even_diff = max_difference(even.volume, direct.volume);
+    std::printf(
+        "[ source   ] %s: %lldx%lldx%lld; file + sidecar vs folder max |diff| %.3f HU; file taken "
+        "as even vs folder %s %.1f HU\n",
+        dir.filename().c_str(), (long long)b.extent[0], (long long)b.extent[1],
+        (long long)b.extent[2], diff,
+        even.volume.geometry().extent == b.extent ? "max |diff|" : "(other grid)", even_diff);
+    EXPECT_EQ(diff, 0.0);
+    EXPECT_GT(even_diff, 100.0);  // the positions matter: without them the slices land elsewhere
 }

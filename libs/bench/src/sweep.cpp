@@ -17,7 +17,7 @@
 #include <planecast/core/progress.hpp>
 #include <planecast/imageio/image.hpp>
 #include <planecast/scene/scene.hpp>
-#include <planecast/volume/volume_io.hpp>
+#include <planecast/volume/source.hpp>
 
 #ifndef PLANECAST_BENCH_BUILD_ID
 #define PLANECAST_BENCH_BUILD_ID "unknown"
@@ -587,6 +587,21 @@ void write_outputs(const SweepConfig& c, SweepResult& res, const References& ref
 
 SweepResult run_sweep(const SweepConfig& config) {
     validate(config);
+    prepare_out(config.out, config.cache.empty() ? config.out / "cache" : config.cache);
+    // The scene file and the volume it names: a gridded volume file, or a DICOM folder imported
+    // and resampled as planecast-render does (volume::load_volume_source)
+    const std::string text = scene::read_scene_file(config.scene);
+    const scene::Scene sc =
+        scene::parse_scene(text, config.scene.string(), config.scene.parent_path());
+    const volume::VolumeSource src = volume::load_volume_source(sc.volume);
+    for (const auto& note : src.provenance.notes)
+        std::fprintf(stderr, "planecast-bench: note: %s\n", note.c_str());
+    return run_sweep(config, src.volume, text);
+}
+
+SweepResult run_sweep(const SweepConfig& config, const core::Volume& vol,
+                      std::string_view scene_text) {
+    validate(config);
     SweepConfig c = config;
     c.threads = unique_threads(c.threads);  // "--threads 0,0": one set of points and tables
     const fs::path cache = c.cache.empty() ? c.out / "cache" : c.cache;
@@ -595,14 +610,9 @@ SweepResult run_sweep(const SweepConfig& config) {
     res.build_id = build_id();
     res.scene_name = c.scene.stem().string();
 
-    // Scene, volume and camera; the cache key starts from their content and the build
-    const std::string text = scene::read_scene_file(c.scene);
+    // Scene and camera; the cache key starts from the scene text, the volume and the build
+    const std::string text(scene_text);
     const scene::Scene sc = scene::parse_scene(text, c.scene.string(), c.scene.parent_path());
-    // A gridded volume file, or a DICOM folder imported and resampled as planecast-render does
-    std::vector<std::string> notes;
-    const core::Volume vol = scene::load_scene_volume(sc.volume, 0, notes);
-    for (const auto& note : notes)
-        std::fprintf(stderr, "planecast-bench: note: %s\n", note.c_str());
     const render::Camera camera = scene::resolve_camera(sc.camera, vol.geometry());
     res.width = sc.settings.width;
     res.height = sc.settings.height;

@@ -41,4 +41,20 @@ Image render_to_image(std::span<const float> rgba, int width, int height, PixelT
     return im;
 }
 
+Image grey_to_image(std::span<const std::uint16_t> grey, int width, int height, PixelType type) {
+    if (type == PixelType::F32) throw Error(Errc::Usage, "a grey image is written as 8 or 16 bit");
+    const std::size_t n = static_cast<std::size_t>(std::max(width, 0)) *
+                          static_cast<std::size_t>(std::max(height, 0));
+    if (width < 1 || height < 1 || grey.size() != n)
+        throw Error(Errc::Usage, "grey image: buffer size does not match width x height");
+    Image im = Image::make(width, height, 1, type);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (type == PixelType::U8)
+            im.u8[i] = static_cast<std::uint8_t>(grey[i]);
+        else
+            im.u16[i] = grey[i];
+    }
+    return im;
+}
+
 }  // namespace planecast::imageio

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <optional>
 #include <sstream>
 
 #include "output_folder.hpp"
@@ -24,7 +23,7 @@
 #include <planecast/report/report.hpp>
 #include <planecast/scene/scene.hpp>
 #include <planecast/volume/resample.hpp>
-#include <planecast/volume/volume_io.hpp>
+#include <planecast/volume/source.hpp>
 #include <planecast/window/mpr.hpp>
 #include <planecast/window/presets.hpp>
 
@@ -182,20 +181,6 @@ std::string scrub(std::string text, const fs::path& dicom_dir) {
     return text;
 }
 
-// The CT series with the most slices (any image series when there is no CT)
-std::optional<std::size_t> pick_series(const std::vector<dicom::SeriesInfo>& series) {
-    std::optional<std::size_t> best;
-    auto score = [&](std::size_t i) {
-        const auto& s = series[i];
-        return std::pair{s.meta.modality == "CT" ? 1 : 0, static_cast<long long>(s.slices.size())};
-    };
-    for (std::size_t i = 0; i < series.size(); ++i) {
-        if (!series[i].importable() || series[i].slices.empty()) continue;
-        if (!best || score(i) > score(*best)) best = i;
-    }
-    return best;
-}
-
 // A report covers exactly one study: the folder's series of the study `wanted` picks (its key
 // or StudyInstanceUID), all of them when there is only one; several studies and no choice, or
 // no such study, is a usage error listing every study on a line of its own.
@@ -300,53 +285,28 @@ IntensityPresets intensity_presets(const core::Volume& vol) {
     return r;
 }
 
-// The image stages for one imported series; fills `d` as it goes
-void run_pipeline(const ReportOptions& o, dicom::ImportedSeries imported,
-                  const dicom::SeriesInfo& /*info*/, const fs::path& out, const fs::path& scratch,
-                  ReportData& d, Stopwatch& clock) {
-    // Resample onto an orthogonal, patient-aligned grid (de-shear, regularise)
-    const std::vector<core::Vec3>& positions = imported.slice_positions;
-    const bool hu = d.unit == "HU";
-    volume::ResampleResult rs = [&] {
-        if (hu)
-            return volume::resample_acquired_to_lps(std::move(imported.volume), positions,
-                                                    o.threads);
-        // Not HU: outside the acquired field of view is 0 (background), not -1024 HU
-        volume::ResampleOptions ro;
-        ro.orientation = volume::Orientation::Lps;
-        ro.threads = o.threads;
-        ro.pad_hu = 0.0;
-        const auto nz = static_cast<std::size_t>(imported.volume.geometry().extent[2]);
-        if (positions.size() == nz && nz > 1)
-            return volume::resample(
-                volume::stack_from_positions(std::move(imported.volume), positions), ro);
-        return volume::resample(imported.volume, ro);
-    }();
-    imported.volume = core::Volume();  // the acquired stack is not needed past its grid
+// Resample onto an orthogonal, patient-aligned grid (de-shear, regularise): the one volume
+// source's gridding step (volume::grid_stack); not HU: outside the acquired field is 0, not
+// -1024 HU
+core::Volume grid(const ReportOptions& o, dicom::ImportedSeries imported, ReportData& d) {
+    volume::SourceOptions so;
+    so.threads = o.threads;
+    so.grid = volume::SourceGrid::Lps;
+    so.pad = d.unit == "HU" ? -1024.0 : 0.0;
+    bool resampled = false;
+    volume::ResampleResult rs =
+        volume::grid_stack(std::move(imported.volume), imported.slice_positions, so, resampled);
     d.resample = rs.transform;
     d.resample_warnings = rs.warnings;
     d.resampled = true;
-    d.timings.emplace_back("resample", clock.lap());
-    const core::Volume& vol = rs.volume;
+    return std::move(rs.volume);
+}
 
-    // Window montages: every preset of the region × axial, coronal, sagittal
-    const window::WindowPresets presets;
-    const std::vector<std::string> names =
-        d.region.region == Region::Head
-            ? std::vector<std::string>{"brain", "subdural", "stroke", "bone"}
-            : std::vector<std::string>{"cardiac", "coronary-cta", "mediastinum", "lung"};
-    std::vector<detail::WindowRow> rows;
-    IntensityPresets own;
-    if (hu) {
-        for (const std::string& name : names) {
-            const window::WindowPreset& p = presets.get(name);
-            rows.push_back({name, p.width, p.level, p.source});
-        }
-    } else {
-        own = intensity_presets(vol);
-        rows = own.windows;
-    }
-    const std::string unit = hu ? " HU" : "";
+// Window montages: every preset of the region × axial, coronal, sagittal
+void window_montages(const ReportOptions& o, const core::Volume& vol,
+                     const std::vector<detail::WindowRow>& rows, const fs::path& out,
+                     ReportData& d) {
+    const std::string unit = d.unit == "HU" ? " HU" : "";
     for (const detail::WindowRow& p : rows) {
         const std::string& name = p.name;
         const window::VoiWindow w{p.level, p.width, window::VoiFunction::Linear};
@@ -363,25 +323,22 @@ void run_pipeline(const ReportOptions& o, dicom::ImportedSeries imported,
         }
         d.window_rows.push_back(p);
     }
-    d.timings.emplace_back("window montages", clock.lap());
+}
 
-    // Volume renders with both samplers, from scene files written beside the volume
-    volume::write_volume(scratch / "volume.nrrd", vol);
-    const std::string tf = !hu                               ? own.tf_json
-                           : d.region.region == Region::Head ? "CT-Bone"
-                                                             : "CT-Cardiac";
-    const std::string tf_label = hu ? tf : own.tf_label;
-    std::optional<render::Renderer> renderer(std::in_place, vol);
+// Volume renders with both samplers, from the scene files written to the report
+void volume_renders(const ReportOptions& o, const core::Volume& vol, const std::string& tf,
+                    const std::string& tf_label, const fs::path& out, ReportData& d) {
+    render::Renderer renderer(vol);
     std::vector<render::RenderResult> results;
     for (const char* sampler : {"trilinear", "plane"}) {
         const std::string text = scene_json(tf, sampler, o.render_size, 0.5, true);
         const std::string file = std::string("render-") + sampler + ".json";
         write_text(out / "scenes" / file, text);
         d.scenes.emplace_back("scenes/" + file, text);
-        scene::Scene sc = scene::parse_scene(text, file, scratch);
+        scene::Scene sc = scene::parse_scene(text, file, out / "scenes");
         sc.settings.threads = o.threads;
         const render::Camera cam = scene::resolve_camera(sc.camera, vol.geometry());
-        results.push_back(renderer->render(cam, sc.tf, sc.settings));
+        results.push_back(renderer.render(cam, sc.tf, sc.settings));
         d.render_seconds.emplace_back(sampler, results.back().seconds);
     }
     const auto view = [](const render::RenderResult& r) {
@@ -399,19 +356,17 @@ void run_pipeline(const ReportOptions& o, dicom::ImportedSeries imported,
     d.renders.push_back(make_figure(out, "render-difference", diff, "difference", cap.str()));
     for (const auto& r : results) d.render_images.push_back(rgb_image(r));
     d.render_images.push_back(diff);
-    d.timings.emplace_back("volume renders", clock.lap());
+}
 
-    // Accuracy against time: the planecast-bench sweep on a smaller image. It reads the volume
-    // back from volume.nrrd, so the grid and the renderer's caches are released first
-    if (!o.bench) return;
-    renderer.reset();
-    rs.volume = core::Volume();
+// Accuracy against time: the planecast-bench sweep on a smaller image, of the volume and the
+// scene in memory (bench::run_sweep's in-memory entry; nothing is written back to be re-read)
+void bench_sweep(const ReportOptions& o, const core::Volume& vol, const std::string& tf,
+                 const fs::path& out, const fs::path& scratch, ReportData& d) {
     const std::string btext = scene_json(tf, "trilinear", o.bench_size, 0.5, false);
     write_text(out / "scenes" / "bench.json", btext);
-    write_text(scratch / "bench.json", btext);
     d.scenes.emplace_back("scenes/bench.json", btext);
     bench::SweepConfig bc;
-    bc.scene = scratch / "bench.json";
+    bc.scene = "bench.json";  // names the scene in the sweep's results
     bc.out = scratch / "bench";
     bc.cache = scratch / "bench-cache";
     bc.steps = o.bench_steps;
@@ -420,7 +375,7 @@ void run_pipeline(const ReportOptions& o, dicom::ImportedSeries imported,
     bc.reference_divisor = kBenchReferenceDivisor;
     bc.heatmap_step = o.bench_steps.back();
     d.bench_config = bc;
-    d.bench = bench::run_sweep(bc);
+    d.bench = bench::run_sweep(bc, vol, btext);
     const fs::path plot = bc.out / "plots" /
                           (o.threads == 0 ? "error_vs_time-all.png"
                                           : "error_vs_time-" + std::to_string(o.threads) + "t.png");
@@ -429,6 +384,43 @@ void run_pipeline(const ReportOptions& o, dicom::ImportedSeries imported,
         d.bench_plot = make_figure(out, "bench-error-vs-time", im, "RMSE against render time",
                                    "planecast-bench sweep (gnuplot)");
     }
+}
+
+// The image stages for one imported series; fills `d` as it goes
+void run_pipeline(const ReportOptions& o, dicom::ImportedSeries imported, const fs::path& out,
+                  const fs::path& scratch, ReportData& d, Stopwatch& clock) {
+    const core::Volume vol = grid(o, std::move(imported), d);
+    d.timings.emplace_back("resample", clock.lap());
+
+    // The region's HU presets, or (not HU) windows and a TF from the series' own intensities
+    const bool hu = d.unit == "HU";
+    const window::WindowPresets presets;
+    const std::vector<std::string> names =
+        d.region.region == Region::Head
+            ? std::vector<std::string>{"brain", "subdural", "stroke", "bone"}
+            : std::vector<std::string>{"cardiac", "coronary-cta", "mediastinum", "lung"};
+    std::vector<detail::WindowRow> rows;
+    IntensityPresets own;
+    if (hu) {
+        for (const std::string& name : names) {
+            const window::WindowPreset& p = presets.get(name);
+            rows.push_back({name, p.width, p.level, p.source});
+        }
+    } else {
+        own = intensity_presets(vol);
+        rows = own.windows;
+    }
+    window_montages(o, vol, rows, out, d);
+    d.timings.emplace_back("window montages", clock.lap());
+
+    const std::string tf = !hu                               ? own.tf_json
+                           : d.region.region == Region::Head ? "CT-Bone"
+                                                             : "CT-Cardiac";
+    volume_renders(o, vol, tf, hu ? tf : own.tf_label, out, d);
+    d.timings.emplace_back("volume renders", clock.lap());
+
+    if (!o.bench) return;
+    bench_sweep(o, vol, tf, out, scratch, d);
     d.timings.emplace_back("bench", clock.lap());
 }
 
@@ -454,10 +446,9 @@ std::string run_pdf(const ReportOptions& o, const fs::path& out, const fs::path&
     return "report.pdf";
 }
 
-}  // namespace
-
-ReportResult make_report(const ReportOptions& o) {
-    // Options first: nothing is created for a usage error
+// Options first: nothing is created for a usage error; every flag before any work (issue 19):
+// the bench's own checks would name its flags
+void check_options(const ReportOptions& o, bool want_pdf) {
     if (o.render_size < 16 || o.render_size > 4096)
         throw Error(Errc::Usage, "--size must lie in 16..4096");
     if (o.bench_size < 8 || o.bench_size > 2048)
@@ -468,7 +459,6 @@ ReportResult make_report(const ReportOptions& o) {
     for (const double s : o.bench_steps)
         if (!(s > 0.0) || !std::isfinite(s))
             throw Error(Errc::Usage, "--bench-steps: every step must be > 0 mm");
-    // Every flag before any work (issue 19): the bench's own checks would name its flags
     if (o.bench_repeat < 1 || o.bench_repeat > 1000)
         throw Error(Errc::Usage,
                     "--bench-repeat must lie in 1..1000, got " + std::to_string(o.bench_repeat));
@@ -488,7 +478,6 @@ ReportResult make_report(const ReportOptions& o) {
             throw Error(Errc::Usage, m.str());
         }
     }
-    const bool want_pdf = o.pdf || o.dicom_out.has_value();
     if (want_pdf && std::system(("command -v " + o.chromium + " > /dev/null 2>&1").c_str()) != 0)
         throw Error(Errc::Unsupported,
                     o.chromium +
@@ -497,30 +486,24 @@ ReportResult make_report(const ReportOptions& o) {
     std::error_code ec;
     if (!fs::is_directory(o.dicom_dir, ec))
         throw Error(Errc::InputMissing, o.dicom_dir.string() + ": no such folder");
-    // Output folders: never the input or each other, never a stranger's files (issue 19)
-    const fs::path out_path = tidy(o.out_dir);
-    const std::optional<fs::path> dicom_path =
-        o.dicom_out ? std::optional<fs::path>(tidy(*o.dicom_out)) : std::nullopt;
-    detail::check_output_paths(o.dicom_dir, out_path, dicom_path);
-    detail::check_target(out_path, detail::OutputKind::Html, o.force, "--out");
-    if (dicom_path)
-        detail::check_target(*dicom_path, detail::OutputKind::Dicom, o.force, "--dicom-out");
+}
 
-    // Temporaries: removed on SIGINT/SIGTERM/SIGHUP; those of dead runs swept first
-    detail::SignalCleanup on_signal;
-    detail::sweep_stale_temporaries(out_path, detail::OutputKind::Html);
-    if (dicom_path) detail::sweep_stale_temporaries(*dicom_path, detail::OutputKind::Dicom);
-    detail::sweep_stale_scratch(fs::temp_directory_path());
-    detail::OutputFolder out_dir(out_path, detail::OutputKind::Html, o.force);
-    on_signal.add(out_dir.temp_path());
-    const fs::path out = out_dir.temp_path();
-    fs::create_directories(out / "scenes");
-    ScratchDir scratch;
-    on_signal.add(scratch.path());
-    Stopwatch clock, total;
-    ReportData d;
-    d.show_phi = o.show_phi;
-    d.versions = {
+// Output folders: never the input or each other, never a stranger's files (issue 19)
+struct Targets {
+    fs::path out;
+    std::optional<fs::path> dicom;
+};
+Targets check_targets(const ReportOptions& o) {
+    Targets t{tidy(o.out_dir),
+              o.dicom_out ? std::optional<fs::path>(tidy(*o.dicom_out)) : std::nullopt};
+    detail::check_output_paths(o.dicom_dir, t.out, t.dicom);
+    detail::check_target(t.out, detail::OutputKind::Html, o.force, "--out");
+    if (t.dicom) detail::check_target(*t.dicom, detail::OutputKind::Dicom, o.force, "--dicom-out");
+    return t;
+}
+
+std::vector<std::pair<std::string, std::string>> versions(const ReportOptions& o, bool want_pdf) {
+    std::vector<std::pair<std::string, std::string>> v = {
         {"planecast", detail::kPlanecastVersion},
         {"planecast build", bench::build_id()},
         {"DCMTK", dicom::dcmtk_version() + " (OFFIS_DCMTK_VERSION_STRING via libs/dicom)"},
@@ -528,10 +511,13 @@ ReportResult make_report(const ReportOptions& o) {
         {"OpenImageIO", detail::kOiioVersion},
         {"compiler", detail::kCompiler},
     };
-    if (want_pdf) d.versions.emplace_back("Chromium (PDF)", chromium_version(o.chromium));
+    if (want_pdf) v.emplace_back("Chromium (PDF)", chromium_version(o.chromium));
+    return v;
+}
 
-    // Scan; a folder without a usable image series still gets a report that says so
-    std::optional<Error> failure;
+// Scan; a folder without a usable image series still gets a report that says so
+std::vector<dicom::SeriesInfo> scan_folder(const ReportOptions& o, ReportData& d,
+                                           std::optional<Error>& failure) {
     std::vector<dicom::SeriesInfo> series;
     try {
         series = dicom::scan(o.dicom_dir, d.scan);
@@ -545,126 +531,173 @@ ReportResult make_report(const ReportOptions& o) {
     }
     for (auto& n : d.scan.notes) n.message = scrub(n.message, o.dicom_dir);
     d.series = series;
-    d.timings.emplace_back("scan", clock.lap());
+    return series;
+}
 
+// The series reported: --series N (a scan index; the study's series keep their scan indices),
+// else the one volume source's rule (volume::choose_series: the CT stack with the most slices)
+std::optional<std::size_t> choose(const ReportOptions& o,
+                                  const std::vector<dicom::SeriesInfo>& series, const ReportData& d,
+                                  std::optional<Error>& failure) {
     std::optional<std::size_t> chosen;
-    if (!failure) {
-        if (o.series) {
-            // A scan index (the study's series keep their scan indices)
-            for (std::size_t i = 0; i < series.size(); ++i)
-                if (series[i].index == *o.series) chosen = i;
-            if (!chosen)
-                throw Error(Errc::Usage, "--series " + std::to_string(*o.series) +
-                                             ": the scan found no such series" +
-                                             (o.study.empty() ? "" : " in study " + o.study) +
-                                             " (indices from 0, see planecast-scan)");
-        } else {
-            chosen = pick_series(series);
-        }
-        if (chosen && series[*chosen].kind != dicom::SeriesKind::ImageStack) {
-            // Colour images or documents (e.g. an earlier --dicom-out): listed, never imported
-            failure = Error(Errc::Unsupported,
-                            "series " + std::to_string(*chosen) +
-                                " is not importable as a volume: " + series[*chosen].unsupported);
-            chosen.reset();
-        } else if (d.scan.files_seen == 0)
-            failure = Error(Errc::InputMissing, "the folder holds no files");
-        else if (!chosen)
-            failure = Error(Errc::BadDicom, "the folder holds no usable image series (" +
-                                                std::to_string(d.scan.files_seen) + " files seen)");
+    if (o.series) {
+        for (std::size_t i = 0; i < series.size(); ++i)
+            if (series[i].index == *o.series) chosen = i;
+        if (!chosen)
+            throw Error(Errc::Usage, "--series " + std::to_string(*o.series) +
+                                         ": the scan found no such series" +
+                                         (o.study.empty() ? "" : " in study " + o.study) +
+                                         " (indices from 0, see planecast-scan)");
+    } else {
+        chosen = volume::choose_series(series);
     }
+    if (chosen && series[*chosen].kind != dicom::SeriesKind::ImageStack) {
+        // Colour images or documents (e.g. an earlier --dicom-out): listed, never imported
+        failure = Error(Errc::Unsupported,
+                        "series " + std::to_string(*chosen) +
+                            " is not importable as a volume: " + series[*chosen].unsupported);
+        chosen.reset();
+    } else if (d.scan.files_seen == 0)
+        failure = Error(Errc::InputMissing, "the folder holds no files");
+    else if (!chosen)
+        failure = Error(Errc::BadDicom, "the folder holds no usable image series (" +
+                                            std::to_string(d.scan.files_seen) + " files seen)");
+    return chosen;
+}
 
-    // Study identity and region, from the chosen series' first file
-    if (chosen) {
-        const dicom::SeriesInfo& info = series[*chosen];
-        d.chosen = *chosen;
-        const std::string& modality = info.meta.modality;
-        if (!modality.empty() && modality != "CT") {
-            // MR (or another non-CT modality): values are not Hounsfield units
-            d.unit.clear();
-            d.modality_note = "Modality " + modality +
-                              ": the values are not Hounsfield units, so no HU window or CT "
-                              "transfer-function preset is used. The window spans the 1st to "
-                              "99th percentile of the volume's values; the volume renders use a "
-                              "grey intensity ramp from the 60th to the 99.5th percentile.";
-        }
-        try {
-            d.source = dicom::read_source_study(info.slices.front().file);
-            d.key = pseudonym_key(d.source.study_uid);
-        } catch (const Error& e) {
-            failure = Error(e.code(), scrub(e.what(), o.dicom_dir));
-        }
-        if (o.region == Region::Auto) {
-            d.region = decide_region(
-                {info.meta.body_part.empty() ? d.source.body_part : info.meta.body_part,
-                 info.meta.description.empty() ? d.source.series_description
-                                               : info.meta.description,
-                 d.source.study_description, d.source.protocol_name});
-        } else {
-            d.region.region = o.region;
-            d.region.explanation = std::string("--region ") + to_string(o.region) + " was given.";
-        }
-        if (!d.modality_note.empty())
-            d.region.explanation +=
-                " Not CT: the HU presets are replaced by the series' own "
-                "percentiles.";
+// Study identity and region, from the chosen series' first file
+void identify(const ReportOptions& o, const dicom::SeriesInfo& info, ReportData& d,
+              std::optional<Error>& failure) {
+    const std::string& modality = info.meta.modality;
+    if (!modality.empty() && modality != "CT") {
+        // MR (or another non-CT modality): values are not Hounsfield units
+        d.unit.clear();
+        d.modality_note = "Modality " + modality +
+                          ": the values are not Hounsfield units, so no HU window or CT "
+                          "transfer-function preset is used. The window spans the 1st to "
+                          "99th percentile of the volume's values; the volume renders use a "
+                          "grey intensity ramp from the 60th to the 99.5th percentile.";
     }
-
-    // Import, resample, window, render, bench
-    if (!failure && chosen) {
-        try {
-            dicom::ImportOptions io;
-            io.threads = o.threads;
-            dicom::ImportedSeries imported = dicom::import_series(series[*chosen], io);
-            d.import_warnings = imported.warnings;
-            d.input_geometry = imported.volume.geometry();
-            d.timings.emplace_back("import", clock.lap());
-            run_pipeline(o, std::move(imported), series[*chosen], out, scratch.path(), d, clock);
-        } catch (const Error& e) {
-            // A usage error writes nothing (the flags were checked above; this is a backstop)
-            if (e.code() == Errc::WriteFailed || e.code() == Errc::Internal ||
-                e.code() == Errc::Usage)
-                throw;
-            failure = Error(e.code(), scrub(e.what(), o.dicom_dir));
-        }
+    try {
+        d.source = dicom::read_source_study(info.slices.front().file);
+        d.key = pseudonym_key(d.source.study_uid);
+    } catch (const Error& e) {
+        failure = Error(e.code(), scrub(e.what(), o.dicom_dir));
     }
-    if (failure) d.failure = failure->what();
+    if (o.region == Region::Auto) {
+        d.region = decide_region(
+            {info.meta.body_part.empty() ? d.source.body_part : info.meta.body_part,
+             info.meta.description.empty() ? d.source.series_description : info.meta.description,
+             d.source.study_description, d.source.protocol_name});
+    } else {
+        d.region.region = o.region;
+        d.region.explanation = std::string("--region ") + to_string(o.region) + " was given.";
+    }
+    if (!d.modality_note.empty())
+        d.region.explanation +=
+            " Not CT: the HU presets are replaced by the series' own "
+            "percentiles.";
+}
 
-    // The HTML, then the PDF printed from it
-    d.timings.emplace_back("total before HTML", total.lap());
+// Import, resample, window, render, bench; bad input becomes the report's failure
+void run_stages(const ReportOptions& o, const dicom::SeriesInfo& info, const fs::path& out,
+                const fs::path& scratch, ReportData& d, Stopwatch& clock,
+                std::optional<Error>& failure) {
+    try {
+        dicom::ImportOptions io;
+        io.threads = o.threads;
+        dicom::ImportedSeries imported = dicom::import_series(info, io);
+        d.import_warnings = imported.warnings;
+        d.input_geometry = imported.volume.geometry();
+        d.timings.emplace_back("import", clock.lap());
+        run_pipeline(o, std::move(imported), out, scratch, d, clock);
+    } catch (const Error& e) {
+        // A usage error writes nothing (the flags were checked above; this is a backstop)
+        if (e.code() == Errc::WriteFailed || e.code() == Errc::Internal || e.code() == Errc::Usage)
+            throw;
+        failure = Error(e.code(), scrub(e.what(), o.dicom_dir));
+    }
+}
+
+// The HTML, then the PDF printed from it; every file written, in the result's list
+void write_pages(const ReportOptions& o, const ReportData& d, bool want_pdf, const fs::path& out,
+                 const fs::path& scratch, ReportResult& res) {
     write_text(out / "report.html", detail::build_html(d));
     write_text(out / "report.json", detail::build_json(d));
-    ReportResult res;
     res.outputs.push_back("report.html");
     res.outputs.push_back("report.json");
-    if (want_pdf) res.outputs.push_back(run_pdf(o, out, scratch.path()));
+    if (want_pdf) res.outputs.push_back(run_pdf(o, out, scratch));
     for (const auto& f : d.montages) res.outputs.push_back(f.file);
     for (const auto& f : d.renders) res.outputs.push_back(f.file);
     if (d.bench_plot) res.outputs.push_back(d.bench_plot->file);
     for (const auto& s : d.scenes) res.outputs.push_back(s.first);
+}
+
+// DICOM outputs into the source study: the renders as Secondary Capture, the PDF encapsulated
+std::vector<std::string> write_dicom(const ReportOptions& o, const ReportData& d,
+                                     const fs::path& out, const fs::path& dir) {
+    dicom::DerivedOptions dopt;
+    dopt.copy_patient = o.show_phi;
+    dopt.deidentify = o.deidentify;
+    dopt.pseudonym = d.key;
+    dopt.series_description = "planecast report " + d.key;
+    dopt.software_version = std::string("planecast ") + detail::kPlanecastVersion;
+    std::vector<dicom::RgbImage> images;
+    const char* comments[] = {"volume render, trilinear sampler", "volume render, plane sampler",
+                              "difference of the two samplers (normalised)"};
+    for (std::size_t i = 0; i < d.render_images.size(); ++i) {
+        const auto& im = d.render_images[i];
+        images.push_back({im.width, im.height, im.u8, comments[i % 3]});
+    }
+    return dicom::write_derived_series(d.source, images, out / "report.pdf", dopt, dir).files;
+}
+
+}  // namespace
+
+ReportResult make_report(const ReportOptions& o) {
+    const bool want_pdf = o.pdf || o.dicom_out.has_value();
+    check_options(o, want_pdf);
+    const Targets targets = check_targets(o);
+
+    // Temporaries: removed on SIGINT/SIGTERM/SIGHUP; those of dead runs swept first
+    detail::SignalCleanup on_signal;
+    detail::sweep_stale_temporaries(targets.out, detail::OutputKind::Html);
+    if (targets.dicom) detail::sweep_stale_temporaries(*targets.dicom, detail::OutputKind::Dicom);
+    detail::sweep_stale_scratch(fs::temp_directory_path());
+    detail::OutputFolder out_dir(targets.out, detail::OutputKind::Html, o.force);
+    on_signal.add(out_dir.temp_path());
+    const fs::path out = out_dir.temp_path();
+    fs::create_directories(out / "scenes");
+    ScratchDir scratch;
+    on_signal.add(scratch.path());
+    Stopwatch clock, total;
+    ReportData d;
+    d.show_phi = o.show_phi;
+    d.versions = versions(o, want_pdf);
+
+    // Scan, choose, identify; then the image stages
+    std::optional<Error> failure;
+    const std::vector<dicom::SeriesInfo> series = scan_folder(o, d, failure);
+    d.timings.emplace_back("scan", clock.lap());
+    std::optional<std::size_t> chosen;
+    if (!failure) chosen = choose(o, series, d, failure);
+    if (chosen) {
+        d.chosen = *chosen;
+        identify(o, series[*chosen], d, failure);
+    }
+    if (!failure && chosen) run_stages(o, series[*chosen], out, scratch.path(), d, clock, failure);
+    if (failure) d.failure = failure->what();
+
+    d.timings.emplace_back("total before HTML", total.lap());
+    ReportResult res;
+    write_pages(o, d, want_pdf, out, scratch.path(), res);
 
     // DICOM outputs into the source study (only for a complete report)
     std::optional<detail::OutputFolder> dicom_dir;
-    if (dicom_path && !failure) {
-        dicom_dir.emplace(*dicom_path, detail::OutputKind::Dicom, o.force);
+    if (targets.dicom && !failure) {
+        dicom_dir.emplace(*targets.dicom, detail::OutputKind::Dicom, o.force);
         on_signal.add(dicom_dir->temp_path());
-        dicom::DerivedOptions dopt;
-        dopt.copy_patient = o.show_phi;
-        dopt.deidentify = o.deidentify;
-        dopt.pseudonym = d.key;
-        dopt.series_description = "planecast report " + d.key;
-        dopt.software_version = std::string("planecast ") + detail::kPlanecastVersion;
-        std::vector<dicom::RgbImage> images;
-        const char* comments[] = {"volume render, trilinear sampler",
-                                  "volume render, plane sampler",
-                                  "difference of the two samplers (normalised)"};
-        for (std::size_t i = 0; i < d.render_images.size(); ++i) {
-            const auto& im = d.render_images[i];
-            images.push_back({im.width, im.height, im.u8, comments[i % 3]});
-        }
-        const auto written = dicom::write_derived_series(d.source, images, out / "report.pdf", dopt,
-                                                         dicom_dir->temp_path());
-        res.dicom_outputs = written.files;
+        res.dicom_outputs = write_dicom(o, d, out, dicom_dir->temp_path());
     }
 
     res.key = d.key;

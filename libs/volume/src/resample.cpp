@@ -673,20 +673,6 @@ ResampleResult resample(const Volume& in, const ResampleOptions& options) {
     return resample_impl(in, regular, nullptr, options);
 }
 
-ResampleResult resample_acquired_to_lps(Volume volume, const std::vector<Vec3>& positions,
-                                        int threads) {
-    const auto nz = static_cast<std::size_t>(volume.geometry().extent[2]);
-    Stack stack;
-    if (positions.size() == nz && nz > 1)
-        stack = stack_from_positions(std::move(volume), positions);
-    else
-        stack.volume = std::move(volume);
-    ResampleOptions ro;
-    ro.orientation = Orientation::Lps;
-    ro.threads = threads;
-    return resample(std::move(stack), ro);
-}
-
 std::string to_json(const ResampleResult& result) {
     using nlohmann::json;
     const ResampleTransform& t = result.transform;

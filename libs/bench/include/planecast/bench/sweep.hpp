@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <planecast/bench/speedup.hpp>
+#include <planecast/core/volume.hpp>
 #include <planecast/metrics/metrics.hpp>
 #include <planecast/phantom/phantom.hpp>
 #include <planecast/render/render.hpp>
@@ -37,7 +38,7 @@ inline constexpr double kEightBitMaxError = 0.5 / 255.0;
 inline constexpr int kExitIncomplete = 75;
 
 struct SweepConfig {
-    std::filesystem::path scene;  ///< render scene JSON (docs/scene.md)
+    std::filesystem::path scene;  ///< render scene JSON (docs/scene.md); in memory: its name
     std::filesystem::path out;    ///< output folder
     std::filesystem::path cache;  ///< cache folder; empty = out/cache (may be shared by runs)
     std::vector<Variant> variants{Variant::Trilinear, Variant::Plane};
@@ -151,6 +152,13 @@ struct SweepResult {
 /// Runs (or resumes) the sweep and writes results.csv, results.json, plots and heat maps under
 /// c.out. Progress on stderr (core::Progress). Throws Error (WriteFailed for an unwritable out).
 SweepResult run_sweep(const SweepConfig& c);
+
+/// The same sweep of a scene and a volume held in memory (no file is read): `scene_text` is the
+/// scene JSON (parsed like a file's; its "volume" key is not read, and the text keys the cache),
+/// `volume` the gridded volume it renders. `c.scene` only names the scene (its stem titles the
+/// results, as a file's would). A rerun on the scene's file and that volume hits the same cache.
+SweepResult run_sweep(const SweepConfig& c, const core::Volume& volume,
+                      std::string_view scene_text);
 
 /// The build identity cached points are keyed by (version, compiler, build type, git describe).
 std::string build_id();

@@ -2,6 +2,7 @@
 // premultiplied float RGBA buffer as the image planecast-render writes (and the Python module).
 #pragma once
 
+#include <cstdint>
 #include <span>
 
 #include <planecast/imageio/image.hpp>
@@ -12,5 +13,10 @@ namespace planecast::imageio {
 /// un-premultiplied sRGB 8-bit RGBA (for PNG); PixelType::F32 a copy (premultiplied linear, EXR).
 /// Throws Error{Usage} for U16 or a buffer of the wrong size.
 Image render_to_image(std::span<const float> rgba, int width, int height, PixelType type);
+
+/// A grey image of width·height values, top row first, as planecast-window writes it: 8-bit
+/// (PixelType::U8, each value < 256) or 16-bit (PixelType::U16). Throws Error{Usage} for F32 or a
+/// buffer of the wrong size.
+Image grey_to_image(std::span<const std::uint16_t> grey, int width, int height, PixelType type);
 
 }  // namespace planecast::imageio

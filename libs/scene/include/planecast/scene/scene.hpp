@@ -48,13 +48,8 @@ Scene parse_scene(std::string_view text, std::string_view source,
 /// unreadable. Kept apart from parse_scene so callers can also hash the text (bench cache).
 std::string read_scene_file(const std::filesystem::path& path);
 
-/// The volume a scene names: a gridded volume file (volume::read_volume), or a DICOM folder,
-/// scanned, its largest CT image stack imported and resampled onto an orthogonal LPS grid on
-/// the fly (what planecast-import + planecast-resample --orientation LPS would write). Adds a
-/// line per step worth knowing to `notes` (which series, resampling warnings). Throws the
-/// readers' errors (InputMissing, BadInput, BadDicom, Unsupported, LimitExceeded).
-core::Volume load_scene_volume(const std::filesystem::path& path, int threads,
-                               std::vector<std::string>& notes);
+// The volume a scene names (a gridded volume file or a DICOM folder) is loaded by
+// volume::load_volume_source (planecast/volume/source.hpp), the one volume source.
 
 /// The camera for a volume's geometry.
 render::Camera resolve_camera(const CameraSpec& spec, const core::Geometry& volume);

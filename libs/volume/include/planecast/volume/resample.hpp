@@ -121,12 +121,6 @@ ResampleResult resample(Stack&& in, const ResampleOptions& options);
 /// A regular stack (no per-slice offsets).
 ResampleResult resample(const core::Volume& in, const ResampleOptions& options);
 
-/// An imported DICOM stack onto an orthogonal LPS grid at its own spacing, linear (what
-/// planecast-import + planecast-resample --orient lps write): per-slice positions (one per
-/// slice, in k order) give the offsets; any other count, the stack is taken as regular.
-ResampleResult resample_acquired_to_lps(core::Volume volume,
-                                        const std::vector<core::Vec3>& positions, int threads = 0);
-
 /// The transform and warnings as a JSON object (UTF-8, no PHI: geometry and parameters only).
 std::string to_json(const ResampleResult& result);
 
