@@ -290,12 +290,15 @@ TEST(FileChain, SidecarPositionsGridTheImportedFileAsTheFolderIsGridded) {
     const double diff = max_difference(from_file.volume, direct.volume);
     const auto even = volume::grid_stack(volume::read_volume(stack), {}, so, resampled);
     const double even_diff = max_difference(even.volume, direct.volume);
+    const auto& e = even.volume.geometry().extent;
+    const bool same_grid = e == b.extent;
     std::printf(
         "[ source   ] %s: %lldx%lldx%lld; file + sidecar vs folder max |diff| %.3f HU; file taken "
-        "as even vs folder %s %.1f HU\n",
+        "as even: %lldx%lldx%lld%s\n",
         dir.filename().c_str(), (long long)b.extent[0], (long long)b.extent[1],
-        (long long)b.extent[2], diff,
-        even.volume.geometry().extent == b.extent ? "max |diff|" : "(other grid)", even_diff);
+        (long long)b.extent[2], diff, (long long)e[0], (long long)e[1], (long long)e[2],
+        same_grid ? (", max |diff| " + std::to_string(even_diff) + " HU").c_str()
+                  : ", another grid than the folder's");
     EXPECT_EQ(diff, 0.0);
     EXPECT_GT(even_diff, 100.0);  // the positions matter: without them the slices land elsewhere
 }
