@@ -336,7 +336,9 @@ std::string build_html(const ReportData& d) {
         h << "</table>";
         for (const auto& t : b.speedup) {
             if (t.rows.empty()) continue;
-            h << "<p>Equal-error speed-up (RMSE, " << render::to_string(t.classification)
+            h << "<p>Equal-error speed-up (RMSE against the " << esc(t.against) << ", "
+              << (t.classification ? render::to_string(*t.classification)
+                                   : "best configuration of any classification")
               << "):</p><table><tr><th>RMSE</th><th>trilinear (s)</th><th>plane (s)</th>"
                  "<th>speed-up</th></tr>";
             for (std::size_t i = 0; i < t.rows.size(); ++i) {
