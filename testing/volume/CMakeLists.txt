@@ -8,7 +8,7 @@ target_include_directories(planecast_volume_truth_tests PRIVATE ${PROJECT_SOURCE
 if(TARGET planecast_dicom)
   planecast_add_test(planecast_volume_dicom_tests LABEL slow
     SOURCES import_resample_test.cpp
-    DEPS planecast::volume planecast::phantom planecast::dicom)
+    DEPS planecast::volume planecast::phantom planecast::dicom planecast::dicom_write)
 endif()
 # planecast-resample's bad-input contract (issue 4, acceptance 4), run as a process.
 if(TARGET planecast-resample)
@@ -21,7 +21,7 @@ endif()
 if(TARGET planecast_dicom AND TARGET planecast-import AND TARGET planecast-resample)
   planecast_add_test(planecast_volume_file_chain_tests LABEL slow
     SOURCES file_chain_test.cpp
-    DEPS planecast::volume planecast::phantom planecast::dicom nlohmann_json::nlohmann_json)
+    DEPS planecast::volume planecast::phantom planecast::dicom planecast::dicom_write nlohmann_json::nlohmann_json)
   target_compile_definitions(planecast_volume_file_chain_tests PRIVATE
     PLANECAST_IMPORT_EXE="$<TARGET_FILE:planecast-import>"
     PLANECAST_RESAMPLE_EXE="$<TARGET_FILE:planecast-resample>")
