@@ -19,23 +19,11 @@
 #include <dcmtk/ofstd/ofstd.h>
 
 #include <planecast/core/error.hpp>
+#include <planecast/dicom/uid.hpp>
 #include <planecast/dicom/write.hpp>
 
 namespace planecast::dicom {
 namespace {
-
-__extension__ using u128 = unsigned __int128;
-
-// FNV-1a over 128 bits (offset basis and prime of the FNV specification).
-u128 fnv1a_128(std::string_view bytes) noexcept {
-    const u128 prime = (u128{1} << 88) | 0x13b;
-    u128 h = (u128{0x6c62272e07bb0142ULL} << 64) | 0x62b821756295c58dULL;
-    for (unsigned char c : bytes) {
-        h ^= c;
-        h *= prime;
-    }
-    return h;
-}
 
 std::uint64_t splitmix64(std::uint64_t z) noexcept {
     z += 0x9e3779b97f4a7c15ULL;
@@ -81,14 +69,7 @@ void zero_fragment_padding(DcmDataset& ds, E_TransferSyntax xfer,
 std::string derive_uid(const phantom::Scene& scene, std::string_view purpose) {
     std::string key = scene.canonical_json;
     key.append("\nseed=").append(std::to_string(scene.seed)).append("\n").append(purpose);
-    u128 h = fnv1a_128(key);
-    std::string digits;
-    do {
-        digits.push_back(static_cast<char>('0' + static_cast<int>(h % 10)));
-        h /= 10;
-    } while (h != 0);
-    std::reverse(digits.begin(), digits.end());
-    return "2.25." + digits;
+    return uid_from_hash(key);
 }
 
 std::string format_ds(double v) {

@@ -13,30 +13,12 @@
 
 #include <planecast/core/error.hpp>
 #include <planecast/dicom/derived.hpp>
+#include <planecast/dicom/uid.hpp>
 
 namespace planecast::dicom {
 namespace {
 
 namespace fs = std::filesystem;
-__extension__ using u128 = unsigned __int128;
-
-// FNV-1a over 128 bits (as derive_uid in write_common.cpp): UIDs from content, no clock/host
-std::string hash_uid(std::string_view key) {
-    const u128 prime = (u128{1} << 88) | 0x13b;
-    u128 h = (u128{0x6c62272e07bb0142ULL} << 64) | 0x62b821756295c58dULL;
-    for (unsigned char c : key) {
-        h ^= c;
-        h *= prime;
-    }
-    std::string digits;
-    do {
-        digits.push_back(static_cast<char>('0' + static_cast<int>(h % 10)));
-        h /= 10;
-    } while (h != 0);
-    std::reverse(digits.begin(), digits.end());
-    return "2.25." + digits;  // PS3.5 B.2
-}
-
 void put(DcmItem& ds, const DcmTagKey& tag, const std::string& value, const fs::path& file) {
     const OFCondition c = ds.putAndInsertString(tag, value.c_str());
     if (c.bad())
@@ -98,7 +80,7 @@ DerivedSummary write_derived_series(const SourceStudy& src, std::span<const RgbI
     DerivedSummary out;
     const std::string base =
         src.study_uid + "\n" + src.series_description + "\n" + o.series_description + "\n";
-    out.sc_series_uid = hash_uid(base + "sc-series");
+    out.sc_series_uid = uid_from_hash(base + "sc-series");
 
     // Secondary Capture Image (A.8.1): one file per render
     for (std::size_t i = 0; i < images.size(); ++i) {
@@ -110,7 +92,7 @@ DerivedSummary write_derived_series(const SourceStudy& src, std::span<const RgbI
             throw Error(Errc::Internal, file.string() + ": image size does not match its pixels");
         std::string content(im.rgb.begin(), im.rgb.end());
         const std::string sop_uid =
-            hash_uid(base + "sc " + std::to_string(i) + "\n" + im.comment + "\n" + content);
+            uid_from_hash(base + "sc " + std::to_string(i) + "\n" + im.comment + "\n" + content);
         DcmFileFormat ff;
         DcmDataset& ds = *ff.getDataset();
         put_common(ds, src, o, UID_SecondaryCaptureImageStorage, sop_uid, file);
@@ -156,10 +138,11 @@ DerivedSummary write_derived_series(const SourceStudy& src, std::span<const RgbI
         if (bytes.empty()) throw Error(Errc::WriteFailed, pdf.string() + ": the PDF is empty");
         const std::string name = number_name("DOC", 1);
         const fs::path file = dir / name;
-        out.pdf_series_uid = hash_uid(base + "pdf-series");
+        out.pdf_series_uid = uid_from_hash(base + "pdf-series");
         DcmFileFormat ff;
         DcmDataset& ds = *ff.getDataset();
-        put_common(ds, src, o, UID_EncapsulatedPDFStorage, hash_uid(base + "pdf\n" + bytes), file);
+        put_common(ds, src, o, UID_EncapsulatedPDFStorage, uid_from_hash(base + "pdf\n" + bytes),
+                   file);
         // Encapsulated Document Series (C.24.1)
         put(ds, DCM_Modality, "DOC", file);
         put(ds, DCM_SeriesInstanceUID, out.pdf_series_uid, file);
