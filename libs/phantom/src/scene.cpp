@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include <planecast/core/error.hpp>
+#include <planecast/core/json_reader.hpp>
 #include <planecast/phantom/scene.hpp>
 
 namespace planecast::phantom {
@@ -23,99 +24,26 @@ constexpr std::int64_t kMaxSlices = 20000;      // files per series
 constexpr std::int64_t kMaxRowsColumns = 8192;  // DICOM allows 65535; beyond this is absurd
 
 // A JSON object being read, with its key path for messages ("acquisition.padding").
-class Node {
-public:
-    Node(const json& j, std::string path, const std::string& what)
-        : m_j(j), m_path(std::move(path)), m_what(what) {
-        if (!m_j.is_object()) fail(label("") + "must be an object");
-    }
+using Node = core::JsonReader<json>;
 
-    [[noreturn]] void fail(const std::string& message) const {
-        throw Error(Errc::BadInput, m_what + ": " + message);
+// An array of distinct slice indices in [0, limit), sorted; empty when absent.
+std::vector<int> indices(const Node& n, std::string_view key, std::int64_t limit) {
+    if (!n.has(key)) return {};
+    const json& v = n.raw(key);
+    if (!v.is_array()) n.fail(n.label(key) + "must be an array of slice indices");
+    std::set<std::int64_t> seen;
+    std::vector<int> out;
+    for (const json& e : v) {
+        if (!e.is_number_integer() || e.get<std::int64_t>() < 0 || e.get<std::int64_t>() >= limit)
+            n.fail(n.label(key) + "must hold slice indices in [0, " + std::to_string(limit) + ")");
+        if (!seen.insert(e.get<std::int64_t>()).second)
+            n.fail(n.label(key) + "lists slice " + std::to_string(e.get<std::int64_t>()) +
+                   " twice");
+        out.push_back(static_cast<int>(e.get<std::int64_t>()));
     }
-    std::string key_path(std::string_view key) const {
-        return m_path.empty() ? std::string(key) : m_path + "." + std::string(key);
-    }
-    std::string label(std::string_view key) const {
-        const std::string p = key.empty() ? m_path : key_path(key);
-        return p.empty() ? std::string("the scene ") : "\"" + p + "\" ";
-    }
-    // Every key must be one the format defines.
-    void allow(std::initializer_list<std::string_view> keys) const {
-        for (const auto& item : m_j.items())
-            if (std::find(keys.begin(), keys.end(), item.key()) == keys.end())
-                fail("unknown key \"" + key_path(item.key()) + "\"");
-    }
-    const std::string& what() const noexcept { return m_what; }
-    bool has(std::string_view key) const { return m_j.contains(key); }
-    Node child(std::string_view key) const {
-        return Node(m_j.at(std::string(key)), key_path(key), m_what);
-    }
-
-    double number(std::string_view key, double fallback) const {
-        if (!has(key)) return fallback;
-        const json& v = m_j.at(std::string(key));
-        if (!v.is_number()) fail(label(key) + "must be a number");
-        const double d = v.get<double>();
-        if (!std::isfinite(d)) fail(label(key) + "must be finite");
-        return d;
-    }
-    std::int64_t integer(std::string_view key, std::int64_t fallback) const {
-        if (!has(key)) return fallback;
-        const json& v = m_j.at(std::string(key));
-        if (!v.is_number_integer()) fail(label(key) + "must be an integer");
-        return v.get<std::int64_t>();
-    }
-    bool boolean(std::string_view key, bool fallback) const {
-        if (!has(key)) return fallback;
-        const json& v = m_j.at(std::string(key));
-        if (!v.is_boolean()) fail(label(key) + "must be true or false");
-        return v.get<bool>();
-    }
-    std::string string(std::string_view key, std::string fallback) const {
-        if (!has(key)) return fallback;
-        const json& v = m_j.at(std::string(key));
-        if (!v.is_string()) fail(label(key) + "must be a string");
-        return v.get<std::string>();
-    }
-    std::vector<double> numbers(std::string_view key, std::size_t count) const {
-        if (!has(key)) return {};
-        const json& v = m_j.at(std::string(key));
-        const std::string expect =
-            count ? "an array of " + std::to_string(count) + " numbers" : "an array of numbers";
-        if (!v.is_array() || (count && v.size() != count)) fail(label(key) + "must be " + expect);
-        std::vector<double> out;
-        for (const json& e : v) {
-            if (!e.is_number() || !std::isfinite(e.get<double>()))
-                fail(label(key) + "must be " + expect);
-            out.push_back(e.get<double>());
-        }
-        return out;
-    }
-    std::vector<int> indices(std::string_view key, std::int64_t limit) const {
-        if (!has(key)) return {};
-        const json& v = m_j.at(std::string(key));
-        if (!v.is_array()) fail(label(key) + "must be an array of slice indices");
-        std::set<std::int64_t> seen;
-        std::vector<int> out;
-        for (const json& e : v) {
-            if (!e.is_number_integer() || e.get<std::int64_t>() < 0 ||
-                e.get<std::int64_t>() >= limit)
-                fail(label(key) + "must hold slice indices in [0, " + std::to_string(limit) + ")");
-            if (!seen.insert(e.get<std::int64_t>()).second)
-                fail(label(key) + "lists slice " + std::to_string(e.get<std::int64_t>()) +
-                     " twice");
-            out.push_back(static_cast<int>(e.get<std::int64_t>()));
-        }
-        std::sort(out.begin(), out.end());
-        return out;
-    }
-
-private:
-    const json& m_j;
-    std::string m_path;
-    const std::string& m_what;
-};
+    std::sort(out.begin(), out.end());
+    return out;
+}
 
 std::optional<TransferSyntax> parse_syntax(std::string_view s) {
     for (auto t :
@@ -251,8 +179,8 @@ Scene parse_scene(std::string_view json_text, const std::string& what, std::stri
                 if (!(acq.slice_offsets_mm[k] > acq.slice_offsets_mm[k - 1]))
                     a.fail("\"acquisition.slice_offsets_mm\" must increase strictly");
         }
-        acq.missing_slices = a.indices("missing_slices", n);
-        acq.duplicate_slices = a.indices("duplicate_slices", n);
+        acq.missing_slices = indices(a, "missing_slices", n);
+        acq.duplicate_slices = indices(a, "duplicate_slices", n);
         if (static_cast<std::int64_t>(acq.missing_slices.size()) >= n)
             a.fail("\"acquisition.missing_slices\" leaves no slice");
         const std::string order = a.string("file_order", "natural");

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include <planecast/core/error.hpp>
+#include <planecast/core/json_reader.hpp>
 #include <planecast/scene/scene.hpp>
 
 namespace planecast::scene {
@@ -17,85 +18,7 @@ namespace {
 using nlohmann::json;
 
 // A JSON object being read, with its key path for messages ("effects.clip.box").
-class Node {
-public:
-    Node(const json& j, std::string path, std::string_view source)
-        : m_j(j), m_path(std::move(path)), m_source(source) {
-        if (!m_j.is_object()) fail(label("") + "must be an object");
-    }
-    [[noreturn]] void fail(const std::string& message) const {
-        throw Error(Errc::BadInput, std::string(m_source) + ": " + message);
-    }
-    std::string key_path(std::string_view key) const {
-        return m_path.empty() ? std::string(key) : m_path + "." + std::string(key);
-    }
-    std::string label(std::string_view key) const {
-        const std::string p = key.empty() ? m_path : key_path(key);
-        return p.empty() ? std::string("the scene ") : "\"" + p + "\" ";
-    }
-    void allow(std::initializer_list<std::string_view> keys) const {
-        for (const auto& item : m_j.items())
-            if (std::find(keys.begin(), keys.end(), item.key()) == keys.end())
-                fail("unknown key \"" + key_path(item.key()) + "\"");
-    }
-    bool has(std::string_view key) const { return m_j.contains(key); }
-    const json& raw(std::string_view key) const { return m_j.at(std::string(key)); }
-    Node child(std::string_view key) const { return Node(raw(key), key_path(key), m_source); }
-    /// Element i of this object's "planes" array (for clip planes).
-    Node child_at(const json& element, std::size_t i) const {
-        return Node(element, key_path("planes") + "[" + std::to_string(i) + "]", m_source);
-    }
-
-    double number(std::string_view key, double fallback) const {
-        if (!has(key)) return fallback;
-        const json& v = raw(key);
-        if (!v.is_number()) fail(label(key) + "must be a number");
-        const double d = v.get<double>();
-        if (!std::isfinite(d)) fail(label(key) + "must be finite");
-        return d;
-    }
-    std::int64_t integer(std::string_view key, std::int64_t fallback) const {
-        if (!has(key)) return fallback;
-        const json& v = raw(key);
-        if (!v.is_number_integer()) fail(label(key) + "must be an integer");
-        return v.get<std::int64_t>();
-    }
-    bool boolean(std::string_view key, bool fallback) const {
-        if (!has(key)) return fallback;
-        if (!raw(key).is_boolean()) fail(label(key) + "must be true or false");
-        return raw(key).get<bool>();
-    }
-    std::string string(std::string_view key, const std::string& fallback) const {
-        if (!has(key)) return fallback;
-        if (!raw(key).is_string()) fail(label(key) + "must be a string");
-        return raw(key).get<std::string>();
-    }
-    core::Vec3 vec3(std::string_view key, core::Vec3 fallback) const {
-        if (!has(key)) return fallback;
-        const json& v = raw(key);
-        if (!v.is_array() || v.size() != 3) fail(label(key) + "must be an array of 3 numbers");
-        core::Vec3 out;
-        for (int a = 0; a < 3; ++a) {
-            if (!v[a].is_number() || !std::isfinite(v[a].get<double>()))
-                fail(label(key) + "must be an array of 3 finite numbers");
-            out[a] = v[a].get<double>();
-        }
-        return out;
-    }
-    template <class T, class Parse>
-    T choice(std::string_view key, T fallback, Parse parse, const char* allowed) const {
-        if (!has(key)) return fallback;
-        const std::string s = string(key, "");
-        const auto v = parse(s);
-        if (!v) fail(label(key) + "has unknown value \"" + s + "\" (allowed: " + allowed + ")");
-        return *v;
-    }
-
-private:
-    const json& m_j;
-    std::string m_path;
-    std::string_view m_source;
-};
+using Node = core::JsonReader<json>;
 
 // Line and column (1-based) of a byte offset, for parse errors.
 std::pair<std::size_t, std::size_t> line_column(std::string_view text, std::size_t byte) {
@@ -235,7 +158,7 @@ void parse_effects(const Node& n, Scene& sc) {
             if (!arr.is_array()) n.fail("\"effects.clip.planes\" must be an array");
             for (std::size_t i = 0; i < arr.size(); ++i) {
                 if (!arr[i].is_object()) n.fail("\"effects.clip.planes\" entries must be objects");
-                const Node p = n.child("clip").child_at(arr[i], i);
+                const Node p = n.child("clip").child_at("planes", i);
                 p.allow({"point", "normal"});
                 if (!p.has("point") || !p.has("normal"))
                     n.fail("\"effects.clip.planes[" + std::to_string(i) +
@@ -266,7 +189,7 @@ Scene parse_scene(std::string_view text, std::string_view source,
     } catch (const json::exception& e) {  // e.g. out_of_range.406: a number beyond double
         throw Error(Errc::BadInput, std::string(source) + ": malformed JSON (" + e.what() + ")");
     }
-    const Node n(j, "", source);
+    const Node n(j, "", std::string(source));
     n.allow({"volume", "camera", "image", "transfer_function", "classification", "sampler",
              "plane_interp", "plane_family", "plane_stride", "step", "mode", "effects", "threads"});
     Scene sc;
