@@ -13,6 +13,7 @@
 
 #include <planecast/bench/sweep.hpp>
 #include <planecast/core/error.hpp>
+#include <planecast/core/statistics.hpp>
 #include <planecast/dicom/report_json.hpp>
 #include <planecast/dicom/series.hpp>
 #include <planecast/imageio/image.hpp>
@@ -271,9 +272,7 @@ py::tuple render(std::shared_ptr<PyVolume> vol, const std::string& text, const s
             res = renderer.render(cam, sc.tf, s);
             times.push_back(res.seconds);
         }
-        std::vector<double> sorted = times;
-        std::sort(sorted.begin(), sorted.end());
-        median = sorted[sorted.size() / 2];
+        median = core::median(times);
         volume_bytes = v.bytes();
         extra_bytes = renderer.extra_bytes();
         nonfinite = renderer.nonfinite_replaced();

@@ -15,7 +15,9 @@
 #include <planecast/core/error.hpp>
 #include <planecast/core/parallel.hpp>
 #include <planecast/core/progress.hpp>
+#include <planecast/core/statistics.hpp>
 #include <planecast/imageio/image.hpp>
+#include <planecast/imageio/render_image.hpp>
 #include <planecast/scene/scene.hpp>
 #include <planecast/volume/volume_io.hpp>
 
@@ -166,12 +168,6 @@ FloatImage cached_render(render::Renderer& renderer, const render::Camera& camer
     return im;
 }
 
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 std::string stem_safe(std::string s) {
     for (char& ch : s)
         if (ch == '/' || ch == ' ') ch = '-';
@@ -267,21 +263,8 @@ std::vector<SpeedupTable> speedup_tables(const SweepConfig& c, const std::vector
 }
 
 void write_png(const fs::path& p, const FloatImage& im) {
-    imageio::Image out = imageio::Image::make(im.width, im.height, 4, imageio::PixelType::U8);
-    auto srgb = [](float v) {
-        const float x = std::clamp(v, 0.0f, 1.0f);
-        return x <= 0.0031308f ? 12.92f * x : 1.055f * std::pow(x, 1.0f / 2.4f) - 0.055f;
-    };
-    const std::size_t n = static_cast<std::size_t>(im.width) * im.height;
-    for (std::size_t i = 0; i < n; ++i) {
-        const float a = im.data[4 * i + 3], inv = a > 0.0f ? 1.0f / a : 0.0f;
-        for (int ch = 0; ch < 3; ++ch)
-            out.u8[4 * i + ch] =
-                static_cast<std::uint8_t>(std::lround(255.0f * srgb(im.data[4 * i + ch] * inv)));
-        out.u8[4 * i + 3] =
-            static_cast<std::uint8_t>(std::lround(255.0f * std::clamp(a, 0.f, 1.f)));
-    }
-    imageio::write_image(p, out);
+    imageio::write_image(
+        p, imageio::render_to_image(im.data, im.width, im.height, imageio::PixelType::U8));
 }
 
 // Heat maps an earlier run wrote (plots/heat-*.{png,svg,gp,f32}) for steps or curves this run
@@ -433,7 +416,7 @@ SweepResult run_sweep(const SweepConfig& config) {
             r = renderer.render(camera, sc.tf, s);
             times.push_back(r.seconds);
         }
-        p.seconds = {median(times), *std::min_element(times.begin(), times.end()),
+        p.seconds = {core::median(times), *std::min_element(times.begin(), times.end()),
                      *std::max_element(times.begin(), times.end())};
         p.samples = r.samples;
         p.threads_used = r.threads;

@@ -224,43 +224,24 @@ void quiet_dcmtk_log() {
     std::call_once(once, [] { OFLog::configure(OFLogger::FATAL_LOG_LEVEL); });
 }
 
-FileHeader read_file_header(const fs::path& file) {
-    const std::string name = file.string();
-    FileHeader h;
-    h.file = file;
+namespace {
 
-    // Parse (pixel data and other long values stay on disk: maxReadLength 4 KiB)
-    std::error_code ec;
-    const auto size = fs::file_size(file, ec);
-    if (ec) throw Error(Errc::InputMissing, name + ": cannot read (" + ec.message() + ")");
-    if (size == 0) throw Error(Errc::BadDicom, name + ": empty file (0 bytes), not DICOM");
-    quiet_dcmtk_log();
-    DcmFileFormat ff;
-    const OFCondition st =
-        ff.loadFile(name.c_str(), EXS_Unknown, EGL_noChange, 4096, ERM_autoDetect);
-    DcmDataset& ds = *ff.getDataset();
-    if (st.bad())  // a truncated file still names its series, so the series can report it
-        throw HeaderError(Errc::BadDicom, name + ": not readable as DICOM (" + st.text() + ")",
-                          get_string(ds, DCM_SeriesInstanceUID));
-    DcmMetaInfo& meta = *ff.getMetaInfo();
-
-    // Identity and classification
+// Identity and classification
+void read_identity(DcmDataset& ds, DcmMetaInfo& meta, FileHeader& h) {
     h.sop_class_uid = get_string(ds, DCM_SOPClassUID);
     if (h.sop_class_uid.empty()) h.sop_class_uid = get_string(meta, DCM_MediaStorageSOPClassUID);
-    const E_TransferSyntax xfer = ds.getOriginalXfer();
-    const DcmXfer xf(xfer);
+    const DcmXfer xf(ds.getOriginalXfer());
     h.transfer_syntax_uid = get_string(meta, DCM_TransferSyntaxUID);
     if (h.transfer_syntax_uid.empty()) h.transfer_syntax_uid = xf.getXferID();
     h.transfer_syntax_name = xf.getXferName();
     h.series_uid = get_string(ds, DCM_SeriesInstanceUID);
     h.study_uid = get_string(ds, DCM_StudyInstanceUID);
     h.sop_class_name = sop_class_name(h.sop_class_uid);
-    const bool has_pixels = ds.tagExists(DCM_PixelData);
-    if (h.sop_class_uid.empty() && !has_pixels && !ds.tagExists(DCM_Rows))
-        throw Error(Errc::BadDicom, name + ": not DICOM (no SOPClassUID, no image tags)");
+}
 
-    // Metadata (de-identified by construction: only these tags are read)
-    // Every text value to UTF-8 per SpecificCharacterSet before it reaches any output
+// Metadata (de-identified by construction: only these tags are read)
+// Every text value to UTF-8 per SpecificCharacterSet before it reaches any output
+void read_metadata(DcmDataset& ds, FileHeader& h) {
     SeriesMetadata& m = h.meta;
     TextToUtf8 text(get_string(ds, DCM_SpecificCharacterSet));
     m.modality = text(get_string(ds, DCM_Modality));
@@ -279,37 +260,45 @@ FileHeader read_file_header(const fs::path& file) {
     m.window_centers = get_doubles(ds, DCM_WindowCenter);
     m.window_widths = get_doubles(ds, DCM_WindowWidth);
     m.transfer_syntaxes = {h.transfer_syntax_uid};
+}
 
-    // Encapsulated documents are listed as a series of their own; other non-images skipped
+// Encapsulated documents are listed as a series of their own; other non-images skipped.
+// True when the file is one of them (h.skip says which).
+bool classify_non_image(FileHeader& h, bool has_pixels) {
     if (starts_with(h.sop_class_uid, kEncapsulatedDocument)) {
         h.skip = SkipKind::Document;
         h.skip_reason = short_class_name(h.sop_class_name) + " document, not an image volume";
-        return h;
+        return true;
     }
     if (auto what = non_image_class(h.sop_class_uid)) {
         h.skip = SkipKind::NonImage;
         h.skip_reason = "non-image object: " + *what;
-        return h;
+        return true;
     }
     if (!has_pixels) {
         h.skip = SkipKind::NonImage;
         h.skip_reason = "no PixelData (not an image)";
-        return h;
+        return true;
     }
+    return false;
+}
 
-    const auto fail = [&h](Errc code, const std::string& msg) {
-        throw HeaderError(code, msg, h.series_uid);
-    };
+[[noreturn]] void fail(const FileHeader& h, Errc code, const std::string& msg) {
+    throw HeaderError(code, msg, h.series_uid);
+}
 
-    // Pixel layout
+// Pixel layout, refusing absurd sizes before anything allocates (SPEC §10). True when the
+// image is colour (listed, never imported: h.skip is Colour).
+bool read_pixel_layout(DcmDataset& ds, FileHeader& h, const std::string& name) {
+    SeriesMetadata& m = h.meta;
     const auto rows = get_int(ds, DCM_Rows);
     const auto cols = get_int(ds, DCM_Columns);
     if (!rows || !cols || *rows <= 0 || *cols <= 0)
-        fail(Errc::BadDicom, name + ": missing or zero Rows/Columns");
+        fail(h, Errc::BadDicom, name + ": missing or zero Rows/Columns");
     h.rows = *rows;
     h.columns = *cols;
     if (auto f = get_int(ds, DCM_NumberOfFrames)) h.frames = *f;
-    if (h.frames < 1) fail(Errc::BadDicom, name + ": NumberOfFrames < 1");
+    if (h.frames < 1) fail(h, Errc::BadDicom, name + ": NumberOfFrames < 1");
     h.samples_per_pixel = static_cast<int>(get_int(ds, DCM_SamplesPerPixel).value_or(1));
     h.bits_allocated = static_cast<int>(get_int(ds, DCM_BitsAllocated).value_or(16));
     h.bits_stored = static_cast<int>(get_int(ds, DCM_BitsStored).value_or(h.bits_allocated));
@@ -319,77 +308,86 @@ FileHeader read_file_header(const fs::path& file) {
     m.bits_stored = h.bits_stored;
     m.pixel_representation = h.pixel_representation;
 
-    // Refuse absurd sizes before anything allocates (SPEC §10)
     const long double voxels = static_cast<long double>(h.rows) * h.columns * h.frames;
     if (voxels > static_cast<long double>(core::kMaxVoxels))
-        fail(Errc::LimitExceeded, name + ": " + std::to_string(h.rows) + " x " +
-                                      std::to_string(h.columns) + " x " + std::to_string(h.frames) +
-                                      " frames exceeds the limit of " +
-                                      std::to_string(core::kMaxVoxels) + " voxels");
+        fail(h, Errc::LimitExceeded,
+             name + ": " + std::to_string(h.rows) + " x " + std::to_string(h.columns) + " x " +
+                 std::to_string(h.frames) + " frames exceeds the limit of " +
+                 std::to_string(core::kMaxVoxels) + " voxels");
     // Per-frame records are allocated per frame: bound them too
     constexpr std::int64_t kMaxFrames = std::int64_t{1} << 18;
     if (h.frames > kMaxFrames)
-        fail(Errc::LimitExceeded, name + ": NumberOfFrames " + std::to_string(h.frames) +
-                                      " exceeds the limit of " + std::to_string(kMaxFrames));
+        fail(h, Errc::LimitExceeded,
+             name + ": NumberOfFrames " + std::to_string(h.frames) + " exceeds the limit of " +
+                 std::to_string(kMaxFrames));
     if (h.samples_per_pixel != 1) {
         h.skip = SkipKind::Colour;
         h.skip_reason = "colour " + short_class_name(h.sop_class_name) + " image (" +
                         (m.photometric.empty() ? std::string("no photometric") : m.photometric) +
                         ", SamplesPerPixel " + std::to_string(h.samples_per_pixel) +
                         "), not a scalar volume";
-        return h;
+        return true;
     }
     if (h.bits_allocated != 8 && h.bits_allocated != 16)
-        fail(Errc::Unsupported, name + ": BitsAllocated " + std::to_string(h.bits_allocated) +
-                                    " not supported (8 or 16)");
+        fail(h, Errc::Unsupported,
+             name + ": BitsAllocated " + std::to_string(h.bits_allocated) +
+                 " not supported (8 or 16)");
     if (h.bits_stored < 1 || h.bits_stored > h.bits_allocated || h.high_bit < h.bits_stored - 1 ||
         h.high_bit >= h.bits_allocated)
-        fail(Errc::BadDicom, name + ": inconsistent BitsStored/HighBit/BitsAllocated");
+        fail(h, Errc::BadDicom, name + ": inconsistent BitsStored/HighBit/BitsAllocated");
 
     // Native pixel data must hold Rows × Columns × frames samples
-    if (!xf.isEncapsulated()) {
+    if (!DcmXfer(ds.getOriginalXfer()).isEncapsulated()) {
         DcmElement* pd = nullptr;
         if (ds.findAndGetElement(DCM_PixelData, pd).good() && pd) {
             const auto need = static_cast<std::uint64_t>(voxels) * (h.bits_allocated / 8);
             const std::uint64_t have = pd->getLength();
             if (have < need)
-                fail(Errc::BadDicom, name + ": PixelData has " + std::to_string(have) + " bytes, " +
-                                         std::to_string(need) +
-                                         " needed for Rows x Columns x frames");
+                fail(h, Errc::BadDicom,
+                     name + ": PixelData has " + std::to_string(have) + " bytes, " +
+                         std::to_string(need) + " needed for Rows x Columns x frames");
         }
     }
+    return false;
+}
+
+// Padding, slice spacing and tilt tags; localizer / scout (SPEC §3): ImageType value 3 LOCALIZER
+void read_acquisition(DcmDataset& ds, FileHeader& h) {
+    SeriesMetadata& m = h.meta;
     if (auto pad = get_int(ds, DCM_PixelPaddingValue)) h.pixel_padding = *pad;
     if (h.pixel_padding) m.pixel_padding_value = static_cast<double>(*h.pixel_padding);
     if (auto lim = get_int(ds, DCM_PixelPaddingRangeLimit); lim && h.pixel_padding)
         m.pixel_padding_range_limit = static_cast<double>(*lim);
     h.spacing_between_slices = get_double(ds, DCM_SpacingBetweenSlices);
     h.gantry_tilt_deg = get_double(ds, DCM_GantryDetectorTilt);
-
-    // Localizer / scout (SPEC §3): ImageType value 3 LOCALIZER
     if (m.image_type.find("LOCALIZER") != std::string::npos) {
         h.skip = SkipKind::Localizer;
         h.skip_reason = "localizer (ImageType " + m.image_type + ")";
     }
+}
 
-    // Siemens mosaic: count of tiles from the CSA image header, else (0019,100A)
-    h.mosaic = m.image_type.find("MOSAIC") != std::string::npos;
-    if (h.mosaic) {
-        const Uint8* csa = nullptr;
-        unsigned long csa_len = 0;
-        if (ds.findAndGetUint8Array(DcmTagKey(0x0029, 0x1010), csa, &csa_len).good() && csa) {
-            const auto nv_mosaic = csa_values(csa, csa_len, "NumberOfImagesInMosaic", 1);
-            if (!nv_mosaic.empty()) h.mosaic_images = std::atoi(nv_mosaic[0].c_str());
-            const auto nv = csa_values(csa, csa_len, "SliceNormalVector", 3);
-            if (nv.size() == 3)
-                h.csa_slice_normal = core::Vec3{std::atof(nv[0].c_str()), std::atof(nv[1].c_str()),
-                                                std::atof(nv[2].c_str())};
-        }
-        if (h.mosaic_images <= 0)
-            if (auto n = get_int(ds, DcmTagKey(0x0019, 0x100a))) h.mosaic_images = *n;
-        if (h.mosaic_images > 4096) h.mosaic_images = 0;  // implausible: reported as unsupported
+// Siemens mosaic: count of tiles from the CSA image header, else (0019,100A)
+void read_mosaic(DcmDataset& ds, FileHeader& h) {
+    h.mosaic = h.meta.image_type.find("MOSAIC") != std::string::npos;
+    if (!h.mosaic) return;
+    const Uint8* csa = nullptr;
+    unsigned long csa_len = 0;
+    if (ds.findAndGetUint8Array(DcmTagKey(0x0029, 0x1010), csa, &csa_len).good() && csa) {
+        const auto nv_mosaic = csa_values(csa, csa_len, "NumberOfImagesInMosaic", 1);
+        if (!nv_mosaic.empty()) h.mosaic_images = std::atoi(nv_mosaic[0].c_str());
+        const auto nv = csa_values(csa, csa_len, "SliceNormalVector", 3);
+        if (nv.size() == 3)
+            h.csa_slice_normal = core::Vec3{std::atof(nv[0].c_str()), std::atof(nv[1].c_str()),
+                                            std::atof(nv[2].c_str())};
     }
+    if (h.mosaic_images <= 0)
+        if (auto n = get_int(ds, DcmTagKey(0x0019, 0x100a))) h.mosaic_images = *n;
+    if (h.mosaic_images > 4096) h.mosaic_images = 0;  // implausible: reported as unsupported
+}
 
-    // Per-frame geometry: classic tags, then shared groups, then per-frame groups
+// Per-frame geometry: classic tags, then shared groups, then per-frame groups
+void read_frame_geometry(DcmDataset& ds, FileHeader& h) {
+    SeriesMetadata& m = h.meta;
     FrameHeader base;
     if (auto a = get_array<3>(ds, DCM_ImagePositionPatient))
         base.position = core::Vec3{(*a)[0], (*a)[1], (*a)[2]};
@@ -431,6 +429,39 @@ FileHeader read_file_header(const fs::path& file) {
     m.rescale_slope = h.frame_headers.front().slope;
     m.rescale_intercept = h.frame_headers.front().intercept;
     m.frame_type = h.frame_headers.front().frame_type;
+}
+
+}  // namespace
+
+FileHeader read_file_header(const fs::path& file) {
+    const std::string name = file.string();
+    FileHeader h;
+    h.file = file;
+
+    // Parse (pixel data and other long values stay on disk: maxReadLength 4 KiB)
+    std::error_code ec;
+    const auto size = fs::file_size(file, ec);
+    if (ec) throw Error(Errc::InputMissing, name + ": cannot read (" + ec.message() + ")");
+    if (size == 0) throw Error(Errc::BadDicom, name + ": empty file (0 bytes), not DICOM");
+    quiet_dcmtk_log();
+    DcmFileFormat ff;
+    const OFCondition st =
+        ff.loadFile(name.c_str(), EXS_Unknown, EGL_noChange, 4096, ERM_autoDetect);
+    DcmDataset& ds = *ff.getDataset();
+    if (st.bad())  // a truncated file still names its series, so the series can report it
+        throw HeaderError(Errc::BadDicom, name + ": not readable as DICOM (" + st.text() + ")",
+                          get_string(ds, DCM_SeriesInstanceUID));
+
+    read_identity(ds, *ff.getMetaInfo(), h);
+    const bool has_pixels = ds.tagExists(DCM_PixelData);
+    if (h.sop_class_uid.empty() && !has_pixels && !ds.tagExists(DCM_Rows))
+        throw Error(Errc::BadDicom, name + ": not DICOM (no SOPClassUID, no image tags)");
+    read_metadata(ds, h);
+    if (classify_non_image(h, has_pixels)) return h;
+    if (read_pixel_layout(ds, h, name)) return h;
+    read_acquisition(ds, h);
+    read_mosaic(ds, h);
+    read_frame_geometry(ds, h);
     return h;
 }
 

@@ -12,6 +12,7 @@
 #include <sys/stat.h>
 
 #include <planecast/core/parallel.hpp>
+#include <planecast/core/statistics.hpp>
 
 namespace planecast::dicom {
 namespace {
@@ -111,12 +112,6 @@ bool same_stack(const Item& a, const Item& b) {
     const auto& sa = *a.fh.pixel_spacing;
     const auto& sb = *b.fh.pixel_spacing;
     return near(sa[0], sb[0], 1e-4 * sa[0]) && near(sa[1], sb[1], 1e-4 * sa[1]);
-}
-
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 void merge_meta(SeriesMetadata& into, const SeriesMetadata& m) {
@@ -255,7 +250,7 @@ SeriesInfo build_series(const std::vector<Item>& items) {
             along.push_back(core::dot(d, n));
             length.push_back(core::norm(d));
         }
-        const double med = median(along);
+        const double med = core::median(along);
         bool irregular = false;
         for (std::size_t k = 0; k < along.size(); ++k) {
             if (std::abs(along[k] - med) <= 0.01 * med) continue;
@@ -277,7 +272,7 @@ SeriesInfo build_series(const std::vector<Item>& items) {
             }
         }
         const Vec3 span = s.slices.back().position - s.slices.front().position;
-        step = irregular ? core::normalized(span) * median(length)
+        step = irregular ? core::normalized(span) * core::median(length)
                          : span / static_cast<double>(count - 1);
         // Every slice on the line through the first and last (the k axis of the volume):
         // beyond half a pixel (stack_from_positions' rule) the stack cannot be represented
@@ -473,24 +468,30 @@ std::string orientation_label(const Vec3& row_cosine, const Vec3& column_cosine)
 }
 
 namespace detail {
+namespace {
 
-std::vector<SeriesInfo> assemble_series(std::vector<FileHeader> headers, ScanReport& report) {
-    // Usable images by bucket (UID + series number + frame type); skipped files noted
+// Usable images by bucket (UID + series number + frame type), colour images and documents by
+// (kind, SeriesInstanceUID, SOP class), both in first-seen order
+struct Sorted {
     std::map<std::string, std::vector<Item>> buckets;
     std::vector<std::string> order;
+    std::map<std::string, std::vector<const FileHeader*>> listed;
+    std::vector<std::string> listed_order;
+};
+
+// Usable images by bucket; skipped files noted
+Sorted sort_headers(const std::vector<FileHeader>& headers, ScanReport& report) {
+    Sorted out;
     auto bad = [&](const FileHeader& h, const std::string& why) {
         report.skipped.push_back(
             {h.file, h.file.string() + ": " + why, Errc::BadDicom, h.series_uid});
     };
-    // Colour images and documents by (kind, SeriesInstanceUID, SOP class), in first-seen order
-    std::map<std::string, std::vector<const FileHeader*>> listed;
-    std::vector<std::string> listed_order;
     for (const auto& h : headers) {
         if (h.skip == SkipKind::Colour || h.skip == SkipKind::Document) {
             const std::string key = std::to_string(static_cast<int>(h.skip)) + "|" + h.series_uid +
                                     "|" + h.sop_class_uid + "|" + h.skip_reason;
-            if (!listed.count(key)) listed_order.push_back(key);
-            listed[key].push_back(&h);
+            if (!out.listed.count(key)) out.listed_order.push_back(key);
+            out.listed[key].push_back(&h);
             continue;
         }
         if (h.skip != SkipKind::None) {
@@ -526,93 +527,94 @@ std::vector<SeriesInfo> assemble_series(std::vector<FileHeader> headers, ScanRep
                 }
             }
             const std::string key = bucket_key(it);
-            if (!buckets.count(key)) order.push_back(key);
-            buckets[key].push_back(std::move(it));
+            if (!out.buckets.count(key)) out.order.push_back(key);
+            out.buckets[key].push_back(std::move(it));
         }
     }
+    return out;
+}
 
-    // Split each bucket into compatible stacks; stray small stacks of another orientation are
-    // localizers (SPEC §3); other splits are mixed acquisitions.
-    std::vector<SeriesInfo> out;
-    std::map<std::string, int> per_uid;
-    std::vector<std::pair<std::string, std::size_t>> made;  // (uid, index in out)
-    for (const auto& key : order) {
-        auto& items = buckets[key];
-        if (!items.front().fh.position) {
-            // No geometry at all: unit spacing, identity orientation, explicitly warned
-            SeriesInfo s;
-            const FileHeader& h = *items.front().header;
-            s.meta = h.meta;
-            s.series_uid = h.series_uid;
-            s.study_uid = h.study_uid;
-            s.sop_class_name = h.sop_class_name;
-            s.rows = h.rows;
-            s.columns = h.columns;
-            s.files = 1;
-            for (const auto& it : items)
-                s.slices.push_back({h.file, it.frame, -1, Vec3{0, 0, static_cast<double>(it.frame)},
-                                    it.fh.slope, it.fh.intercept, it.fh.window_centers,
-                                    it.fh.window_widths, it.fh.philips_scale_slope});
-            s.geometry.extent = {h.columns, h.rows, static_cast<std::int64_t>(items.size())};
-            s.orientation = "unknown";
-            s.warnings.push_back({WarningKind::NoGeometry,
-                                  "no ImagePositionPatient/ImageOrientationPatient/PixelSpacing: "
-                                  "unit spacing, identity orientation, origin 0 assumed"});
-            made.emplace_back(s.series_uid, out.size());
-            out.push_back(std::move(s));
+// No geometry at all: unit spacing, identity orientation, explicitly warned
+SeriesInfo no_geometry_series(const std::vector<Item>& items) {
+    SeriesInfo s;
+    const FileHeader& h = *items.front().header;
+    s.meta = h.meta;
+    s.series_uid = h.series_uid;
+    s.study_uid = h.study_uid;
+    s.sop_class_name = h.sop_class_name;
+    s.rows = h.rows;
+    s.columns = h.columns;
+    s.files = 1;
+    for (const auto& it : items)
+        s.slices.push_back({h.file, it.frame, -1, Vec3{0, 0, static_cast<double>(it.frame)},
+                            it.fh.slope, it.fh.intercept, it.fh.window_centers, it.fh.window_widths,
+                            it.fh.philips_scale_slope});
+    s.geometry.extent = {h.columns, h.rows, static_cast<std::int64_t>(items.size())};
+    s.orientation = "unknown";
+    s.warnings.push_back({WarningKind::NoGeometry,
+                          "no ImagePositionPatient/ImageOrientationPatient/PixelSpacing: "
+                          "unit spacing, identity orientation, origin 0 assumed"});
+    return s;
+}
+
+// Splits one bucket into compatible stacks; stray small stacks of another orientation are
+// localizers (SPEC §3), noted and skipped; the other stacks become series.
+std::vector<std::vector<Item>> split_stacks(const std::vector<Item>& items, ScanReport& report) {
+    std::vector<std::vector<Item>> stacks;
+    for (const auto& it : items) {
+        auto found = std::find_if(stacks.begin(), stacks.end(),
+                                  [&](const auto& st) { return same_stack(st.front(), it); });
+        if (found == stacks.end())
+            stacks.push_back({it});
+        else
+            found->push_back(it);
+    }
+    std::size_t largest = 0, biggest = 0;
+    for (std::size_t n = 0; n < stacks.size(); ++n)
+        if (stacks[n].size() > largest) largest = stacks[n].size(), biggest = n;
+    // A localizer is a small stack whose *orientation* differs from the largest stack's;
+    // one that differs only in size or PixelSpacing is a mixed acquisition (docs/dicom.md)
+    auto same_orientation = [](const Item& a, const Item& b) {
+        for (int i = 0; i < 6; ++i)
+            if (!near((*a.fh.orientation)[i], (*b.fh.orientation)[i], 1e-3)) return false;
+        return true;
+    };
+    const Item big = stacks[biggest].front();  // before any stack is moved out
+    std::vector<std::vector<Item>> kept;
+    for (auto& st : stacks) {
+        if (stacks.size() > 1 && st.size() <= 2 && largest >= 3 &&
+            !same_orientation(st.front(), big)) {
+            for (const auto& it : st) {
+                report.skipped.push_back({it.header->file,
+                                          "localizer (orientation inconsistent with the stack)",
+                                          Errc::Unsupported});
+                report.notes.push_back(
+                    {WarningKind::LocalizerSkipped, it.header->file.filename().string() +
+                                                        ": skipped, orientation inconsistent with "
+                                                        "the stack"});
+            }
             continue;
         }
-        std::vector<std::vector<Item>> stacks;
-        for (auto& it : items) {
-            auto found = std::find_if(stacks.begin(), stacks.end(),
-                                      [&](const auto& st) { return same_stack(st.front(), it); });
-            if (found == stacks.end())
-                stacks.push_back({it});
-            else
-                found->push_back(it);
-        }
-        std::size_t largest = 0, biggest = 0;
-        for (std::size_t n = 0; n < stacks.size(); ++n)
-            if (stacks[n].size() > largest) largest = stacks[n].size(), biggest = n;
-        // A localizer is a small stack whose *orientation* differs from the largest stack's;
-        // one that differs only in size or PixelSpacing is a mixed acquisition (docs/dicom.md)
-        auto same_orientation = [](const Item& a, const Item& b) {
-            for (int i = 0; i < 6; ++i)
-                if (!near((*a.fh.orientation)[i], (*b.fh.orientation)[i], 1e-3)) return false;
-            return true;
-        };
-        for (auto& st : stacks) {
-            if (stacks.size() > 1 && st.size() <= 2 && largest >= 3 &&
-                !same_orientation(st.front(), stacks[biggest].front())) {
-                for (const auto& it : st) {
-                    report.skipped.push_back({it.header->file,
-                                              "localizer (orientation inconsistent with the stack)",
-                                              Errc::Unsupported});
-                    report.notes.push_back({WarningKind::LocalizerSkipped,
-                                            it.header->file.filename().string() +
-                                                ": skipped, orientation inconsistent with "
-                                                "the stack"});
-                }
-                continue;
-            }
-            made.emplace_back(st.front().header->series_uid, out.size());
-            out.push_back(build_series(st));
-        }
+        kept.push_back(std::move(st));
     }
+    return kept;
+}
 
-    // Mixed acquisitions: one SeriesInstanceUID became several series
-    for (const auto& [uid, idx] : made) ++per_uid[uid];
-    for (const auto& [uid, idx] : made) {
-        const int n = per_uid[uid];
+// Mixed acquisitions: one SeriesInstanceUID became several series (warned); then a
+// deterministic order and unique ids ("UID#1", "UID#2"...)
+void order_and_name(std::vector<SeriesInfo>& out) {
+    std::map<std::string, int> per_uid;
+    for (const auto& s : out) ++per_uid[s.series_uid];
+    for (auto& s : out) {
+        const int n = per_uid[s.series_uid];
         if (n > 1) {
-            out[idx].warnings.push_back(
+            s.warnings.push_back(
                 {WarningKind::MixedAcquisition,
                  "SeriesInstanceUID holds " + std::to_string(n) +
                      " acquisitions (split by series number, frame type, orientation or size)",
                  0.0, n, std::nullopt});
         }
     }
-    // Deterministic order and unique ids
     std::stable_sort(out.begin(), out.end(), [](const SeriesInfo& a, const SeriesInfo& b) {
         const int na = a.meta.series_number.value_or(0), nb = b.meta.series_number.value_or(0);
         if (na != nb) return na < nb;
@@ -625,10 +627,26 @@ std::vector<SeriesInfo> assemble_series(std::vector<FileHeader> headers, ScanRep
         const int k = seen[out[i].series_uid]++;
         if (per_uid[out[i].series_uid] > 1) out[i].series_uid += "#" + std::to_string(k + 1);
     }
+}
+
+}  // namespace
+
+std::vector<SeriesInfo> assemble_series(std::vector<FileHeader> headers, ScanReport& report) {
+    Sorted sorted = sort_headers(headers, report);
+    std::vector<SeriesInfo> out;
+    for (const auto& key : sorted.order) {
+        const auto& items = sorted.buckets[key];
+        if (!items.front().fh.position) {
+            out.push_back(no_geometry_series(items));
+            continue;
+        }
+        for (const auto& st : split_stacks(items, report)) out.push_back(build_series(st));
+    }
+    order_and_name(out);
 
     // Colour images and documents after every image stack (stack indices stay as they were)
     std::vector<SeriesInfo> extra;
-    for (const auto& key : listed_order) extra.push_back(listed_series(listed[key]));
+    for (const auto& key : sorted.listed_order) extra.push_back(listed_series(sorted.listed[key]));
     std::stable_sort(extra.begin(), extra.end(), [](const SeriesInfo& a, const SeriesInfo& b) {
         const int na = a.meta.series_number.value_or(0), nb = b.meta.series_number.value_or(0);
         if (na != nb) return na < nb;

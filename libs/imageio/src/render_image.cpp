@@ -8,14 +8,12 @@
 #include <planecast/imageio/render_image.hpp>
 
 namespace planecast::imageio {
-namespace {
 
-float srgb(float linear) {
+std::uint8_t srgb8(float linear) noexcept {
     const float c = std::clamp(linear, 0.0f, 1.0f);
-    return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+    const float s = c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+    return static_cast<std::uint8_t>(std::lround(255.0f * s));
 }
-
-}  // namespace
 
 Image render_to_image(std::span<const float> rgba, int width, int height, PixelType type) {
     if (type == PixelType::U16)
@@ -33,8 +31,7 @@ Image render_to_image(std::span<const float> rgba, int width, int height, PixelT
             continue;
         }
         const float a = p[3], inv = a > 0.0f ? 1.0f / a : 0.0f;
-        for (int c = 0; c < 3; ++c)
-            im.u8[4 * i + c] = static_cast<std::uint8_t>(std::lround(255.0f * srgb(p[c] * inv)));
+        for (int c = 0; c < 3; ++c) im.u8[4 * i + c] = srgb8(p[c] * inv);
         im.u8[4 * i + 3] =
             static_cast<std::uint8_t>(std::lround(255.0f * std::clamp(a, 0.0f, 1.0f)));
     }

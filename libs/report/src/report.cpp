@@ -17,6 +17,7 @@
 #include <planecast/dicom/derived.hpp>
 #include <planecast/dicom/series.hpp>
 #include <planecast/imageio/image.hpp>
+#include <planecast/imageio/render_image.hpp>
 #include <planecast/metrics/metrics.hpp>
 #include <planecast/render/render.hpp>
 #include <planecast/report/html.hpp>
@@ -109,19 +110,12 @@ imageio::Image grey_image(const window::GreyImage& g, int max_side) {
     return im;
 }
 
-float srgb(float v) {
-    const float x = std::clamp(v, 0.0f, 1.0f);
-    return x <= 0.0031308f ? 12.92f * x : 1.055f * std::pow(x, 1.0f / 2.4f) - 0.055f;
-}
-
 // Linear premultiplied RGBA (background composited, alpha 1) → 8-bit sRGB
 imageio::Image rgb_image(const render::RenderResult& r) {
     imageio::Image im = imageio::Image::make(r.width, r.height, 3, imageio::PixelType::U8);
     const std::size_t n = static_cast<std::size_t>(r.width) * r.height;
     for (std::size_t i = 0; i < n; ++i)
-        for (int c = 0; c < 3; ++c)
-            im.u8[3 * i + c] =
-                static_cast<std::uint8_t>(std::lround(255.0f * srgb(r.rgba[4 * i + c])));
+        for (int c = 0; c < 3; ++c) im.u8[3 * i + c] = imageio::srgb8(r.rgba[4 * i + c]);
     return im;
 }
 

@@ -2,11 +2,16 @@
 // premultiplied float RGBA buffer as the image planecast-render writes (and the Python module).
 #pragma once
 
+#include <cstdint>
 #include <span>
 
 #include <planecast/imageio/image.hpp>
 
 namespace planecast::imageio {
+
+/// A linear value (clamped to [0, 1]) encoded as 8-bit sRGB (IEC 61966-2-1 transfer function,
+/// rounded to nearest): the one encoding of every PNG planecast writes from a render.
+std::uint8_t srgb8(float linear) noexcept;
 
 /// `rgba` is width·height·4 linear premultiplied floats, top row first. PixelType::U8 gives
 /// un-premultiplied sRGB 8-bit RGBA (for PNG); PixelType::F32 a copy (premultiplied linear, EXR).
