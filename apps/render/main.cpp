@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0 — apps/render/main.cpp: planecast-render, a scene file to a
 // volume-rendered image. Flags override the scene; docs/render.md and docs/scene.md.
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -13,16 +12,13 @@
 #include <planecast/imageio/render_image.hpp>
 #include <planecast/render/render.hpp>
 #include <planecast/scene/overrides.hpp>
+#include <planecast/scene/render_stats.hpp>
 #include <planecast/scene/scene.hpp>
-
-namespace {
 
 using planecast::Errc;
 using planecast::Error;
 namespace fs = std::filesystem;
 namespace render = planecast::render;
-
-}  // namespace
 
 int main(int argc, char** argv) {
     CLI::App cli{"Render a gridded CT volume from a scene file (docs/render.md, docs/scene.md)",
@@ -57,11 +53,11 @@ int main(int argc, char** argv) {
         o.threads_given = cli.count("--threads") > 0;
         o.plane_stride_given = cli.count("--plane-stride") > 0;
         planecast::scene::apply_overrides(s, o);
-        auto bad = [](const std::string& m) { throw Error(Errc::Usage, m); };
         std::string ext = fs::path(out_path).extension().string();
         std::transform(ext.begin(), ext.end(), ext.begin(),
                        [](unsigned char c) { return std::tolower(c); });
-        if (ext != ".png" && ext != ".exr") bad(out_path + ": output must end in .png or .exr");
+        if (ext != ".png" && ext != ".exr")
+            throw Error(Errc::Usage, out_path + ": output must end in .png or .exr");
         planecast::core::check_output_paths({sp, sc.volume}, {{out_path, "--out"}});
         // Volume: a gridded volume file, or a DICOM folder imported and resampled on the fly
         const planecast::core::Volume vol =
@@ -76,9 +72,6 @@ int main(int argc, char** argv) {
             res = renderer.render(cam, sc.tf, s);
             times.push_back(res.seconds);
         }
-        std::vector<double> sorted = times;
-        std::sort(sorted.begin(), sorted.end());
-        const double median = sorted[sorted.size() / 2];
         planecast::imageio::Image im = planecast::imageio::render_to_image(
             res.rgba, res.width, res.height,
             ext == ".png" ? planecast::imageio::PixelType::U8 : planecast::imageio::PixelType::F32);
@@ -95,27 +88,10 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "planecast-render: note: %lld non-finite voxels replaced\n",
                          static_cast<long long>(renderer.nonfinite_replaced()));
         if (json) {
-            std::string all;
-            for (double t : times) all += (all.empty() ? "" : ", ") + std::to_string(t);
-            std::printf(
-                "{\"out\": \"%s\", \"sampler\": \"%s\", \"plane_interp\": \"%s\", "
-                "\"plane_family\": \"%s\", \"plane_stride\": %d, \"step\": %s, \"classification\": "
-                "\"%s\", "
-                "\"mode\": \"%s\", \"width\": %d, \"height\": %d, \"threads\": %d, "
-                "\"seconds\": %.6f, \"seconds_all\": [%s], \"prepare_seconds\": %.6f, "
-                "\"samples\": %lld, \"rays_hit\": %lld, \"samples_per_second\": %.6g, "
-                "\"samples_per_second_per_thread\": %.6g, \"volume_bytes\": %zu, "
-                "\"extra_bytes\": %zu, \"nonfinite_replaced\": %lld}\n",
-                out_path.c_str(), render::to_string(s.sampler), render::to_string(s.plane_interp),
-                render::to_string(s.plane_family), s.plane_stride,
-                s.step_crossings ? "\"crossings\""
-                : s.step_knots   ? "\"knots\""
-                                 : std::to_string(s.step_mm).c_str(),
-                render::to_string(s.classification), render::to_string(s.mode), s.width, s.height,
-                res.threads, median, all.c_str(), res.prepare_seconds,
-                static_cast<long long>(res.samples), static_cast<long long>(res.rays_hit),
-                res.samples / median, res.samples / median / res.threads, vol.bytes(),
-                renderer.extra_bytes(), static_cast<long long>(renderer.nonfinite_replaced()));
+            const planecast::scene::RenderStats st{out_path, times, vol.bytes(),
+                                                   renderer.extra_bytes(),
+                                                   renderer.nonfinite_replaced()};
+            std::printf("%s\n", planecast::scene::render_stats_json(st, s, res).c_str());
         }
         return 0;
     });

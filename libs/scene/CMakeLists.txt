@@ -1,6 +1,6 @@
 # planecast::scene — the render-scene JSON format, parsed strictly into render settings.
 planecast_add_module(scene
-  SOURCES src/scene.cpp src/volume_source.cpp src/overrides.cpp
+  SOURCES src/scene.cpp src/volume_source.cpp src/overrides.cpp src/render_stats.cpp
   DEPS planecast::render planecast::window planecast::core
   PRIVATE_DEPS nlohmann_json::nlohmann_json planecast::dicom planecast::volume
   TEST_SOURCES test/scene_test.cpp)

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0 — testing/render/render_app_slow_test.cpp: planecast-render
 // writes PNG and EXR with stats, identical images on 1 and 2 threads, and renders a DICOM folder.
 #include "render_app_fixture.hpp"
+#include <nlohmann/json.hpp>
 
 namespace planecast_render_app {
 namespace {
@@ -14,8 +15,9 @@ TEST_F(RenderApp, RendersPngAndExrWithStats) {
                   nullptr, &out),
               0);
     EXPECT_TRUE(fs::exists(dir / "a.png"));
-    EXPECT_NE(out.find("\"samples\""), std::string::npos) << out;
-    EXPECT_NE(out.find("\"sampler\": \"plane\""), std::string::npos) << out;
+    const auto stats = nlohmann::json::parse(out);
+    EXPECT_TRUE(stats.contains("samples")) << out;
+    EXPECT_EQ(stats.at("sampler"), "plane") << out;
     ASSERT_EQ(run("--scene " + (dir / "s.json").string() + " --out " + (dir / "a.exr").string() +
                   " --step crossings --sampler plane --plane-interp paper --plane-family fewest"),
               0);

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0 — testing/render/render_app_test.cpp: planecast-render on
 // bad input: one clear line, a non-zero exit, no partial image.
+#include <algorithm>
+
 #include "render_app_fixture.hpp"
+#include <nlohmann/json.hpp>
 
 namespace planecast_render_app {
 namespace {
@@ -39,6 +42,25 @@ TEST_F(RenderApp, NonPositiveStepIsRefused) {
         0);
     expect_one_line(err, "step");
     EXPECT_FALSE(fs::exists(dir / "x.png"));
+}
+
+TEST_F(RenderApp, JsonStatsEscapeAQuoteAndABackslashInTheOutputPath) {
+    // issue 13: the --json line is built by the JSON library, so an output path holding a quote
+    // and a backslash comes out as valid JSON, the same path when parsed back
+    write("s.json", scene());
+    const fs::path out = dir / "a\"b\\c.png";
+    std::string err, so;
+    ASSERT_EQ(run("--scene " + (dir / "s.json").string() + " --out '" + out.string() + "' --json",
+                  &err, &so),
+              0)
+        << err;
+    ASSERT_TRUE(fs::exists(out));
+    nlohmann::json j;
+    ASSERT_NO_THROW(j = nlohmann::json::parse(so)) << so;
+    EXPECT_EQ(j.at("out").get<std::string>(), out.string()) << so;
+    EXPECT_EQ(j.at("width").get<int>(), 48);
+    EXPECT_EQ(j.at("seconds_all").size(), 1u);
+    EXPECT_EQ(std::count(so.begin(), so.end(), '\n'), 1) << "one line: " << so;
 }
 
 TEST_F(RenderApp, ImageLargerThanTheLimitIsRefused) {

@@ -1,0 +1,26 @@
+// SPDX-License-Identifier: Apache-2.0 — planecast/scene/render_stats.hpp: the statistics of a
+// timed render as the one-line JSON planecast-render --json prints (docs/render.md).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <planecast/render/render.hpp>
+
+namespace planecast::scene {
+
+/// What the renders cost: `seconds_all` the timed renders (the median is "seconds"),
+/// `res` the last of them. Every string (the output path too) is escaped by the JSON library,
+/// invalid UTF-8 replaced by U+FFFD: the line is always valid JSON.
+struct RenderStats {
+    std::string out;
+    std::vector<double> seconds_all;
+    std::size_t volume_bytes = 0, extra_bytes = 0;
+    std::int64_t nonfinite_replaced = 0;
+};
+std::string render_stats_json(const RenderStats& stats, const render::RenderSettings& settings,
+                              const render::RenderResult& res);
+
+}  // namespace planecast::scene

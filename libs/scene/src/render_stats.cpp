@@ -1,0 +1,41 @@
+// SPDX-License-Identifier: Apache-2.0 — libs/scene/src/render_stats.cpp: planecast-render's
+// --json line, built with nlohmann_json (the keys in the documented order).
+#include <nlohmann/json.hpp>
+
+#include <planecast/core/statistics.hpp>
+#include <planecast/scene/render_stats.hpp>
+
+namespace planecast::scene {
+
+std::string render_stats_json(const RenderStats& st, const render::RenderSettings& s,
+                              const render::RenderResult& res) {
+    using json = nlohmann::ordered_json;
+    const double median = core::median(st.seconds_all);
+    json j{{"out", st.out},
+           {"sampler", render::to_string(s.sampler)},
+           {"plane_interp", render::to_string(s.plane_interp)},
+           {"plane_family", render::to_string(s.plane_family)},
+           {"plane_stride", s.plane_stride}};
+    j["step"] = s.step_crossings ? json("crossings")
+                : s.step_knots   ? json("knots")
+                                 : json(s.step_mm);
+    j.update(json{
+        {"classification", render::to_string(s.classification)},
+        {"mode", render::to_string(s.mode)},
+        {"width", s.width},
+        {"height", s.height},
+        {"threads", res.threads},
+        {"seconds", median},
+        {"seconds_all", st.seconds_all},
+        {"prepare_seconds", res.prepare_seconds},
+        {"samples", res.samples},
+        {"rays_hit", res.rays_hit},
+        {"samples_per_second", static_cast<double>(res.samples) / median},
+        {"samples_per_second_per_thread", static_cast<double>(res.samples) / median / res.threads},
+        {"volume_bytes", st.volume_bytes},
+        {"extra_bytes", st.extra_bytes},
+        {"nonfinite_replaced", st.nonfinite_replaced}});
+    return j.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+}  // namespace planecast::scene
