@@ -69,9 +69,8 @@ int main(int argc, char** argv) {
             planecast::volume::write_volume(t, imported.volume, offsets);
         });
         planecast::core::AtomicOutput::commit_all({&vol_out, &side_out});
-        for (const auto& w : imported.warnings)
-            std::fprintf(stderr, "planecast-import: warning: %s: %s\n", dicom::to_string(w.kind),
-                         w.message.c_str());
+        for (const auto& line : dicom::warning_lines(imported.warnings))
+            std::fprintf(stderr, "planecast-import: warning: %s\n", line.c_str());
         const bool nifti = out.size() > 4 && (out.compare(out.size() - 4, 4, ".nii") == 0 ||
                                               out.compare(out.size() - 3, 3, ".gz") == 0);
         if (nifti && !imported.volume.geometry().is_orthonormal(1e-6))

@@ -117,7 +117,7 @@ int main(int argc, char** argv) {
         planecast::app::write_temporary(
             vol_out, [&](const fs::path& t) { volume::write_volume(t, r.volume); });
         planecast::core::AtomicOutput::commit_all({&vol_out, side_out ? &*side_out : nullptr});
-        for (const auto& w : r.warnings)
+        for (const auto& w : volume::warning_lines(r.warnings, r.transform.gaps))
             std::fprintf(stderr, "planecast-resample: warning: %s\n", w.c_str());
         if (json) std::printf("%s\n", transform.c_str());
         return 0;

@@ -12,3 +12,16 @@ if(PLANECAST_BUILD_TESTS AND TARGET planecast-import AND TARGET planecast-scan)
     add_dependencies(planecast_dicom_app_tests planecast-window)
   endif()
 endif()
+# Repeated warnings grouped into one line (issue 13): a real series with six gaps, through
+# planecast-scan, -import and -resample as processes (slow: resamples a 512 x 512 stack).
+if(PLANECAST_BUILD_TESTS AND TARGET planecast-import AND TARGET planecast-scan
+   AND TARGET planecast-resample)
+  planecast_add_test(planecast_warning_groups_tests LABEL slow SOURCES warning_groups_test.cpp
+                     DEPS nlohmann_json::nlohmann_json)
+  target_compile_definitions(planecast_warning_groups_tests PRIVATE
+    PLANECAST_IMPORT_EXE="$<TARGET_FILE:planecast-import>"
+    PLANECAST_SCAN_EXE="$<TARGET_FILE:planecast-scan>"
+    PLANECAST_RESAMPLE_EXE="$<TARGET_FILE:planecast-resample>")
+  add_dependencies(planecast_warning_groups_tests planecast-import planecast-scan
+                   planecast-resample)
+endif()

@@ -164,8 +164,8 @@ std::string scan_table(const std::vector<SeriesInfo>& series, const ScanReport& 
         for (const auto& ts : s.meta.transfer_syntaxes) o << " " << ts;
         o << " |";
         if (s.warnings.empty()) o << " none";
-        for (std::size_t i = 0; i < s.warnings.size(); ++i)
-            o << (i ? "; " : " ") << to_string(s.warnings[i].kind) << ": " << s.warnings[i].message;
+        const std::vector<std::string> lines = warning_lines(s.warnings);
+        for (std::size_t i = 0; i < lines.size(); ++i) o << (i ? "; " : " ") << lines[i];
         o << "\n";
     };
     // Several studies: the rows grouped under one heading line per study (issue 11)

@@ -7,6 +7,7 @@
 
 #include "report_internal.hpp"
 
+#include <planecast/dicom/report_json.hpp>
 #include <planecast/report/html.hpp>
 
 #ifndef PLANECAST_REPORT_VERSION
@@ -109,11 +110,22 @@ string plain_warning(const dicom::Warning& w, const ReportData& d) {
     }
 }
 
+// One item per kind: repeated warnings (13 uneven steps) are one item with the count and the
+// range (dicom::warning_lines); report.json keeps every instance
 string warning_list(const std::vector<dicom::Warning>& ws, const ReportData& d) {
-    std::ostringstream o;
+    std::vector<const dicom::Warning*> firsts;  // the first of each kind, as warning_lines
     for (const auto& w : ws)
-        o << "<li><b>" << esc(dicom::to_string(w.kind)) << "</b>: " << esc(plain_warning(w, d))
-          << " <span class=\"detail\">(" << esc(w.message) << ")</span></li>";
+        if (std::none_of(firsts.begin(), firsts.end(),
+                         [&](const dicom::Warning* f) { return f->kind == w.kind; }))
+            firsts.push_back(&w);
+    const std::vector<string> lines = dicom::warning_lines(ws);
+    std::ostringstream o;
+    for (std::size_t i = 0; i < firsts.size(); ++i) {
+        const string kind = dicom::to_string(firsts[i]->kind);
+        const string detail = lines[i].substr(std::min(lines[i].size(), kind.size() + 2));
+        o << "<li><b>" << esc(kind) << "</b>: " << esc(plain_warning(*firsts[i], d))
+          << " <span class=\"detail\">(" << esc(detail) << ")</span></li>";
+    }
     return o.str();
 }
 
@@ -262,10 +274,21 @@ std::string build_html(const ReportData& d) {
               << volume::to_string(t.orientation) << ", outside " << num(t.pad_hu)
               << (d.unit.empty() ? string() : " " + d.unit) << ")</th></tr>"
               << geometry_rows(t.output);
-            for (const auto& g : t.gaps)
-                h << "<tr><th>gap</th><td>between slices " << g.after_slice << " and "
-                  << g.next_slice << ": " << num(g.gap_mm) << " mm (median " << num(g.median_mm)
+            if (t.gaps.size() == 1)
+                for (const auto& g : t.gaps)
+                    h << "<tr><th>gap</th><td>between slices " << g.after_slice << " and "
+                      << g.next_slice << ": " << num(g.gap_mm) << " mm (median " << num(g.median_mm)
+                      << " mm)</td></tr>";
+            if (t.gaps.size() > 1) {  // one row for all of them (issue 13)
+                const auto [lo, hi] = std::minmax_element(
+                    t.gaps.begin(), t.gaps.end(),
+                    [](const auto& a, const auto& b) { return a.gap_mm < b.gap_mm; });
+                h << "<tr><th>gaps</th><td>" << t.gaps.size() << " gaps of " << num(lo->gap_mm)
+                  << (hi->gap_mm != lo->gap_mm ? " to " + num(hi->gap_mm) : string())
+                  << " mm between slices " << t.gaps.front().after_slice << " and "
+                  << t.gaps.back().next_slice << " (median " << num(t.gaps.front().median_mm)
                   << " mm)</td></tr>";
+            }
         }
         h << "</table>";
         std::vector<dicom::Warning> all = s.warnings;
@@ -279,7 +302,7 @@ std::string build_html(const ReportData& d) {
             h << "<p>No warnings: regular spacing, no tilt, no missing or duplicate slices.</p>";
         } else {
             h << "<ul>" << warning_list(all, d);
-            for (const auto& w : d.resample_warnings)
+            for (const auto& w : volume::warning_lines(d.resample_warnings, d.resample.gaps))
                 h << "<li><b>resampling</b>: " << esc(w) << "</li>";
             h << "</ul>";
         }

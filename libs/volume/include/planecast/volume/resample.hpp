@@ -100,6 +100,12 @@ struct ResampleResult {
     std::vector<std::string> warnings;  ///< one line each, e.g. a named gap
 };
 
+/// The warnings for a person (issue 13): `warnings` (ResampleResult::warnings) with the gap
+/// lines, when `gaps` holds more than one, replaced by one line with the count and the range of
+/// gap sizes and slices (the JSON keeps every gap).
+std::vector<std::string> warning_lines(const std::vector<std::string>& warnings,
+                                       const std::vector<SliceGap>& gaps);
+
 /// The output grid resample() would allocate, without allocating. Throws Error{BadInput} for a
 /// bad stack (duplicate slice positions, offsets count ≠ extent), Error{Usage} for bad options,
 /// Error{LimitExceeded} beyond core::kMaxVoxels (2^31).
