@@ -6,7 +6,7 @@ planecast_add_module(render
           src/render_crossings.cpp src/render_knots.cpp
   DEPS planecast::core planecast::window
   TEST_SOURCES ${_render_tests}
-  TEST_DEPS planecast::phantom)
+  TEST_DEPS planecast::phantom planecast::testing)
 # Goldens and determinism must not depend on the compiler fusing multiply-adds (STYLE §3.2).
 target_compile_options(planecast_render PRIVATE -ffp-contract=off)
 if(PLANECAST_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)

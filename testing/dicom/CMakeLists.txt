@@ -2,7 +2,8 @@
 find_package(DCMTK REQUIRED CONFIG)  # imported targets are directory-scoped
 if(PLANECAST_BUILD_TESTS AND TARGET planecast-import AND TARGET planecast-scan)
   planecast_add_test(planecast_dicom_app_tests LABEL fast SOURCES import_app_test.cpp issue18_test.cpp
-                     DEPS planecast::dicom planecast::imageio DCMTK::dcmdata nlohmann_json::nlohmann_json)
+                     DEPS planecast::dicom planecast::imageio planecast::testing DCMTK::dcmdata
+                          nlohmann_json::nlohmann_json)
   target_include_directories(planecast_dicom_app_tests PRIVATE ${PROJECT_SOURCE_DIR}/libs/dicom/test)
   target_compile_definitions(planecast_dicom_app_tests PRIVATE
     PLANECAST_IMPORT_EXE="$<TARGET_FILE:planecast-import>"
@@ -17,11 +18,16 @@ endif()
 if(PLANECAST_BUILD_TESTS AND TARGET planecast-import AND TARGET planecast-scan
    AND TARGET planecast-resample)
   planecast_add_test(planecast_warning_groups_tests LABEL slow SOURCES warning_groups_test.cpp
-                     DEPS nlohmann_json::nlohmann_json)
+                     DEPS planecast::testing nlohmann_json::nlohmann_json)
   target_compile_definitions(planecast_warning_groups_tests PRIVATE
     PLANECAST_IMPORT_EXE="$<TARGET_FILE:planecast-import>"
     PLANECAST_SCAN_EXE="$<TARGET_FILE:planecast-scan>"
     PLANECAST_RESAMPLE_EXE="$<TARGET_FILE:planecast-resample>")
   add_dependencies(planecast_warning_groups_tests planecast-import planecast-scan
                    planecast-resample)
+  if(TARGET planecast-report)
+    target_compile_definitions(planecast_warning_groups_tests PRIVATE
+      PLANECAST_REPORT_EXE="$<TARGET_FILE:planecast-report>")
+    add_dependencies(planecast_warning_groups_tests planecast-report)
+  endif()
 endif()

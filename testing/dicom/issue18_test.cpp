@@ -13,59 +13,13 @@
 #include <sys/wait.h>
 
 #include <planecast/imageio/image.hpp>
+#include <planecast/testing/process.hpp>
 
 namespace {
 
 namespace fs = std::filesystem;
-using planecast::dicom::test::Slice;
-using planecast::dicom::test::TempDir;
-
-struct Outcome {
-    int code;
-    std::string out;
-};
-
-Outcome run(std::string command) {
-    Outcome r{-1, {}};
-    command.append(" 2>&1");
-    std::FILE* p = ::popen(command.c_str(), "r");
-    if (!p) return r;
-    char buf[4096];
-    while (std::fgets(buf, sizeof buf, p)) r.out += buf;
-    const int st = ::pclose(p);
-    r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    return r;
-}
-
-std::string q(const fs::path& p) {
-    std::string s(1, '\'');
-    s.append(p.string()).append(1, '\'');
-    return s;
-}
-std::string cmd(std::initializer_list<std::string> parts) {
-    std::string s;
-    for (const auto& part : parts) s.append(s.empty() ? "" : " ").append(part);
-    return s;
-}
-std::string bytes_of(const fs::path& p) {
-    std::ifstream f(p, std::ios::binary);
-    std::stringstream s;
-    s << f.rdbuf();
-    return s.str();
-}
-std::size_t entries(const fs::path& dir) {
-    std::size_t n = 0;
-    for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++n;
-    return n;
-}
-void write_stack(const fs::path& dir, int n) {
-    for (int k = 0; k < n; ++k) {
-        Slice s;
-        s.z = k;
-        planecast::dicom::test::write_slice(
-            dir / planecast::dicom::test::cat("s", std::to_string(k), ".dcm"), s);
-    }
-}
+using namespace planecast::dicom::test;  // Slice, TempDir, write_stack, entries
+using namespace planecast::testing;      // run, q, cmd, bytes_of
 
 const std::string kImport = PLANECAST_IMPORT_EXE;
 const std::string kScan = PLANECAST_SCAN_EXE;

@@ -3,12 +3,13 @@
 # the phantom per voxel take a minute under ASan) when planecast::dicom exists.
 planecast_add_test(planecast_volume_truth_tests LABEL fast
   SOURCES resample_truth_test.cpp
-  DEPS planecast::volume planecast::phantom)
+  DEPS planecast::volume planecast::phantom planecast::testing)
 target_include_directories(planecast_volume_truth_tests PRIVATE ${PROJECT_SOURCE_DIR}/libs/volume/test)
 if(TARGET planecast_dicom)
   planecast_add_test(planecast_volume_dicom_tests LABEL slow
     SOURCES import_resample_test.cpp
-    DEPS planecast::volume planecast::phantom planecast::dicom planecast::dicom_write)
+    DEPS planecast::volume planecast::phantom planecast::dicom planecast::dicom_write
+         planecast::testing)
 endif()
 # planecast-resample's bad-input contract (issue 4, acceptance 4), run as a process.
 if(TARGET planecast-resample)
@@ -21,7 +22,8 @@ endif()
 if(TARGET planecast_dicom AND TARGET planecast-import AND TARGET planecast-resample)
   planecast_add_test(planecast_volume_file_chain_tests LABEL slow
     SOURCES file_chain_test.cpp
-    DEPS planecast::volume planecast::phantom planecast::dicom planecast::dicom_write nlohmann_json::nlohmann_json)
+    DEPS planecast::volume planecast::phantom planecast::dicom planecast::dicom_write
+         planecast::testing nlohmann_json::nlohmann_json)
   target_compile_definitions(planecast_volume_file_chain_tests PRIVATE
     PLANECAST_IMPORT_EXE="$<TARGET_FILE:planecast-import>"
     PLANECAST_RESAMPLE_EXE="$<TARGET_FILE:planecast-resample>")

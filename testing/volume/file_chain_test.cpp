@@ -10,7 +10,6 @@
 #include <initializer_list>
 #include <string>
 
-#include "slice_truth.hpp"
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
@@ -19,6 +18,8 @@
 #include <planecast/dicom/series.hpp>
 #include <planecast/dicom/write.hpp>
 #include <planecast/phantom/scene.hpp>
+#include <planecast/testing/dicom_series.hpp>
+#include <planecast/testing/process.hpp>
 #include <planecast/volume/resample.hpp>
 #include <planecast/volume/volume_io.hpp>
 
@@ -29,33 +30,7 @@ namespace volume = planecast::volume;
 
 namespace {
 
-struct Outcome {
-    int code = -1;
-    std::string out;
-};
-
-Outcome run(const std::string& command) {
-    Outcome r;
-    std::FILE* p = ::popen((command + " 2>&1").c_str(), "r");
-    if (!p) return r;
-    char buf[4096];
-    while (std::fgets(buf, sizeof buf, p)) r.out += buf;
-    const int st = ::pclose(p);
-    r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    return r;
-}
-
-// Built by append: GCC 12 warns falsely (-Wrestrict) on chains of std::string operator+.
-std::string q(const fs::path& p) {
-    std::string s(1, '\'');
-    s.append(p.string()).append(1, '\'');
-    return s;
-}
-std::string cmd(std::initializer_list<std::string> parts) {
-    std::string s;
-    for (const auto& part : parts) s.append(s.empty() ? "" : " ").append(part);
-    return s;
-}
+using namespace planecast::testing;  // run, q, cmd; import_largest, describe, truth_at
 
 struct TempDir {
     fs::path path;
@@ -67,38 +42,6 @@ struct TempDir {
     }
     ~TempDir() { fs::remove_all(path); }
 };
-
-struct Imported {
-    dicom::SeriesInfo info;
-    dicom::ImportedSeries series;
-};
-
-Imported import_largest(const fs::path& dir) {
-    dicom::ScanReport report;
-    auto all = dicom::scan(dir, report);
-    if (all.empty()) throw std::runtime_error(dir.string() + ": no series");
-    const auto it = std::max_element(all.begin(), all.end(), [](const auto& a, const auto& b) {
-        return a.slices.size() < b.slices.size();
-    });
-    return {*it, dicom::import_series(*it)};
-}
-
-planecast::testing::AcquiredSlices describe(const Imported& im) {
-    const auto& g = im.series.volume.geometry();
-    planecast::testing::AcquiredSlices a;
-    a.row = g.direction.column(0);
-    a.column = g.direction.column(1);
-    a.row_spacing_mm = g.spacing[0];
-    a.column_spacing_mm = g.spacing[1];
-    a.columns = g.extent[0];
-    a.rows = g.extent[1];
-    for (const auto& s : im.info.slices) a.positions.push_back(s.position);
-    const auto* v = &im.series.volume;
-    a.pixel = [v](std::size_t k, std::int64_t i, std::int64_t j) {
-        return v->at(i, j, std::int64_t(k));
-    };
-    return a;
-}
 
 // RMS over tissue (truth > −500 HU) of every `step`th voxel against the acquired slices.
 double rms_against_slices(const planecast::testing::AcquiredSlices& s,

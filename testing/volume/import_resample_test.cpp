@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <string>
 
-#include "slice_truth.hpp"
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -15,6 +14,7 @@
 #include <planecast/dicom/write.hpp>
 #include <planecast/phantom/phantom.hpp>
 #include <planecast/phantom/scene.hpp>
+#include <planecast/testing/dicom_series.hpp>
 #include <planecast/volume/resample.hpp>
 
 namespace fs = std::filesystem;
@@ -24,39 +24,7 @@ namespace volume = planecast::volume;
 
 namespace {
 
-struct Imported {
-    dicom::SeriesInfo info;
-    dicom::ImportedSeries series;
-};
-
-// The series with the most slices in `dir`.
-Imported import_largest(const fs::path& dir) {
-    dicom::ScanReport report;
-    auto all = dicom::scan(dir, report);
-    if (all.empty()) throw std::runtime_error(dir.string() + ": no series");
-    const auto it = std::max_element(all.begin(), all.end(), [](const auto& a, const auto& b) {
-        return a.slices.size() < b.slices.size();
-    });
-    Imported im{*it, dicom::import_series(*it)};
-    return im;
-}
-
-planecast::testing::AcquiredSlices describe(const Imported& im) {
-    const auto& g = im.series.volume.geometry();
-    planecast::testing::AcquiredSlices a;
-    a.row = g.direction.column(0);
-    a.column = g.direction.column(1);
-    a.row_spacing_mm = g.spacing[0];
-    a.column_spacing_mm = g.spacing[1];
-    a.columns = g.extent[0];
-    a.rows = g.extent[1];
-    for (const auto& s : im.info.slices) a.positions.push_back(s.position);
-    const auto* v = &im.series.volume;
-    a.pixel = [v](std::size_t k, std::int64_t i, std::int64_t j) {
-        return v->at(i, j, std::int64_t(k));
-    };
-    return a;
-}
+using namespace planecast::testing;  // import_largest, describe, truth_at
 
 struct Stats {
     double rms = 0.0, max = 0.0;

@@ -1,13 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0 — testing/volume/resample_truth_test.cpp: resampled voxels of
-// in-process tilted / irregular / oblique stacks equal the slice truth (slice_truth.hpp).
+// in-process tilted / irregular / oblique stacks equal the slice truth
+// (planecast/testing/slice_truth.hpp).
 #include <cmath>
 #include <cstdio>
 
-#include "slice_truth.hpp"
 #include "stack_fixture.hpp"
 #include <gtest/gtest.h>
 
 #include <planecast/phantom/phantom.hpp>
+#include <planecast/testing/slice_truth.hpp>
 #include <planecast/volume/resample.hpp>
 
 using planecast::core::Vec3;
@@ -23,19 +24,10 @@ double head(Vec3 p) { return planecast::phantom::hu_at(planecast::phantom::Anato
 // The stack as a scanner describes it: IOP, PixelSpacing and one IPP per slice.
 planecast::testing::AcquiredSlices describe(const Stack& s) {
     const auto& g = s.volume.geometry();
-    planecast::testing::AcquiredSlices a;
-    a.row = g.direction.column(0);
-    a.column = g.direction.column(1);
-    a.row_spacing_mm = g.spacing[0];
-    a.column_spacing_mm = g.spacing[1];
-    a.columns = g.extent[0];
-    a.rows = g.extent[1];
+    std::vector<Vec3> positions;
     for (std::size_t k = 0; k < s.slice_offsets_mm.size(); ++k)
-        a.positions.push_back(g.origin + s.slice_offsets_mm[k] * g.direction.column(2));
-    a.pixel = [&s](std::size_t k, std::int64_t i, std::int64_t j) {
-        return s.volume.at(i, j, std::int64_t(k));
-    };
-    return a;
+        positions.push_back(g.origin + s.slice_offsets_mm[k] * g.direction.column(2));
+    return planecast::testing::slices_of(s.volume, std::move(positions));
 }
 
 struct Case {

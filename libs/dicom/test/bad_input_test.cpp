@@ -19,13 +19,7 @@ using namespace planecast::dicom;
 using test::Slice;
 using test::TempDir;
 
-void write_good_stack(const fs::path& dir, int n) {
-    for (int k = 0; k < n; ++k) {
-        Slice s;
-        s.z = k;
-        test::write_slice(dir / ("good" + std::to_string(k) + ".dcm"), s);
-    }
-}
+void write_good_stack(const fs::path& dir, int n) { test::write_stack(dir, n, {}, "good"); }
 
 const SkippedFile* skipped(const ScanReport& r, const std::string& name) {
     for (const auto& s : r.skipped)

@@ -16,23 +16,7 @@ namespace {
 namespace fs = std::filesystem;
 using namespace planecast;
 using namespace planecast::dicom;
-using test::Slice;
-using test::TempDir;
-
-void write_stack(const fs::path& dir, int n, const std::function<void(Slice&)>& edit = {}) {
-    for (int k = 0; k < n; ++k) {
-        Slice s;
-        s.z = k;
-        if (edit) edit(s);
-        test::write_slice(dir / test::cat("s", std::to_string(k), ".dcm"), s);
-    }
-}
-
-const Warning* find(const std::vector<Warning>& ws, WarningKind k) {
-    for (const auto& w : ws)
-        if (w.kind == k) return &w;
-    return nullptr;
-}
+using namespace planecast::dicom::test;  // Slice, TempDir, write_stack, find
 
 TEST(Issue18, P02_ScanCountsEachFileOnceThroughSymlinkLoops) {
     TempDir t;

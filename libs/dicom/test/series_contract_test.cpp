@@ -17,14 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 using namespace planecast;
 using namespace planecast::dicom;
-using test::Slice;
-using test::TempDir;
-
-const Warning* find(const std::vector<Warning>& ws, WarningKind k) {
-    for (const auto& w : ws)
-        if (w.kind == k) return &w;
-    return nullptr;
-}
+using namespace planecast::dicom::test;  // Slice, TempDir, find
 
 TEST(SeriesContract, SortsByPositionNotNameAndAppliesRescale) {
     TempDir t;

@@ -18,6 +18,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <planecast/dicom/series.hpp>
+
 namespace planecast::dicom::test {
 
 /// Concatenation by append (GCC 12 warns falsely, -Wrestrict, on `"x" + std::string`).
@@ -116,5 +118,31 @@ public:
 private:
     std::filesystem::path m_path;
 };
+
+/// `n` default slices PREFIX0.dcm, PREFIX1.dcm… at z = 0, 1, …; `edit` changes each first.
+inline void write_stack(const std::filesystem::path& dir, int n,
+                        const std::function<void(Slice&)>& edit = {},
+                        const std::string& prefix = "s") {
+    for (int k = 0; k < n; ++k) {
+        Slice s;
+        s.z = k;
+        if (edit) edit(s);
+        write_slice(dir / cat(prefix, std::to_string(k), ".dcm"), s);
+    }
+}
+
+/// The first warning of kind `k`, or nullptr.
+inline const Warning* find(const std::vector<Warning>& ws, WarningKind k) {
+    for (const auto& w : ws)
+        if (w.kind == k) return &w;
+    return nullptr;
+}
+
+/// The number of entries in a folder.
+inline std::size_t entries(const std::filesystem::path& dir) {
+    std::size_t n = 0;
+    for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++n;
+    return n;
+}
 
 }  // namespace planecast::dicom::test

@@ -12,17 +12,12 @@
 
 #include <planecast/core/error.hpp>
 #include <planecast/phantom/phantom.hpp>
+#include <planecast/testing/phantom_volume.hpp>
 
 namespace planecast::render::test {
 namespace {
 
-core::Volume small_phantom(phantom::Anatomy a, std::array<std::int64_t, 3> ext, core::Vec3 sp) {
-    core::Geometry g;
-    g.extent = ext;
-    g.spacing = sp;
-    g.origin = {-0.5 * (ext[0] - 1) * sp.x, -0.5 * (ext[1] - 1) * sp.y, -0.5 * (ext[2] - 1) * sp.z};
-    return phantom::sample(a, g);
-}
+using planecast::testing::small_phantom;
 
 core::Volume blob() {
     return make_field({24, 22, 20}, {1.0, 1.1, 1.3}, [](double i, double j, double k) {

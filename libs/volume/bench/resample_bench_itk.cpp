@@ -14,12 +14,12 @@
 #include <string>
 #include <vector>
 
-#include "slice_truth.hpp"
 #include <itkImage.h>
 #include <itkResampleImageFilter.h>
 
 #include <planecast/core/parallel.hpp>
 #include <planecast/phantom/phantom.hpp>
+#include <planecast/testing/slice_truth.hpp>
 #include <planecast/volume/resample.hpp>
 
 namespace {
@@ -165,26 +165,18 @@ int main(int argc, char** argv) {
     std::sort(times.begin(), times.end());
     const double peak = status_mib("VmHWM:");
 
-    // Accuracy against the acquired slices (testing/volume/slice_truth.hpp) on every 7th voxel
+    // Accuracy against the acquired slices (planecast/testing/slice_truth.hpp) on every 7th voxel
     // per axis: RMS over tissue (> −500 HU), and voxels outside the field not at −1024 HU
     Volume result;
     if (engine == "itk")
         itk_resample_default(in, out, threads, &result);
     else
         result = planecast::volume::resample(stack, o).volume;
-    planecast::testing::AcquiredSlices slices;
-    slices.row = in.geometry().direction.column(0);
-    slices.column = in.geometry().direction.column(1);
-    slices.row_spacing_mm = in.geometry().spacing[0];
-    slices.column_spacing_mm = in.geometry().spacing[1];
-    slices.columns = in.geometry().extent[0];
-    slices.rows = in.geometry().extent[1];
+    std::vector<planecast::core::Vec3> positions;
     for (std::int64_t k = 0; k < in.geometry().extent[2]; ++k)
-        slices.positions.push_back(in.geometry().origin + (double(k) * in.geometry().spacing[2]) *
-                                                              in.geometry().direction.column(2));
-    slices.pixel = [&in](std::size_t k, std::int64_t i, std::int64_t j) {
-        return in.at(i, j, std::int64_t(k));
-    };
+        positions.push_back(in.geometry().origin + (double(k) * in.geometry().spacing[2]) *
+                                                       in.geometry().direction.column(2));
+    const auto slices = planecast::testing::slices_of(in, std::move(positions));
     const auto to_patient = out.index_to_patient();
     double sum2 = 0.0;
     std::int64_t tissue = 0, outside = 0, outside_not_pad = 0;

@@ -1,8 +1,8 @@
-// SPDX-License-Identifier: Apache-2.0 — testing/volume/slice_truth.hpp: the truth of a resampled
-// voxel from the acquired slices themselves (issue 4): bilinear within each of the two bracketing
-// slices, each at its own ImagePositionPatient, linear between them along the slice normal.
-// Written from the DICOM geometry (IPP per slice, IOP, PixelSpacing), independently of
-// libs/volume's resampler: no shared code, no offsets along a stack axis, no shear model.
+// SPDX-License-Identifier: Apache-2.0 — planecast/testing/slice_truth.hpp (planecast_testing): the
+// truth of a resampled voxel from the acquired slices themselves (issue 4): bilinear within each of
+// the two bracketing slices, each at its own ImagePositionPatient, linear between them along the
+// slice normal. Written from the DICOM geometry (IPP per slice, IOP, PixelSpacing), independently
+// of libs/volume's resampler: no shared code, no offsets along a stack axis, no shear model.
 #pragma once
 
 #include <algorithm>
@@ -11,9 +11,11 @@
 #include <functional>
 #include <numeric>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include <planecast/core/geometry.hpp>
+#include <planecast/core/volume.hpp>
 
 namespace planecast::testing {
 
@@ -25,6 +27,26 @@ struct AcquiredSlices {
     std::vector<core::Vec3> positions;  ///< ImagePositionPatient of each slice, any order
     std::function<double(std::size_t slice, std::int64_t col, std::int64_t row)> pixel;
 };
+
+/// The slices of a stored stack `v` as a scanner describes them: IOP, PixelSpacing and size from
+/// the volume's geometry, slice k at `positions[k]`, its pixels read from `v` (which must
+/// outlive the result).
+inline AcquiredSlices slices_of(const core::Volume& v, std::vector<core::Vec3> positions) {
+    const auto& g = v.geometry();
+    AcquiredSlices a;
+    a.row = g.direction.column(0);
+    a.column = g.direction.column(1);
+    a.row_spacing_mm = g.spacing[0];
+    a.column_spacing_mm = g.spacing[1];
+    a.columns = g.extent[0];
+    a.rows = g.extent[1];
+    a.positions = std::move(positions);
+    const core::Volume* p = &v;
+    a.pixel = [p](std::size_t k, std::int64_t i, std::int64_t j) {
+        return p->at(i, j, std::int64_t(k));
+    };
+    return a;
+}
 
 /// The truth at LPS point p, or nullopt when p is outside the slices' stack or field of view.
 inline std::optional<double> truth_at(const AcquiredSlices& s, const core::Vec3& p) {

@@ -1,0 +1,25 @@
+// SPDX-License-Identifier: Apache-2.0 — planecast/testing/process.hpp (planecast_testing): run an
+// app as a process and read what it wrote, for the end-to-end tests.
+#pragma once
+
+#include <filesystem>
+#include <initializer_list>
+#include <string>
+
+namespace planecast::testing {
+
+struct Outcome {
+    int code = -1;    ///< exit code; -1 when the process did not exit normally
+    std::string out;  ///< stdout and stderr together
+};
+
+/// Runs `command` through the shell, stdout and stderr captured together.
+Outcome run(const std::string& command);
+/// `p` single-quoted for the shell (a path holding no single quote).
+std::string q(const std::filesystem::path& p);
+/// The parts joined by single spaces.
+std::string cmd(std::initializer_list<std::string> parts);
+/// The bytes of a file (empty when it cannot be read).
+std::string bytes_of(const std::filesystem::path& p);
+
+}  // namespace planecast::testing
