@@ -2,7 +2,7 @@
 // are one line with the count and the range (issue 13 point 7) in planecast-scan, -import and
 // -resample, on a real series made unevenly spaced by leaving slices out; the JSON outputs keep
 // every instance.
-#include <cstdio>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -14,26 +14,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <planecast/testing/process.hpp>
+
 namespace {
 
 namespace fs = std::filesystem;
-
-struct Outcome {
-    int code = -1;
-    std::string out;
-};
-
-Outcome run(std::string command) {
-    Outcome r;
-    command.append(" 2>&1");
-    std::FILE* p = ::popen(command.c_str(), "r");
-    if (!p) return r;
-    char buf[4096];
-    while (std::fgets(buf, sizeof buf, p)) r.out += buf;
-    const int st = ::pclose(p);
-    r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    return r;
-}
+using planecast::testing::Outcome;
+using planecast::testing::run;
 
 std::size_t count(const std::string& text, const std::string& what) {
     std::size_t n = 0;
@@ -105,7 +92,8 @@ TEST_F(WarningGroups, ImportAndResamplePrintOneLineForSixGapsTheSidecarsKeepAll)
         lines_with(imp.out, "planecast-import: warning: missing_slice: 6 times, steps of 6 mm"), 1u)
         << imp.out;
     std::size_t missing = 0;
-    for (const auto& w : read_json(side).at("warnings")) missing += w.at("kind") == "missing_slice";
+    const auto sidecar = read_json(side);
+    for (const auto& w : sidecar.at("warnings")) missing += w.at("kind") == "missing_slice";
     EXPECT_EQ(missing, 6u);
 
     const fs::path grid = dir / "grid.nrrd", transform = dir / "grid.json";
@@ -121,5 +109,40 @@ TEST_F(WarningGroups, ImportAndResamplePrintOneLineForSixGapsTheSidecarsKeepAll)
     ASSERT_TRUE(t.contains("gaps")) << t.dump();
     EXPECT_EQ(t.at("gaps").size(), 6u);
 }
+
+#ifdef PLANECAST_REPORT_EXE
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+TEST_F(WarningGroups, ReportPageShowsOneItemOneGapRowAndOneResamplingLineReportJsonKeepsAll) {
+    const fs::path out = dir / "report";
+    const Outcome r = run(std::string(PLANECAST_REPORT_EXE) + " '" + (dir / "dicom").string() +
+                          "' --out '" + out.string() + "' --size 64 --no-bench --threads 2");
+    ASSERT_EQ(r.code, 0) << r.out;
+    const std::string html = slurp(out / "report.html");
+    EXPECT_EQ(count(html, "<b>missing_slice</b>"), 1u);
+    EXPECT_NE(html.find("6 times, steps of 6 mm, from ("), std::string::npos);
+    EXPECT_EQ(count(html, "<tr><th>gap</th>"), 0u);
+    EXPECT_EQ(count(html, "<tr><th>gaps</th><td>6 gaps of 6 mm between slices "), 1u);
+    EXPECT_EQ(count(html, "<li><b>resampling</b>: 6 gaps of 6 mm between slices "), 1u);
+    EXPECT_EQ(count(html, "<li><b>resampling</b>: gap of"), 0u);
+    const auto j = read_json(out / "report.json");
+    EXPECT_EQ(j.at("warning_counts").at("missing_slice").get<int>(), 6) << j["warning_counts"];
+    EXPECT_EQ(j.at("warning_counts").at("Resampling").get<int>(),
+              static_cast<int>(
+                  std::count_if(j.at("warnings").begin(), j.at("warnings").end(),
+                                [](const auto& w) { return w.at("kind") == "Resampling"; })));
+    std::size_t gap_lines = 0;
+    for (const auto& w : j.at("warnings"))
+        gap_lines += w.at("kind") == "Resampling" &&
+                     w.at("message").template get<std::string>().rfind("gap of ", 0) == 0;
+    EXPECT_EQ(gap_lines, 6u);
+    EXPECT_EQ(j.at("acquisition").at("gaps").get<int>(), 6);
+}
+#endif
 
 }  // namespace

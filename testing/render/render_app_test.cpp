@@ -127,7 +127,7 @@ TEST_F(RenderApp, ThreadsFlagBeyondTheSceneKeyRangeIsRefused) {
                   &err, &out),
               0)
         << err;
-    EXPECT_NE(out.find("\"threads\": 2,"), std::string::npos) << out;
+    EXPECT_EQ(nlohmann::json::parse(out).at("threads").get<int>(), 2) << out;
 }
 
 // Issue 19, point 9: a top-down look-at with the default up renders (anterior up); an up given
