@@ -44,22 +44,11 @@ struct TempDir {
 };
 
 // RMS over tissue (truth > −500 HU) of every `step`th voxel against the acquired slices.
-double rms_against_slices(const planecast::testing::AcquiredSlices& s,
-                          const planecast::core::Volume& v, int step, std::int64_t& count) {
-    const auto to_patient = v.geometry().index_to_patient();
-    double sum2 = 0.0;
-    count = 0;
-    const auto& e = v.geometry().extent;
-    for (std::int64_t k = 0; k < e[2]; k += step)
-        for (std::int64_t j = 0; j < e[1]; j += step)
-            for (std::int64_t i = 0; i < e[0]; i += step) {
-                const auto t = planecast::testing::truth_at(
-                    s, to_patient.apply({double(i), double(j), double(k)}));
-                if (!t || *t <= -500.0) continue;
-                const double d = v.at(i, j, k) - *t;
-                sum2 += d * d, ++count;
-            }
-    return count ? std::sqrt(sum2 / double(count)) : 0.0;
+double rms_against_slices(const AcquiredSlices& s, const planecast::core::Volume& v, int step,
+                          std::int64_t& count) {
+    const TruthStats t = against_truth(s, v, step);
+    count = t.count;
+    return t.rms;
 }
 
 double max_difference(const planecast::core::Volume& a, const planecast::core::Volume& b) {

@@ -65,26 +65,6 @@ void expect_contains_slices(const planecast::testing::AcquiredSlices& s,
         }
 }
 
-// Resampled voxels (every `step`th per axis) against the slice truth over tissue (> −500 HU).
-Stats against_truth(const planecast::testing::AcquiredSlices& s, const planecast::core::Volume& v,
-                    int step) {
-    const auto to_patient = v.geometry().index_to_patient();
-    Stats st;
-    double sum2 = 0.0;
-    const auto& e = v.geometry().extent;
-    for (std::int64_t k = 0; k < e[2]; k += step)
-        for (std::int64_t j = 0; j < e[1]; j += step)
-            for (std::int64_t i = 0; i < e[0]; i += step) {
-                const auto t = planecast::testing::truth_at(
-                    s, to_patient.apply({double(i), double(j), double(k)}));
-                if (!t || *t <= -500.0) continue;
-                const double d = v.at(i, j, k) - *t;
-                sum2 += d * d, st.max = std::max(st.max, std::abs(d)), ++st.count;
-            }
-    st.rms = st.count ? std::sqrt(sum2 / double(st.count)) : 0.0;
-    return st;
-}
-
 volume::Stack to_stack(const Imported& im) {
     std::vector<Vec3> positions;
     for (const auto& s : im.info.slices) positions.push_back(s.position);
@@ -116,7 +96,7 @@ TEST_P(PhantomChain, ImportedAndResampledEqualsThePhantomAndTheSlices) {
     expect_contains_slices(slices, r.volume.geometry());
 
     // Against the slice truth: every voxel (edges included), tissue only
-    const Stats t = against_truth(slices, r.volume, 1);
+    const TruthStats t = against_truth(slices, r.volume, 1);
     // Against the analytic phantom, away from its edges (the stencil box: pixel or largest gap)
     double max_gap = 0.0;
     {
@@ -175,7 +155,7 @@ TEST_P(RealSeries, ResamplesOntoAnOrthogonalGridEqualToTheAcquiredSlices) {
     o.threads = 2;
     const volume::ResampleResult r = volume::resample(to_stack(im), o);
     expect_contains_slices(slices, r.volume.geometry());
-    const Stats t = against_truth(slices, r.volume, 3);
+    const TruthStats t = against_truth(slices, r.volume, 3);
     const auto& e = r.volume.geometry().extent;
     std::printf(
         "[ real     ] %s: output %lldx%lldx%lld, tilt %.2f deg, %zu warnings; vs slices rms %.3f "

@@ -87,4 +87,27 @@ inline std::optional<double> truth_at(const AcquiredSlices& s, const core::Vec3&
     return (1 - f) * *a + f * *b;
 }
 
+/// How a resampled volume compares with the slice truth: every `step`th voxel per axis over
+/// tissue (truth > −500 HU).
+struct TruthStats {
+    double rms = 0.0, max = 0.0;
+    std::int64_t count = 0;
+};
+inline TruthStats against_truth(const AcquiredSlices& s, const core::Volume& v, int step) {
+    const auto to_patient = v.geometry().index_to_patient();
+    TruthStats st;
+    double sum2 = 0.0;
+    const auto& e = v.geometry().extent;
+    for (std::int64_t k = 0; k < e[2]; k += step)
+        for (std::int64_t j = 0; j < e[1]; j += step)
+            for (std::int64_t i = 0; i < e[0]; i += step) {
+                const auto t = truth_at(s, to_patient.apply({double(i), double(j), double(k)}));
+                if (!t || *t <= -500.0) continue;
+                const double d = v.at(i, j, k) - *t;
+                sum2 += d * d, st.max = std::max(st.max, std::abs(d)), ++st.count;
+            }
+    st.rms = st.count ? std::sqrt(sum2 / double(st.count)) : 0.0;
+    return st;
+}
+
 }  // namespace planecast::testing
