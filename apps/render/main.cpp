@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
                    "knots on every N-th plane (plane sampler, 1 .. 64, default 1)");
     cli.add_option("--step", o.step,
                    "sample spacing in mm, or 'crossings' / 'knots' (plane sampler)");
-    cli.add_option("--classification", o.classification, "post|pre");
+    cli.add_option("--classification", o.classification, "post|pre|preintegrated");
     cli.add_option("--mode", o.mode, "composite|mip|minip|average");
     cli.add_option("--threads", o.threads, "threads (0 = all cores)");
     cli.add_option("--size", o.size, "image size WxH");
@@ -65,12 +65,14 @@ int main(int argc, char** argv) {
         render::Renderer renderer(vol);
         const render::Camera cam = planecast::scene::resolve_camera(sc.camera, vol.geometry());
         // One warm-up when repeating, then the median of the timed renders
-        if (o.repeat > 1) (void)renderer.render(cam, sc.tf, s);
+        double preint_build = 0;  // the pre-integration table is built by the first render
+        if (o.repeat > 1) preint_build = renderer.render(cam, sc.tf, s).preint_build_seconds;
         std::vector<double> times;
         render::RenderResult res;
         for (int i = 0; i < o.repeat; ++i) {
             res = renderer.render(cam, sc.tf, s);
             times.push_back(res.seconds);
+            preint_build = std::max(preint_build, res.preint_build_seconds);
         }
         planecast::imageio::Image im = planecast::imageio::render_to_image(
             res.rgba, res.width, res.height,
@@ -88,9 +90,12 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "planecast-render: note: %lld non-finite voxels replaced\n",
                          static_cast<long long>(renderer.nonfinite_replaced()));
         if (json) {
-            const planecast::scene::RenderStats st{out_path, times, vol.bytes(),
+            const planecast::scene::RenderStats st{out_path,
+                                                   times,
+                                                   vol.bytes(),
                                                    renderer.extra_bytes(),
-                                                   renderer.nonfinite_replaced()};
+                                                   renderer.nonfinite_replaced(),
+                                                   preint_build};
             std::printf("%s\n", planecast::scene::render_stats_json(st, s, res).c_str());
         }
         return 0;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "march.hpp"
+#include "preintegrate.hpp"
 
 #include <planecast/core/parallel.hpp>
 
@@ -77,6 +78,8 @@ struct Job {
     int width = 0, height = 0, tile = 16, tiles_x = 1, tiles_y = 1;
     std::vector<std::int64_t>* tile_samples = nullptr;
     std::vector<std::int64_t>* tile_hits = nullptr;
+    // Pre-integrated classification (composite, classification "preintegrated")
+    const PreintTable* preint = nullptr;
 };
 
 /// Central-difference gradient of the trilinear field (one voxel each side, clamped to the
@@ -103,15 +106,18 @@ inline void gradient(const GF& f, const Job& job, const float p[3], float out[3]
                  job.grad_m[3 * r + 2] * gi[2];
 }
 
-/// Front-to-back compositing, specialised for the declared effects (kFlags), the step mode
-/// (kVar: opacity corrected per sample for its own length) and the classification.
+/// Front-to-back compositing, specialised for the step mode (kVar: opacity corrected per sample
+/// for its own length), the classification and the effect code built in (kFlags): a scene that
+/// declares no effect gets kFlags = 0, a loop with no effect code at all; one that declares
+/// any gets every effect built in (kFlagsAll) and the declared set (job.flags) chosen per
+/// sample by branches that always go the same way (measured within noise of a loop specialised
+/// for each set, docs/render.md: the 8 effect sets were 16 of the 19 loops per cursor).
 template <class V, class GF, int kFlags, bool kVar, bool kPre>
 struct CompositeComp {
-    static constexpr bool kShade = (kFlags & kFlagShade) != 0;
-    static constexpr bool kGop = (kFlags & kFlagGop) != 0;
-    static constexpr bool kEt = (kFlags & kFlagEt) != 0;
-    static constexpr bool kGrad = kShade || kGop;
-    static constexpr bool kPerSample = kVar || kGop;
+    static constexpr bool kShadeBuilt = (kFlags & kFlagShade) != 0;
+    static constexpr bool kGopBuilt = (kFlags & kFlagGop) != 0;
+    static constexpr bool kEtBuilt = (kFlags & kFlagEt) != 0;
+    static constexpr bool kGradBuilt = kShadeBuilt || kGopBuilt;
 
     const Job& job;
     const GF& gf;
@@ -123,6 +129,11 @@ struct CompositeComp {
 
     static constexpr bool kExtremum = false;
     bool needs(float, float) const noexcept { return true; }
+
+    // The declared effects (a subset of those built in)
+    const bool shade_on = kShadeBuilt && (job.flags & kFlagShade) != 0;
+    const bool gop_on = kGopBuilt && (job.flags & kFlagGop) != 0;
+    const bool et_on = kEtBuilt && (job.flags & kFlagEt) != 0;
 
     CompositeComp(const Job& j, const GF& g, const RayFrame& f, const core::Ray& r) noexcept
         : job(j), gf(g), fr(f) {
@@ -142,32 +153,135 @@ struct CompositeComp {
             a = std::min(v.a * (1.0f / 255.0f), 1.0f);
         } else {
             float e[4];
-            (kPerSample ? job.lut_raw : job.lut_corr).at(v, e);
+            (kVar || (kGopBuilt && gop_on) ? job.lut_raw : job.lut_corr).at(v, e);
             if (!(e[3] > 0.0f)) return true;
             rgb[0] = e[0], rgb[1] = e[1], rgb[2] = e[2], a = e[3];
         }
         [[maybe_unused]] float g[3] = {0, 0, 0};
-        if constexpr (kGrad) {
-            const float p[3] = {fr.p0[0] + tau * fr.d[0], fr.p0[1] + tau * fr.d[1],
-                                fr.p0[2] + tau * fr.d[2]};
-            gradient(gf, job, p, g);
+        if constexpr (kGradBuilt) {
+            if (shade_on || gop_on) {
+                const float p[3] = {fr.p0[0] + tau * fr.d[0], fr.p0[1] + tau * fr.d[1],
+                                    fr.p0[2] + tau * fr.d[2]};
+                gradient(gf, job, p, g);
+            }
         }
-        if constexpr (kGop) a *= job.gop.at(std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]));
+        if constexpr (kGopBuilt) {
+            if (gop_on) a *= job.gop.at(std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]));
+        }
         // Opacity correction for the sample's length: 1 - (1 - a)^(dt / unit)
-        if constexpr (kPerSample) {
+        if (kVar || (kGopBuilt && gop_on)) {
             a = 1.0f - std::exp(std::log1p(-std::min(a, 1.0f)) * (dt * job.unit_inv));
         } else if constexpr (kPre) {
             a = job.alpha_corr.at(a);
         }
-        if constexpr (kShade) shade(rgb, g);
+        if constexpr (kShadeBuilt) {
+            if (shade_on) shade(rgb, g);
+        }
         const float w = (1.0f - acc) * a;
         c[0] += w * rgb[0], c[1] += w * rgb[1], c[2] += w * rgb[2];
         acc += w;
-        if constexpr (kEt) return acc < job.et;
+        if constexpr (kEtBuilt) {
+            if (et_on) return acc < job.et;
+        }
         return true;
     }
 
     // Blinn-Phong with a headlight (light = view, so the half vector is the light), two-sided
+    void shade(float rgb[3], const float g[3]) const noexcept {
+        const float n2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+        float ndl = 0.0f;
+        if (n2 > 1e-12f)
+            ndl = std::abs(g[0] * light[0] + g[1] * light[1] + g[2] * light[2]) / std::sqrt(n2);
+        const float diff = job.ka + job.kd * ndl;
+        const float spec = ndl > 0.0f ? job.ks * std::pow(ndl, job.power) : 0.0f;
+        for (int k = 0; k < 3; ++k) rgb[k] = std::min(rgb[k] * diff + spec, 1.0f);
+    }
+
+    void finish(float out[4]) const noexcept {
+        out[0] = c[0], out[1] = c[1], out[2] = c[2], out[3] = acc;
+    }
+};
+
+/// Pre-integrated compositing (classification "preintegrated", SPEC §6): the reconstruction
+/// between two consecutive samples (or knots) is taken as linear, and that segment is
+/// composited whole from the pre-integration table (`PreintTable::segment`). The previous value
+/// is kept here, so the cursors are the ones of post-classification. A gap longer than
+/// `max_gap` between two samples is a stretch that empty-space skipping left out (transparent):
+/// no segment spans it. kFull: shading, gradient opacity and early termination as declared in
+/// job.flags (tested at run time, per non-transparent segment); otherwise early termination
+/// only when kEt, and no gradient at all.
+template <class GF, bool kEt, bool kFull, bool kKnots>
+struct PreintComp {
+    const Job& job;
+    const GF& gf;
+    RayFrame fr;
+    float light[3];
+    float c[3] = {0, 0, 0};
+    float acc = 0;
+    std::int64_t count = 0;
+    float max_gap = 0;
+    bool have = false;
+    float prev_tau = 0, prev_v = 0;
+    double prev_i[4] = {0, 0, 0, 0};
+
+    static constexpr bool kExtremum = false;
+    bool needs(float, float) const noexcept { return true; }
+
+    PreintComp(const Job& j, const GF& g, const RayFrame& f, const core::Ray& r) noexcept
+        : job(j), gf(g), fr(f) {
+        light[0] = static_cast<float>(-r.direction.x);
+        light[1] = static_cast<float>(-r.direction.y);
+        light[2] = static_cast<float>(-r.direction.z);
+        if constexpr (kKnots) {  // consecutive points are at most one knot spacing apart
+            const int a = choose_family(j.grid, f.d, j.s->plane_family);
+            const float spacing =
+                static_cast<float>(std::max(j.grid.plane_stride, 1)) * std::abs(1.0f / f.d[a]);
+            max_gap = 1.001f * spacing + 1e-4f;
+        } else {  // regular samples are one step apart; a skipped sample makes it two
+            max_gap = 1.5f * j.step;
+        }
+    }
+
+    [[gnu::always_inline]] bool operator()(float tau, float, float v) noexcept {
+        ++count;
+        double iv[4];
+        job.preint->integral(v, iv);
+        const float d = tau - prev_tau;
+        const bool segment = have && d > 0.0f && d <= max_gap;
+        const float sf = prev_v;
+        double i_front[4];
+        for (int k = 0; k < 4; ++k) i_front[k] = prev_i[k], prev_i[k] = iv[k];
+        const float tau_front = prev_tau;
+        prev_tau = tau, prev_v = v, have = true;
+        // Nothing behind an opaque front is visible: skip the segment (its splitting would cost)
+        if (!segment || acc >= 1.0f - 1e-7f) return true;
+        float e[4];
+        job.preint->segment(sf, i_front, v, iv, d, e);
+        if (!(e[3] > 0.0f)) return true;
+        if constexpr (kFull) {
+            const bool shade_on = (job.flags & kFlagShade) != 0;
+            const bool gop_on = (job.flags & kFlagGop) != 0;
+            if (shade_on || gop_on) {
+                const float tm = 0.5f * (tau_front + tau);  // gradient at the segment's middle
+                const float p[3] = {fr.p0[0] + tm * fr.d[0], fr.p0[1] + tm * fr.d[1],
+                                    fr.p0[2] + tm * fr.d[2]};
+                float g[3];
+                gradient(gf, job, p, g);
+                if (gop_on) e[3] *= job.gop.at(std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]));
+                if (shade_on) shade(e, g);
+            }
+        }
+        const float w = (1.0f - acc) * e[3];
+        c[0] += w * e[0], c[1] += w * e[1], c[2] += w * e[2];
+        acc += w;
+        if constexpr (kFull) {
+            if ((job.flags & kFlagEt) != 0) return acc < job.et;
+        }
+        if constexpr (kEt) return acc < job.et;
+        return true;
+    }
+
+    // Blinn-Phong with a headlight, as CompositeComp::shade
     void shade(float rgb[3], const float g[3]) const noexcept {
         const float n2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
         float ndl = 0.0f;
@@ -370,38 +484,18 @@ void cast_image(const Job& job, const F& field, const GF& gfield) {
     });
 }
 
+/// The effect code a compositor is built with: none when the image declares no effect, else
+/// all of it (CompositeComp picks the declared set at run time).
+inline constexpr int kFlagsAll = kFlagShade | kFlagGop | kFlagEt;
 template <class Fn>
 void with_flags(int flags, Fn&& fn) {
     if constexpr (!kEffectsBuilt) {
         (void)flags;
         fn(std::integral_constant<int, 0>{});
+    } else if ((flags & kFlagsAll) == 0) {
+        fn(std::integral_constant<int, 0>{});
     } else {
-        switch (flags & 7) {
-            case 0:
-                fn(std::integral_constant<int, 0>{});
-                break;
-            case 1:
-                fn(std::integral_constant<int, 1>{});
-                break;
-            case 2:
-                fn(std::integral_constant<int, 2>{});
-                break;
-            case 3:
-                fn(std::integral_constant<int, 3>{});
-                break;
-            case 4:
-                fn(std::integral_constant<int, 4>{});
-                break;
-            case 5:
-                fn(std::integral_constant<int, 5>{});
-                break;
-            case 6:
-                fn(std::integral_constant<int, 6>{});
-                break;
-            default:
-                fn(std::integral_constant<int, 7>{});
-                break;
-        }
+        fn(std::integral_constant<int, kFlagsAll>{});
     }
 }
 
@@ -489,5 +583,6 @@ void render_trilinear(const Job& job);
 void render_plane(const Job& job);
 void render_crossings(const Job& job);
 void render_knots(const Job& job);
+void render_preintegrated(const Job& job);
 
 }  // namespace planecast::render::detail

@@ -19,6 +19,7 @@ struct RenderStats {
     std::vector<double> seconds_all;
     std::size_t volume_bytes = 0, extra_bytes = 0;
     std::int64_t nonfinite_replaced = 0;
+    double preint_build_seconds = 0.0;  ///< building the pre-integration table (first render)
 };
 std::string render_stats_json(const RenderStats& stats, const render::RenderSettings& settings,
                               const render::RenderResult& res);
