@@ -69,9 +69,8 @@ int main(int argc, char** argv) {
             planecast::volume::write_volume(t, imported.volume, offsets);
         });
         planecast::core::AtomicOutput::commit_all({&vol_out, &side_out});
-        for (const auto& w : imported.warnings)
-            std::fprintf(stderr, "planecast-import: warning: %s: %s\n", dicom::to_string(w.kind),
-                         w.message.c_str());
+        for (const auto& line : dicom::warning_lines(imported.warnings))
+            std::fprintf(stderr, "planecast-import: warning: %s\n", line.c_str());
         // Unreadable files of no known series might have been slices of this one: name them
         // (the first three; planecast-scan lists every one)
         int unreadable = 0;

@@ -11,7 +11,6 @@
 #include <string>
 #include <vector>
 
-#include "slice_truth.hpp"
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
@@ -20,6 +19,8 @@
 #include <planecast/dicom/series.hpp>
 #include <planecast/dicom/write.hpp>
 #include <planecast/phantom/scene.hpp>
+#include <planecast/testing/dicom_series.hpp>
+#include <planecast/testing/process.hpp>
 #include <planecast/volume/resample.hpp>
 #include <planecast/volume/source.hpp>
 #include <planecast/volume/volume_io.hpp>
@@ -31,33 +32,7 @@ namespace volume = planecast::volume;
 
 namespace {
 
-struct Outcome {
-    int code = -1;
-    std::string out;
-};
-
-Outcome run(const std::string& command) {
-    Outcome r;
-    std::FILE* p = ::popen((command + " 2>&1").c_str(), "r");
-    if (!p) return r;
-    char buf[4096];
-    while (std::fgets(buf, sizeof buf, p)) r.out += buf;
-    const int st = ::pclose(p);
-    r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    return r;
-}
-
-// Built by append: GCC 12 warns falsely (-Wrestrict) on chains of std::string operator+.
-std::string q(const fs::path& p) {
-    std::string s(1, '\'');
-    s.append(p.string()).append(1, '\'');
-    return s;
-}
-std::string cmd(std::initializer_list<std::string> parts) {
-    std::string s;
-    for (const auto& part : parts) s.append(s.empty() ? "" : " ").append(part);
-    return s;
-}
+using namespace planecast::testing;  // run, q, cmd; import_largest, describe, truth_at
 
 struct TempDir {
     fs::path path;
@@ -70,55 +45,12 @@ struct TempDir {
     ~TempDir() { fs::remove_all(path); }
 };
 
-struct Imported {
-    dicom::SeriesInfo info;
-    dicom::ImportedSeries series;
-};
-
-Imported import_largest(const fs::path& dir) {
-    dicom::ScanReport report;
-    auto all = dicom::scan(dir, report);
-    if (all.empty()) throw std::runtime_error(dir.string() + ": no series");
-    const auto it = std::max_element(all.begin(), all.end(), [](const auto& a, const auto& b) {
-        return a.slices.size() < b.slices.size();
-    });
-    return {*it, dicom::import_series(*it)};
-}
-
-planecast::testing::AcquiredSlices describe(const Imported& im) {
-    const auto& g = im.series.volume.geometry();
-    planecast::testing::AcquiredSlices a;
-    a.row = g.direction.column(0);
-    a.column = g.direction.column(1);
-    a.row_spacing_mm = g.spacing[0];
-    a.column_spacing_mm = g.spacing[1];
-    a.columns = g.extent[0];
-    a.rows = g.extent[1];
-    for (const auto& s : im.info.slices) a.positions.push_back(s.position);
-    const auto* v = &im.series.volume;
-    a.pixel = [v](std::size_t k, std::int64_t i, std::int64_t j) {
-        return v->at(i, j, std::int64_t(k));
-    };
-    return a;
-}
-
 // RMS over tissue (truth > −500 HU) of every `step`th voxel against the acquired slices.
-double rms_against_slices(const planecast::testing::AcquiredSlices& s,
-                          const planecast::core::Volume& v, int step, std::int64_t& count) {
-    const auto to_patient = v.geometry().index_to_patient();
-    double sum2 = 0.0;
-    count = 0;
-    const auto& e = v.geometry().extent;
-    for (std::int64_t k = 0; k < e[2]; k += step)
-        for (std::int64_t j = 0; j < e[1]; j += step)
-            for (std::int64_t i = 0; i < e[0]; i += step) {
-                const auto t = planecast::testing::truth_at(
-                    s, to_patient.apply({double(i), double(j), double(k)}));
-                if (!t || *t <= -500.0) continue;
-                const double d = v.at(i, j, k) - *t;
-                sum2 += d * d, ++count;
-            }
-    return count ? std::sqrt(sum2 / double(count)) : 0.0;
+double rms_against_slices(const AcquiredSlices& s, const planecast::core::Volume& v, int step,
+                          std::int64_t& count) {
+    const TruthStats t = against_truth(s, v, step);
+    count = t.count;
+    return t.rms;
 }
 
 double max_difference(const planecast::core::Volume& a, const planecast::core::Volume& b) {

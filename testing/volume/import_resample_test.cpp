@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <string>
 
-#include "slice_truth.hpp"
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -15,6 +14,7 @@
 #include <planecast/dicom/write.hpp>
 #include <planecast/phantom/phantom.hpp>
 #include <planecast/phantom/scene.hpp>
+#include <planecast/testing/dicom_series.hpp>
 #include <planecast/volume/resample.hpp>
 
 namespace fs = std::filesystem;
@@ -24,39 +24,7 @@ namespace volume = planecast::volume;
 
 namespace {
 
-struct Imported {
-    dicom::SeriesInfo info;
-    dicom::ImportedSeries series;
-};
-
-// The series with the most slices in `dir`.
-Imported import_largest(const fs::path& dir) {
-    dicom::ScanReport report;
-    auto all = dicom::scan(dir, report);
-    if (all.empty()) throw std::runtime_error(dir.string() + ": no series");
-    const auto it = std::max_element(all.begin(), all.end(), [](const auto& a, const auto& b) {
-        return a.slices.size() < b.slices.size();
-    });
-    Imported im{*it, dicom::import_series(*it)};
-    return im;
-}
-
-planecast::testing::AcquiredSlices describe(const Imported& im) {
-    const auto& g = im.series.volume.geometry();
-    planecast::testing::AcquiredSlices a;
-    a.row = g.direction.column(0);
-    a.column = g.direction.column(1);
-    a.row_spacing_mm = g.spacing[0];
-    a.column_spacing_mm = g.spacing[1];
-    a.columns = g.extent[0];
-    a.rows = g.extent[1];
-    for (const auto& s : im.info.slices) a.positions.push_back(s.position);
-    const auto* v = &im.series.volume;
-    a.pixel = [v](std::size_t k, std::int64_t i, std::int64_t j) {
-        return v->at(i, j, std::int64_t(k));
-    };
-    return a;
-}
+using namespace planecast::testing;  // import_largest, describe, truth_at
 
 struct Stats {
     double rms = 0.0, max = 0.0;
@@ -97,26 +65,6 @@ void expect_contains_slices(const planecast::testing::AcquiredSlices& s,
         }
 }
 
-// Resampled voxels (every `step`th per axis) against the slice truth over tissue (> −500 HU).
-Stats against_truth(const planecast::testing::AcquiredSlices& s, const planecast::core::Volume& v,
-                    int step) {
-    const auto to_patient = v.geometry().index_to_patient();
-    Stats st;
-    double sum2 = 0.0;
-    const auto& e = v.geometry().extent;
-    for (std::int64_t k = 0; k < e[2]; k += step)
-        for (std::int64_t j = 0; j < e[1]; j += step)
-            for (std::int64_t i = 0; i < e[0]; i += step) {
-                const auto t = planecast::testing::truth_at(
-                    s, to_patient.apply({double(i), double(j), double(k)}));
-                if (!t || *t <= -500.0) continue;
-                const double d = v.at(i, j, k) - *t;
-                sum2 += d * d, st.max = std::max(st.max, std::abs(d)), ++st.count;
-            }
-    st.rms = st.count ? std::sqrt(sum2 / double(st.count)) : 0.0;
-    return st;
-}
-
 volume::Stack to_stack(const Imported& im) {
     std::vector<Vec3> positions;
     for (const auto& s : im.info.slices) positions.push_back(s.position);
@@ -148,7 +96,7 @@ TEST_P(PhantomChain, ImportedAndResampledEqualsThePhantomAndTheSlices) {
     expect_contains_slices(slices, r.volume.geometry());
 
     // Against the slice truth: every voxel (edges included), tissue only
-    const Stats t = against_truth(slices, r.volume, 1);
+    const TruthStats t = against_truth(slices, r.volume, 1);
     // Against the analytic phantom, away from its edges (the stencil box: pixel or largest gap)
     double max_gap = 0.0;
     {
@@ -207,7 +155,7 @@ TEST_P(RealSeries, ResamplesOntoAnOrthogonalGridEqualToTheAcquiredSlices) {
     o.threads = 2;
     const volume::ResampleResult r = volume::resample(to_stack(im), o);
     expect_contains_slices(slices, r.volume.geometry());
-    const Stats t = against_truth(slices, r.volume, 3);
+    const TruthStats t = against_truth(slices, r.volume, 3);
     const auto& e = r.volume.geometry().extent;
     std::printf(
         "[ real     ] %s: output %lldx%lldx%lld, tilt %.2f deg, %zu warnings; vs slices rms %.3f "
