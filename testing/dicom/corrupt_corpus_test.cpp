@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -471,9 +472,6 @@ std::string known_open(const Case& c, const std::string& finding) {
         return c.name.size() >= suffix.size() &&
                c.name.compare(c.name.size() - suffix.size(), suffix.size(), suffix) == 0;
     };
-    if (ends("_frames_many") && finding.rfind("out of memory", 0) == 0)
-        return "encapsulated PixelData: a 40000 x 40000 frame (1.6e9 voxels, under kMaxVoxels) "
-               "is allocated before its codestream is decoded";
     if (ends("_trunc_in_pixel_element_header") && finding.rfind("success without", 0) == 0)
         return "a file cut inside the PixelData element header reads as a valid object without "
                "PixelData; planecast-import does not mention the non-image objects it skips";
@@ -540,14 +538,27 @@ TEST(CorruptCorpus, EveryCaseEndsWithADocumentedOutcome) {
     const fs::path logs = corpus.root() / "_logs";
     fs::create_directories(logs);
     const std::string bin = fs::path(PLANECAST_BINARY_DIR) / "bin";
+    // Which cases run: every one with PLANECAST_CORPUS_STRIDE=1 (the documented full run,
+    // docs/reliability.md); by default every 3rd generated case plus every folder case, so that
+    // CI (scripts/test.sh) stays within its time (each kind of corruption is generated for every
+    // series in turn, so a stride still reaches every kind and every series)
+    std::size_t stride = 3;
+    if (const char* e = std::getenv("PLANECAST_CORPUS_STRIDE"))
+        stride = std::max<std::size_t>(1, std::strtoul(e, nullptr, 10));
+    std::vector<std::size_t> chosen;
+    for (std::size_t k = 0; k < corpus.cases().size(); ++k)
+        if (k % stride == 0 || corpus.cases()[k].name.rfind("tiny_files", 0) == 0)
+            chosen.push_back(k);
+    std::printf("corrupt corpus: running %zu of %zu generated cases (stride %zu)\n", chosen.size(),
+                corpus.cases().size(), stride);
     Totals t;
     std::mutex m;
     std::atomic<std::size_t> next{0};
     // Two cases at a time (each app run is mostly process start-up and file I/O).
     auto worker = [&](int w) {
         const fs::path out = corpus.root() / cat({"_out", std::to_string(w)});
-        for (std::size_t k; (k = next++) < corpus.cases().size();) {
-            const Case& c = corpus.cases()[k];
+        for (std::size_t i; (i = next++) < chosen.size();) {
+            const Case& c = corpus.cases()[chosen[i]];
             fs::remove_all(out);
             fs::create_directories(out);
             // --series 0: a corruption that splits the series must not stop at "choose one"

@@ -85,3 +85,32 @@ TEST(CorruptCorpusFindings, ImportGroupsManyUnreadableFilesInOneLine) {
 }
 
 }  // namespace
+
+// Finding: an encapsulated (JPEG 2000) slice whose header declares a 40000 x 40000 frame passed
+// every check (1.6e9 voxels is under kMaxVoxels) and the import died allocating the grid with a
+// bare "out of memory", naming no file. Now: LimitExceeded (exit 8) naming the file.
+TEST(CorruptCorpusFindings, ImportRefusesAGridTooLargeForMemoryNamingTheFile) {
+    const fs::path src =
+        fs::path(PLANECAST_SHARED_DIR) / "dicom" / "mr_siemens_t1_sag_j2k_fragmented";
+    if (!fs::is_directory(src)) GTEST_SKIP() << "no shared data at " << src;
+    TempDir in, out;
+    fs::path victim;
+    for (const auto& e : fs::directory_iterator(src))
+        if (e.path().extension() == ".dcm" && (victim.empty() || e.path() < victim))
+            victim = e.path();
+    ASSERT_FALSE(victim.empty());
+    const fs::path f = in.path() / "big.dcm";
+    fs::copy_file(victim, f);
+    const Outcome edit =
+        run(cat("dcmodify -nb -m '(0028,0010)=40000' -m '(0028,0011)=40000' ", q(f)),
+            out.path() / "edit.txt");
+    ASSERT_EQ(edit.code, 0) << edit.err;
+    // 2 GB of address space: the 3.2 GB int16 grid cannot be allocated (as on a small machine)
+    const Outcome r = run(cat("ulimit -v 2000000; ", PLANECAST_IMPORT_EXE, " ", q(in.path()),
+                              " --out ", q(out.path() / "v.nrrd")),
+                          out.path() / "err.txt");
+    EXPECT_EQ(r.code, 8) << r.err;
+    EXPECT_NE(r.err.find("big.dcm"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("cannot be allocated"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out.path() / "v.nrrd"));
+}

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <new>
+#include <string>
 
 #include "read_internal.hpp"
 
@@ -169,13 +171,28 @@ ImportedSeries import_series(const SeriesInfo& in, const ImportOptions& opt) {
     for (const auto& sl : s.slices)
         integral = integral && is_integer(sl.slope) && is_integer(sl.intercept) &&
                    std::abs(sl.slope) <= 65536.0 && std::abs(sl.intercept) <= 1e9;
+    // The grid is within kMaxVoxels (validated above) but may still not fit in memory, e.g. a
+    // corrupt encapsulated header declaring 40000 x 40000 frames over a few compressed bytes:
+    // refuse it naming the file instead of dying with a bare "out of memory"
+    auto allocate = [&](bool int16) {
+        try {
+            return int16 ? core::Volume::make_int16(s.geometry)
+                         : core::Volume::make_float(s.geometry);
+        } catch (const std::bad_alloc&) {
+            const auto& e = s.geometry.extent;
+            throw Error(Errc::LimitExceeded,
+                        first + ": the series' " + std::to_string(e[0]) + "x" +
+                            std::to_string(e[1]) + "x" + std::to_string(e[2]) + " grid (" +
+                            std::to_string(s.geometry.voxel_count() * (int16 ? 2 : 4) >> 20) +
+                            " MB) cannot be allocated on this machine; nothing imported");
+        }
+    };
     ImportedSeries out;
-    out.volume =
-        integral ? core::Volume::make_int16(s.geometry) : core::Volume::make_float(s.geometry);
+    out.volume = allocate(integral);
     std::int64_t junk = 0;
     if (!decode_into(s, out.volume, opt, junk)) {
         out.volume = core::Volume();  // release before the float copy is allocated
-        out.volume = core::Volume::make_float(s.geometry);
+        out.volume = allocate(false);
         decode_into(s, out.volume, opt, junk);
     }
     out.meta = s.meta;

@@ -29,7 +29,9 @@ void apply_overrides(render::RenderSettings& s, const RenderOverrides& o) {
     }
     if (!o.classification.empty()) {
         const auto v = render::parse_classification(o.classification);
-        if (!v) bad("--classification: unknown value \"" + o.classification + "\" (post, pre, preintegrated)");
+        if (!v)
+            bad("--classification: unknown value \"" + o.classification +
+                "\" (post, pre, preintegrated)");
         s.classification = *v;
     }
     if (!o.mode.empty()) {
