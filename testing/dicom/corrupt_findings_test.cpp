@@ -93,6 +93,9 @@ TEST(CorruptCorpusFindings, ImportRefusesAGridTooLargeForMemoryNamingTheFile) {
     const fs::path src =
         fs::path(PLANECAST_SHARED_DIR) / "dicom" / "mr_siemens_t1_sag_j2k_fragmented";
     if (!fs::is_directory(src)) GTEST_SKIP() << "no shared data at " << src;
+#ifdef __SANITIZE_ADDRESS__
+    GTEST_SKIP() << "ASan reserves terabytes of shadow memory: no address-space limit under it";
+#endif
     TempDir in, out;
     fs::path victim;
     for (const auto& e : fs::directory_iterator(src))
