@@ -166,6 +166,11 @@ std::vector<double> vtk_list(const std::string& text, std::size_t group, std::st
     double n_double = 0;
     if (!(in >> n_double) || n_double < 0 || n_double != std::floor(n_double))
         bad(source, what + ": expected a value count first");
+    // Each value takes at least two characters: a larger count cannot be right, and one beyond
+    // size_t would make the conversion below undefined (found by planecast_fuzz_presets)
+    if (n_double > static_cast<double>(text.size()))
+        bad(source,
+            what + ": value count " + text.substr(0, text.find(' ')) + " is larger than the list");
     const auto n = static_cast<std::size_t>(n_double);
     std::vector<double> v;
     double x = 0;

@@ -187,6 +187,20 @@ TEST(TransferSlicerXml, ReadsVolumePropertyEntriesAndRejectsBadCounts) {
                             "no <VolumeProperty>");
 }
 
+// Found by planecast_fuzz_presets: a value count such as 1e300 in a presets.xml list was
+// converted to size_t (undefined behaviour, UBSan's float-cast-overflow) before it was checked.
+TEST(SlicerPresets, HugeValueCountIsBadInputNamingTheFile) {
+    for (const char* count : {"1e300", "18446744073709551616", "99"})
+        expect_error_containing(
+            [count] {
+                pw::parse_slicer_presets_xml(
+                    std::string(R"(<VolumeProperty name="X" scalarOpacity=")") + count +
+                        R"( 0 0 1 1" colorTransfer="4 0 1 1 1"/>)",
+                    "h.xml");
+            },
+            "scalarOpacity: value count");
+}
+
 // Found by planecast_fuzz_tf (input "1e400..."): nlohmann's out_of_range.406 for a number beyond
 // double escaped parse_tf_json as a non-planecast exception (exit 70) instead of bad input.
 TEST(TransferJson, NumberBeyondDoubleIsBadInputNamingTheFile) {
