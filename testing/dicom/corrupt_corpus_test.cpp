@@ -503,6 +503,23 @@ std::string judge(const std::string& app, const Case& c, const RunOutcome& r) {
     return {};
 }
 
+// Counts one run's finding under its kind and keeps it for the failure message.
+void tally(Totals& t, const RunOutcome& r, const std::string& finding, const std::string& where) {
+    if (r.timed_out)
+        ++t.hangs;
+    else if (r.signal)
+        ++t.crashes;
+    else if (r.exit_code == 70)
+        ++t.internal;
+    else if (finding.rfind("out of memory", 0) == 0)
+        ++t.out_of_memory;
+    else if (finding.rfind("undocumented", 0) == 0)
+        ++t.undocumented;
+    else
+        ++t.unnamed;
+    t.findings.push_back(cat({where, ": ", finding}));
+}
+
 TEST(CorruptCorpus, EveryCaseEndsWithADocumentedOutcome) {
     const fs::path shared = fs::path(PLANECAST_SHARED_DIR) / "dicom";
     if (!fs::is_directory(shared)) GTEST_SKIP() << "no shared data at " << shared;
@@ -582,19 +599,7 @@ TEST(CorruptCorpus, EveryCaseEndsWithADocumentedOutcome) {
                                 finding.c_str(), why.c_str());
                     continue;
                 }
-                if (r.timed_out)
-                    ++t.hangs;
-                else if (r.signal)
-                    ++t.crashes;
-                else if (r.exit_code == 70)
-                    ++t.internal;
-                else if (finding.rfind("out of memory", 0) == 0)
-                    ++t.out_of_memory;
-                else if (finding.rfind("undocumented", 0) == 0)
-                    ++t.undocumented;
-                else
-                    ++t.unnamed;
-                t.findings.push_back(cat({c.name, " ", app, ": ", finding}));
+                tally(t, r, finding, cat({c.name, " ", app}));
             }
             const std::lock_guard<std::mutex> lock(m);
             ++t.cases;
@@ -758,19 +763,7 @@ TEST(CorruptCorpus, VolumeFilesEndWithADocumentedOutcome) {
         t.max_seconds = std::max(t.max_seconds, r.seconds);
         const std::string finding = judge("planecast-resample", c, r);
         if (finding.empty()) continue;
-        if (r.timed_out)
-            ++t.hangs;
-        else if (r.signal)
-            ++t.crashes;
-        else if (r.exit_code == 70)
-            ++t.internal;
-        else if (finding.rfind("out of memory", 0) == 0)
-            ++t.out_of_memory;
-        else if (finding.rfind("undocumented", 0) == 0)
-            ++t.undocumented;
-        else
-            ++t.unnamed;
-        t.findings.push_back(cat({c.name, ": ", finding}));
+        tally(t, r, finding, c.name);
     }
     const double total =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
