@@ -15,18 +15,6 @@ namespace {
 
 using planecast::testing::small_phantom;
 
-double rmse(const RenderResult& a, const RenderResult& b) {
-    double s = 0;
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < a.rgba.size(); ++i) {
-        if (i % 4 == 3) continue;
-        const double d = static_cast<double>(a.rgba[i]) - b.rgba[i];
-        s += d * d;
-        ++n;
-    }
-    return std::sqrt(s / static_cast<double>(n));
-}
-
 struct Case {
     const char* name;
     phantom::Anatomy anatomy;

@@ -167,18 +167,6 @@ core::Volume small_phantom(phantom::Anatomy a, std::array<std::int64_t, 3> ext, 
     return phantom::sample(a, g);
 }
 
-double rmse(const RenderResult& a, const RenderResult& b) {
-    double s = 0;
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < a.rgba.size(); ++i) {
-        if (i % 4 == 3) continue;
-        const double d = static_cast<double>(a.rgba[i]) - b.rgba[i];
-        s += d * d;
-        ++n;
-    }
-    return std::sqrt(s / static_cast<double>(n));
-}
-
 double max_diff(const RenderResult& a, const RenderResult& b) {
     double m = 0;
     for (std::size_t i = 0; i < a.rgba.size(); ++i)

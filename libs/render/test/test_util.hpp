@@ -122,4 +122,17 @@ inline core::Ray ray_through(const core::Geometry& g, core::Vec3 index, core::Ve
     return {p - back * d, d};
 }
 
+/// RMSE over the colour channels of two renders of the same size (alpha left out).
+inline double rmse(const RenderResult& a, const RenderResult& b) {
+    double s = 0;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < a.rgba.size(); ++i) {
+        if (i % 4 == 3) continue;
+        const double d = static_cast<double>(a.rgba[i]) - b.rgba[i];
+        s += d * d;
+        ++n;
+    }
+    return std::sqrt(s / static_cast<double>(n));
+}
+
 }  // namespace planecast::render::test
