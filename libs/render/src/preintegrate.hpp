@@ -68,35 +68,53 @@ struct PreintTable {
     }
     std::size_t bytes() const noexcept { return v.size() * sizeof(Entry); }
 
+    /// No extinction between sf and sb (equal τ integrals, ends not within 1e-4 grid intervals
+    /// of each other): segment() would give opacity 0, so the caller can skip it before any
+    /// division or exponential (the bulk of a ray's segments lies where the TF is transparent).
+    [[gnu::always_inline]] bool transparent(double sf, const double If[4], double sb,
+                                            const double Ib[4]) const noexcept {
+        return If[0] == Ib[0] && std::abs(sb - sf) > 1e-4 * h;
+    }
+
     /// The linear segment from value sf (integrals If) to sb (Ib), d mm long: out = {r, g, b}
     /// (colour, not premultiplied) and opacity. An optically thick segment (depth > kMaxDepth)
-    /// is halved, front half first, until its pieces are thin, span at most one grid interval,
-    /// or kMaxLevels deep, and stops once opaque: the colour error of the 1-D form is then that
-    /// of thin pieces (tested). max_levels = 0 gives the plain 1-D form (a test hook).
-    void segment(double sf, const double If[4], double sb, const double Ib[4], double d,
-                 float out[4], int max_levels = kMaxLevels) const noexcept {
-        double m[4];
-        mean(sf, If, sb, Ib, m);
-        const double depth = m[0] * d;
+    /// is cut into pieces, front first (`split`), and stops once opaque: the colour error of the
+    /// 1-D form is then that of thin pieces (tested). max_levels = 0 gives the plain 1-D form (a
+    /// test hook). `stop` < 1: only the segment's front part up to opacity `stop` is wanted (the
+    /// ray terminates early there): cutting ends once the pieces reach it, the result is that
+    /// front part (opacity ≥ stop, its colour).
+    [[gnu::always_inline]] void segment(double sf, const double If[4], double sb,
+                                        const double Ib[4], double d, float out[4],
+                                        int max_levels = kMaxLevels,
+                                        double stop = kOpaque) const noexcept {
+        double m[4], depth;
+        moments(sf, If, sb, Ib, d, m, depth);
         if (!(depth > kMaxDepth) || max_levels <= 0) {
             piece(m, depth, out);
             return;
         }
+        thick(sf, If, sb, Ib, d, max_levels, std::min(stop, kOpaque), out);
+    }
+    static constexpr int kMaxLevels = 16;
+    static constexpr double kOpaque = 1.0 - 1e-7;
+
+private:
+    /// A thick segment, out of line (few per ray: the ones where the ray becomes opaque).
+    [[gnu::noinline]] void thick(double sf, const double If[4], double sb, const double Ib[4],
+                                 double d, int max_levels, double stop,
+                                 float out[4]) const noexcept {
         double acc = 0, col[3] = {0, 0, 0};
-        split(sf, If, sb, Ib, d, max_levels, acc, col);
+        split(sf, If, sb, Ib, d, max_levels, stop, acc, col);
         out[3] = static_cast<float>(acc);
         const double inv = acc > 0.0 ? 1.0 / acc : 0.0;
         for (int c = 0; c < 3; ++c) out[c] = static_cast<float>(std::min(col[c] * inv, 1.0));
     }
-    static constexpr int kMaxLevels = 16;
-
-private:
-    /// Front-to-back over the halves of [sa, sb] (d mm) into acc / col (premultiplied).
+    /// Front-to-back over the halves of [sa, sb] (d mm) into acc / col (premultiplied), halving
+    /// while a piece is thick, until acc reaches `stop`.
     void split(double sa, const double Ia[4], double sb, const double Ib[4], double d, int levels,
-               double& acc, double col[3]) const noexcept {
-        double m[4];
-        mean(sa, Ia, sb, Ib, m);
-        const double depth = m[0] * d;
+               double stop, double& acc, double col[3]) const noexcept {
+        double m[4], depth;
+        moments(sa, Ia, sb, Ib, d, m, depth);
         if (!(depth > kMaxDepth) || levels <= 0 || std::abs(sb - sa) <= h) {
             float e[4];
             piece(m, depth, e);
@@ -108,26 +126,39 @@ private:
         const double sm = 0.5 * (sa + sb);
         double im[4];
         integral(sm, im);
-        split(sa, Ia, sm, im, 0.5 * d, levels - 1, acc, col);
-        if (acc < kOpaque) split(sm, im, sb, Ib, 0.5 * d, levels - 1, acc, col);
+        split(sa, Ia, sm, im, 0.5 * d, levels - 1, stop, acc, col);
+        if (acc < stop) split(sm, im, sb, Ib, 0.5 * d, levels - 1, stop, acc, col);
     }
-    static constexpr double kOpaque = 1.0 - 1e-7;
-    /// Mean of {τ, τ·c} over the segment [sf, sb].
-    void mean(double sf, const double If[4], double sb, const double Ib[4],
-              double m[4]) const noexcept {
+    /// {τ, τ·c} over the segment [sf, sb] up to a common positive factor (m[c + 1] / m[0] is the
+    /// τ-weighted mean colour) and the segment's optical depth (d mm long): the integral
+    /// differences themselves (no division by sb − sf for the colour), or the slope where the
+    /// ends (nearly) coincide.
+    [[gnu::always_inline]] void moments(double sf, const double If[4], double sb,
+                                        const double Ib[4], double d, double m[4],
+                                        double& depth) const noexcept {
         const double ds = sb - sf;
         if (std::abs(ds) > 1e-4 * h) {
-            const double inv = 1.0 / ds;
-            for (int c = 0; c < 4; ++c) m[c] = (Ib[c] - If[c]) * inv;
+            for (int c = 0; c < 4; ++c) m[c] = Ib[c] - If[c];
+            depth = m[0] * (d / ds);
         } else {
             slope(0.5 * (sf + sb), m);
+            depth = m[0] * d;
         }
+    }
+    /// 1 − exp(−x) for x ≥ 0: the Taylor polynomial for a thin piece (x ≤ kMaxDepth: truncation
+    /// below 2e-11, far below float), expm1 otherwise.
+    [[gnu::always_inline]] static double absorb(double x) noexcept {
+        if (x <= kMaxDepth)
+            return x * (1.0 -
+                        x * (1.0 / 2 - x * (1.0 / 6 - x * (1.0 / 24 - x * (1.0 / 120 - x / 720)))));
+        return -std::expm1(-x);
     }
     /// Opacity exact for the piece's length; colour its τ-weighted mean (exact when the
     /// piece's own attenuation is negligible).
-    static void piece(const double m[4], double depth, float out[4]) noexcept {
-        out[3] = static_cast<float>(-std::expm1(-std::max(depth, 0.0)));
-        const double inv = m[0] > 0.0 ? 1.0 / m[0] : 0.0;
+    [[gnu::always_inline]] static void piece(const double m[4], double depth,
+                                             float out[4]) noexcept {
+        out[3] = static_cast<float>(absorb(std::max(depth, 0.0)));
+        const double inv = m[0] != 0.0 ? 1.0 / m[0] : 0.0;
         for (int c = 0; c < 3; ++c)
             out[c] = static_cast<float>(std::clamp(m[c + 1] * inv, 0.0, 1.0));
     }

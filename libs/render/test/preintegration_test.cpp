@@ -159,6 +159,99 @@ TEST(Preintegration, ConstantSegmentGivesThePostClassifiedOpacityAtEveryLength) 
     std::printf("constant segments, lengths 0.01 .. 20 mm: max |alpha - post| %.2e\n", worst);
 }
 
+// The transparent-segment shortcut (issue 12: no division or exponential where the TF is
+// transparent) skips exactly the segments segment() composites with opacity 0, never a visible
+// one, for every built-in TF.
+TEST(Preintegration, TransparentShortcutSkipsExactlyTheInvisibleSegments) {
+    std::size_t skipped = 0, total = 0;
+    for (const std::string& name : window::tf_preset_names()) {
+        const window::TransferFunction tf = *window::tf_preset(name);
+        const PreintTable t = table_of(tf);
+        std::mt19937 rng(7);
+        std::uniform_real_distribution<double> u(-1500.0, 3500.0);
+        for (int i = 0; i < 4000; ++i) {
+            const double sf = static_cast<float>(u(rng));
+            const double sb =
+                static_cast<float>(i % 4 == 0 ? sf + (u(rng) - 1000.0) * 1e-3 : u(rng));
+            double a[4], b[4];
+            t.integral(sf, a);
+            t.integral(sb, b);
+            for (double d : {0.05, 0.3, 2.0}) {
+                float e[4];
+                t.segment(sf, a, sb, b, d, e);
+                ++total;
+                if (t.transparent(sf, a, sb, b)) {
+                    ++skipped;
+                    EXPECT_EQ(e[3], 0.0f) << name << " " << sf << " -> " << sb << " d " << d;
+                }
+            }
+        }
+    }
+    std::printf("transparent shortcut: %zu of %zu segments skipped\n", skipped, total);
+    EXPECT_GT(skipped, total / 20);  // the shortcut is taken (air and fat in every TF)
+    EXPECT_LT(skipped, total);
+}
+
+/// The quadrature above, stopped where its opacity reaches `stop`: the front part's
+/// premultiplied colour and opacity.
+std::array<double, 4> quadrature_front(const window::TransferFunction& tf, double sf, double sb,
+                                       double d, double stop, int steps = 100000) {
+    double acc = 0, col[3] = {0, 0, 0};
+    const double dt = d / steps;
+    for (int i = 0; i < steps && acc < stop; ++i) {
+        const double s = sf + (sb - sf) * (i + 0.5) / steps;
+        const double a = std::clamp(tf.opacity_at(s), 0.0, 1.0);
+        const double tau =
+            (a >= 1.0 ? PreintTable::kTauMax : std::min(-std::log1p(-a), PreintTable::kTauMax)) /
+            tf.unit_distance_mm;
+        const double as = -std::expm1(-tau * dt);
+        const auto c = tf.color_at(s);
+        const double w = (1.0 - acc) * std::min(as, (stop - acc) / (1.0 - acc));
+        for (int k = 0; k < 3; ++k) col[k] += w * std::clamp(c[k], 0.0, 1.0);
+        acc += w;
+    }
+    return {col[0], col[1], col[2], acc};
+}
+
+// Early termination inside a thick segment: segment(..., stop) cuts only up to opacity `stop`
+// and gives that front part (opacity at least stop, its colour as the quadrature of the front
+// part up to that opacity): the compositor then takes exactly the part up to
+// the ray's threshold, so a knot-to-knot segment does not overshoot the threshold.
+TEST(Preintegration, SegmentStopGivesTheFrontPartUpToThatOpacity) {
+    double worst = 0;
+    for (const std::string& name : {std::string("CT-Bone"), std::string("CT-Cardiac"),
+                                    std::string("CT-Coronary-Arteries-3")}) {
+        const window::TransferFunction tf = *window::tf_preset(name);
+        const PreintTable t = table_of(tf);
+        std::mt19937 rng(3);
+        std::uniform_real_distribution<double> u(-200.0, 2000.0);
+        for (int i = 0; i < 60; ++i) {
+            const double sf = static_cast<float>(u(rng)), sb = static_cast<float>(u(rng));
+            for (double d : {0.5, 2.0, 5.0})
+                for (double stop : {0.5, 0.9, 0.99}) {
+                    double a[4], b[4];
+                    t.integral(sf, a);
+                    t.integral(sb, b);
+                    float e[4];
+                    t.segment(sf, a, sb, b, d, e, PreintTable::kMaxLevels, stop);
+                    const auto q = quadrature(tf, sf, sb, d);
+                    if (q[3] < stop + 0.05) continue;  // the cut is inside the segment
+                    // Opacity: at least stop, at most the whole segment's
+                    EXPECT_GE(e[3], stop - 1e-3) << name << " " << sf << " -> " << sb;
+                    EXPECT_LE(e[3], q[3] + 2e-3) << name << " " << sf << " -> " << sb;
+                    const auto f = quadrature_front(tf, sf, sb, d, e[3]);
+                    for (int k = 0; k < 3; ++k) {
+                        const double ec = std::abs(e[k] * e[3] - f[k]);
+                        worst = std::max(worst, ec);
+                        EXPECT_LE(ec, 2e-3)
+                            << name << " " << sf << " -> " << sb << " d " << d << " stop " << stop;
+                    }
+                }
+        }
+    }
+    std::printf("front part up to stop: max |d rgb| %.2e\n", worst);
+}
+
 core::Volume small_phantom(phantom::Anatomy a, std::array<std::int64_t, 3> ext, core::Vec3 sp) {
     core::Geometry g;
     g.extent = ext;
@@ -279,6 +372,49 @@ TEST(Preintegration, KnotCompositeEqualsThePlaneSamplersPostClassifiedLimit) {
                 EXPECT_LT(k.samples * 10, limit.samples);
             }
         }
+    }
+}
+
+// Early termination with pre-integrated segments stops where the ray's opacity reaches the
+// threshold (not one segment later): no pixel's opacity exceeds it, and knot-to-knot segments
+// (~5 mm here) give the post-classified fine-step early-termination image about as closely as
+// they give the image without early termination.
+TEST(Preintegration, EarlyTerminationStopsAtTheThreshold) {
+    const core::Volume vol = small_phantom(phantom::Anatomy::Head, {40, 44, 40}, {5.0, 5.0, 5.5});
+    Renderer r(vol);
+    window::TransferFunction tf = soft_tf();
+    for (auto& n : tf.opacity) n.opacity = 1.0 - std::pow(1.0 - n.opacity, 3.0);  // denser, < 1
+    const Camera cam =
+        patient_view_camera(vol.geometry(), PatientView::Anterior, 30, 20, Projection::Perspective);
+    for (bool knots : {false, true}) {
+        double e_rel[2] = {0, 0}, alpha_max = 0;
+        for (int et = 0; et < 2; ++et) {
+            SamplerConfig cfg{"plane_most", SamplerKind::Plane};
+            RenderSettings ls = cfg.settings(0.0625 / 4);
+            ls.width = ls.height = 16;
+            ls.background = {0, 0, 0, 0};
+            if (et) ls.effects.early_termination = 0.9;
+            const RenderResult limit = r.render(cam, tf, ls);
+            RenderSettings ks = cfg.settings(knots ? 0.3 : 2.0);
+            ks.width = ks.height = 16;
+            ks.background = ls.background;
+            ks.effects = ls.effects;
+            ks.step_knots = knots;
+            ks.classification = Classification::Preintegrated;
+            const RenderResult k = r.render(cam, tf, ks);
+            ASSERT_TRUE(all_finite(k));
+            e_rel[et] = rmse(k, limit);
+            if (et)
+                for (std::size_t i = 3; i < k.rgba.size(); i += 4)
+                    alpha_max = std::max(alpha_max, static_cast<double>(k.rgba[i]));
+        }
+        std::printf(
+            "[%s] against the post fine-step image: rmse without ET %.3e, with ET 0.9 "
+            "%.3e; max opacity with ET %.6f\n",
+            knots ? "knots" : "step 2 mm", e_rel[0], e_rel[1], alpha_max);
+        EXPECT_LE(alpha_max, 0.9 + 1e-5);
+        EXPECT_GT(alpha_max, 0.9 - 1e-5);  // some rays do terminate
+        EXPECT_LT(e_rel[1], 1.5 * e_rel[0] + 1e-3) << (knots ? "knots" : "step 2");
     }
 }
 
