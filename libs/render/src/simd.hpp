@@ -65,9 +65,12 @@ PLANECAST_AVX2 inline __m256 single8(const std::int16_t* p, __m256i idx) noexcep
 }
 
 /// Trilinear samples s0 .. s0 + 7 at tau = off + s·step (as TrilinearCursor computes them).
-/// Needs an x extent >= 2 (the x neighbour is the next int16 of the row).
-PLANECAST_AVX2 inline void trilinear8_i16(const std::int16_t* p, const TriParams& q, int s0,
-                                          float* out) noexcept {
+/// Needs an x extent >= 2 (the x neighbour is the next int16 of the row). Always inlined: GCC
+/// kept it out of line in the build with effects (a call per 8 samples, +3.4 % on trilinear
+/// MIP against the build without effects, issue 12's 2 % rule) but not in the other.
+PLANECAST_AVX2 __attribute__((always_inline)) inline void trilinear8_i16(const std::int16_t* p,
+                                                                         const TriParams& q, int s0,
+                                                                         float* out) noexcept {
     const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     const __m256 s = _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(s0), lanes));
     const __m256 tau =
