@@ -2,9 +2,11 @@
 # reference and the analytic truth, equal-error speed-up, cached points, CSV/JSON and gnuplot.
 planecast_add_module(bench
   SOURCES src/sweep.cpp src/speedup.cpp src/cache.cpp src/outputs.cpp
+          src/options.cpp
   DEPS planecast::render planecast::metrics planecast::phantom planecast::core
   PRIVATE_DEPS planecast::scene planecast::volume planecast::imageio nlohmann_json::nlohmann_json
   TEST_SOURCES test/speedup_test.cpp test/cache_test.cpp
+               test/options_test.cpp
   TEST_DEPS nlohmann_json::nlohmann_json)
 if(TARGET planecast_bench_tests)
   target_include_directories(planecast_bench_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
