@@ -1,36 +1,17 @@
 // SPDX-License-Identifier: Apache-2.0 — apps/report/main.cpp: planecast-report, one command from
 // a DICOM folder to a de-identified study report (docs/report.md).
-#include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <sstream>
 #include <string>
 
 #include <planecast/app/app.hpp>
 #include <planecast/core/error.hpp>
 #include <planecast/net/net.hpp>
+#include <planecast/report/options.hpp>
 #include <planecast/report/report.hpp>
-
-namespace {
 
 using planecast::Errc;
 using planecast::Error;
 namespace report = planecast::report;
-
-std::vector<double> parse_steps(const std::string& text) {
-    std::vector<double> out;
-    std::stringstream ss(text);
-    for (std::string item; std::getline(ss, item, ',');) {
-        char* end = nullptr;
-        const double v = std::strtod(item.c_str(), &end);
-        if (item.empty() || *end != '\0' || !std::isfinite(v) || !(v > 0.0))
-            throw Error(Errc::Usage, "--bench-steps: \"" + item + "\" is not a positive number");
-        out.push_back(v);
-    }
-    return out;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
     CLI::App cli{
@@ -80,15 +61,13 @@ int main(int argc, char** argv) {
     cli.add_option("--stow", stow, "STOW-RS the --dicom-out files to this DICOMweb URL afterwards");
     cli.add_option("--send-aet", send_aet, "our AE title for --send")->capture_default_str();
     return planecast::app::run(cli, argc, argv, [&] {
-        const auto r = report::parse_region(region);
-        if (!r) throw Error(Errc::Usage, "--region: \"" + region + "\" (head, heart or auto)");
-        o.region = *r;
+        o.region = report::region_option(region);
         o.dicom_dir = dicom_dir;
         o.out_dir = out;
         if (!dicom_out.empty()) o.dicom_out = dicom_out;
         if (cli.count("--series") > 0) o.series = series;
         o.bench = !no_bench;
-        o.bench_steps = parse_steps(steps);
+        o.bench_steps = report::parse_bench_steps(steps);
         planecast::net::Peer peer;  // --send: checked before the (long) report is made
         if (!send.empty()) peer = planecast::net::parse_peer(send);
         if ((!send.empty() || !stow.empty()) && dicom_out.empty())
@@ -97,14 +76,7 @@ int main(int argc, char** argv) {
             throw Error(Errc::Usage, "--deidentify needs --dicom-out");
         const report::ReportResult res = report::make_report(o);
         // Summary on stdout: the key, never a patient attribute
-        std::printf("study %s: region %s (%s)\n", res.key.c_str(), report::to_string(res.region),
-                    res.region_explanation.c_str());
-        std::printf("%s: %zu files", out.c_str(), res.outputs.size());
-        if (!res.dicom_outputs.empty())
-            std::printf("; %s: %zu DICOM files", dicom_out.c_str(), res.dicom_outputs.size());
-        std::printf("\n");
-        for (const auto& [stage, s] : res.timings)
-            std::printf("  %-20s %8.3f s\n", stage.c_str(), s);
+        std::fputs(report::summary_text(res, out, dicom_out).c_str(), stdout);
         std::vector<std::filesystem::path> files;
         for (const auto& name : res.dicom_outputs) files.push_back(o.dicom_out.value() / name);
         if (!send.empty()) {

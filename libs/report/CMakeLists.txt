@@ -3,11 +3,13 @@
 planecast_add_module(report
   SOURCES src/html.cpp src/region.cpp src/page.cpp src/report.cpp src/output_folder.cpp
           src/sidecar.cpp
+          src/options.cpp
   DEPS planecast::core
   PRIVATE_DEPS planecast::dicom planecast::volume planecast::window planecast::imageio
                planecast::render planecast::scene planecast::metrics planecast::bench
                nlohmann_json::nlohmann_json
-  TEST_SOURCES test/html_test.cpp test/region_test.cpp)
+  TEST_SOURCES test/html_test.cpp test/region_test.cpp
+               test/options_test.cpp)
 
 # Library versions known at configure time (libs/volume and libs/imageio have no getter): read
 # from ITK's package version file and pkg-config, never by including their headers here.
