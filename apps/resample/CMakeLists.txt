@@ -1,2 +1,2 @@
 # planecast-resample: an oriented stack (NRRD/NIfTI/MHA) → a regular orthogonal grid + JSON sidecar.
-planecast_add_app(planecast-resample SOURCES main.cpp DEPS planecast::volume nlohmann_json::nlohmann_json)
+planecast_add_app(planecast-resample SOURCES main.cpp DEPS planecast::volume)

@@ -1,63 +1,23 @@
 // SPDX-License-Identifier: Apache-2.0 — apps/resample/main.cpp: planecast-resample IN --out OUT
 // [--spacing keep|iso|SX,SY,SZ] [--interp ...] [--orient ...] [--pad HU]; see docs/volume.md.
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <optional>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
 #include <planecast/app/app.hpp>
 #include <planecast/app/outputs.hpp>
 #include <planecast/core/atomic_file.hpp>
 #include <planecast/core/output_paths.hpp>
 #include <planecast/volume/resample.hpp>
+#include <planecast/volume/stack_file.hpp>
 #include <planecast/volume/volume_io.hpp>
-
-namespace {
 
 using planecast::Errc;
 using planecast::Error;
 namespace fs = std::filesystem;
 namespace volume = planecast::volume;
-
-// Offsets stored in the file (planecast-import of an uneven stack) unless --slice-offsets
-// FILE.json gives them: [o0, o1, ...] or {"slice_offsets_mm": [...]} (mm along the
-// volume's k axis), or {"slice_positions_lps_mm": [[x,y,z], ...]} (each slice's first voxel).
-volume::Stack load_stack(const std::string& in, const std::string& offsets_file) {
-    volume::Stack stack;
-    auto file = volume::read_volume_file(in);
-    stack.volume = std::move(file.volume);
-    if (offsets_file.empty()) {
-        stack.slice_offsets_mm = std::move(file.slice_offsets_mm);
-        return stack;
-    }
-    std::ifstream f(offsets_file);
-    if (!f) throw Error(Errc::InputMissing, offsets_file + ": cannot open for reading");
-    nlohmann::json j;
-    try {
-        f >> j;
-        if (j.is_object() && j.contains("slice_positions_lps_mm")) {
-            std::vector<planecast::core::Vec3> positions;
-            for (const auto& p : j.at("slice_positions_lps_mm"))
-                positions.push_back(
-                    {p.at(0).get<double>(), p.at(1).get<double>(), p.at(2).get<double>()});
-            return volume::stack_from_positions(std::move(stack.volume), positions);
-        }
-        const auto& a = j.is_object() ? j.at("slice_offsets_mm") : j;
-        stack.slice_offsets_mm = a.get<std::vector<double>>();
-    } catch (const nlohmann::json::exception& e) {
-        throw Error(Errc::BadInput, offsets_file +
-                                        ": expected a JSON array of slice offsets or "
-                                        "\"slice_offsets_mm\" / \"slice_positions_lps_mm\" (" +
-                                        std::string(e.what()) + ")");
-    }
-    return stack;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
     CLI::App cli{
@@ -94,8 +54,9 @@ int main(int argc, char** argv) {
         planecast::core::check_output_paths({in, offsets},
                                             {{out, "--out"}, {sidecar, "--sidecar"}});
 
-        // Read, plan (refuses an oversized grid before allocating), resample
-        volume::Stack stack = load_stack(in, offsets);
+        // Read (offsets from the file unless --slice-offsets), plan (refuses an oversized grid
+        // before allocating), resample
+        volume::Stack stack = volume::read_stack(in, offsets);
         volume::ResampleResult r;
         try {
             r = volume::resample(std::move(stack), o);
