@@ -1,12 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0 — apps/render/main.cpp: planecast-render, a scene file to a
 // volume-rendered image. Flags override the scene; docs/render.md and docs/scene.md.
-#include <algorithm>
 #include <cstdio>
 #include <string>
-#include <vector>
 
 #include <planecast/app/app.hpp>
-#include <planecast/core/error.hpp>
 #include <planecast/core/output_paths.hpp>
 #include <planecast/imageio/image.hpp>
 #include <planecast/imageio/render_image.hpp>
@@ -16,8 +13,6 @@
 #include <planecast/scene/scene.hpp>
 #include <planecast/volume/source.hpp>
 
-using planecast::Errc;
-using planecast::Error;
 namespace fs = std::filesystem;
 namespace render = planecast::render;
 
@@ -54,11 +49,7 @@ int main(int argc, char** argv) {
         o.threads_given = cli.count("--threads") > 0;
         o.plane_stride_given = cli.count("--plane-stride") > 0;
         planecast::scene::apply_overrides(s, o);
-        std::string ext = fs::path(out_path).extension().string();
-        std::transform(ext.begin(), ext.end(), ext.begin(),
-                       [](unsigned char c) { return std::tolower(c); });
-        if (ext != ".png" && ext != ".exr")
-            throw Error(Errc::Usage, out_path + ": output must end in .png or .exr");
+        const planecast::imageio::PixelType type = planecast::imageio::render_pixel_type(out_path);
         planecast::core::check_output_paths({sp, sc.volume}, {{out_path, "--out"}});
         // Volume: a gridded volume file, or a DICOM folder imported and resampled on the fly
         planecast::volume::SourceOptions so;
@@ -69,18 +60,11 @@ int main(int argc, char** argv) {
         render::Renderer renderer(vol);
         const render::Camera cam = planecast::scene::resolve_camera(sc.camera, vol.geometry());
         // One warm-up when repeating, then the median of the timed renders
-        double preint_build = 0;  // the pre-integration table is built by the first render
-        if (o.repeat > 1) preint_build = renderer.render(cam, sc.tf, s).preint_build_seconds;
-        std::vector<double> times;
-        render::RenderResult res;
-        for (int i = 0; i < o.repeat; ++i) {
-            res = renderer.render(cam, sc.tf, s);
-            times.push_back(res.seconds);
-            preint_build = std::max(preint_build, res.preint_build_seconds);
-        }
-        planecast::imageio::Image im = planecast::imageio::render_to_image(
-            res.rgba, res.width, res.height,
-            ext == ".png" ? planecast::imageio::PixelType::U8 : planecast::imageio::PixelType::F32);
+        const planecast::scene::TimedRender t =
+            planecast::scene::timed_render(renderer, cam, sc.tf, s, o.repeat);
+        const render::RenderResult& res = t.last;
+        planecast::imageio::Image im =
+            planecast::imageio::render_to_image(res.rgba, res.width, res.height, type);
         im.metadata.push_back({"planecast:sampler", render::to_string(s.sampler)});
         im.metadata.push_back({"planecast:step", s.step_crossings ? "crossings"
                                                  : s.step_knots   ? "knots"
@@ -95,11 +79,11 @@ int main(int argc, char** argv) {
                          static_cast<long long>(renderer.nonfinite_replaced()));
         if (json) {
             const planecast::scene::RenderStats st{out_path,
-                                                   times,
+                                                   t.seconds_all,
                                                    vol.bytes(),
                                                    renderer.extra_bytes(),
                                                    renderer.nonfinite_replaced(),
-                                                   preint_build};
+                                                   t.preint_build_seconds};
             std::printf("%s\n", planecast::scene::render_stats_json(st, s, res).c_str());
         }
         return 0;

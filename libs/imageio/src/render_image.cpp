@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0 — libs/imageio/src/render_image.cpp: render buffer → Image
 // (moved from apps/render so that the app and the Python module write the same bytes).
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 
 #include <planecast/core/error.hpp>
 #include <planecast/imageio/render_image.hpp>
@@ -52,6 +54,15 @@ Image grey_to_image(std::span<const std::uint16_t> grey, int width, int height, 
             im.u16[i] = grey[i];
     }
     return im;
+}
+
+PixelType render_pixel_type(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return std::tolower(c); });
+    if (ext != ".png" && ext != ".exr")
+        throw Error(Errc::Usage, path + ": output must end in .png or .exr");
+    return ext == ".png" ? PixelType::U8 : PixelType::F32;
 }
 
 }  // namespace planecast::imageio

@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0 — libs/scene/src/render_stats.cpp: planecast-render's
 // --json line, built with nlohmann_json (the keys in the documented order).
+#include <algorithm>
+
 #include <nlohmann/json.hpp>
 
 #include <planecast/core/statistics.hpp>
@@ -36,6 +38,20 @@ std::string render_stats_json(const RenderStats& st, const render::RenderSetting
         {"extra_bytes", st.extra_bytes},
         {"nonfinite_replaced", st.nonfinite_replaced}});
     return j.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+TimedRender timed_render(render::Renderer& renderer, const render::Camera& camera,
+                         const window::TransferFunction& tf, const render::RenderSettings& settings,
+                         int repeat) {
+    TimedRender t;
+    if (repeat > 1)
+        t.preint_build_seconds = renderer.render(camera, tf, settings).preint_build_seconds;
+    for (int i = 0; i < repeat; ++i) {
+        t.last = renderer.render(camera, tf, settings);
+        t.seconds_all.push_back(t.last.seconds);
+        t.preint_build_seconds = std::max(t.preint_build_seconds, t.last.preint_build_seconds);
+    }
+    return t;
 }
 
 }  // namespace planecast::scene

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <span>
+#include <string>
 
 #include <planecast/imageio/image.hpp>
 
@@ -17,6 +18,11 @@ std::uint8_t srgb8(float linear) noexcept;
 /// un-premultiplied sRGB 8-bit RGBA (for PNG); PixelType::F32 a copy (premultiplied linear, EXR).
 /// Throws Error{Usage} for U16 or a buffer of the wrong size.
 Image render_to_image(std::span<const float> rgba, int width, int height, PixelType type);
+
+/// The pixel type a rendered image is written with to `path`: PixelType::U8 for .png (sRGB
+/// 8-bit), PixelType::F32 for .exr (linear float), the extension in any case; any other name
+/// throws Error{Usage} "PATH: output must end in .png or .exr".
+PixelType render_pixel_type(const std::string& path);
 
 /// A grey image of width·height values, top row first, as planecast-window writes it: 8-bit
 /// (PixelType::U8, each value < 256) or 16-bit (PixelType::U16). Throws Error{Usage} for F32 or a

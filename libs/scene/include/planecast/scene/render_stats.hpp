@@ -11,6 +11,17 @@
 
 namespace planecast::scene {
 
+/// `repeat` timed renders of one view, after one warm-up render when repeat > 1 (the median
+/// of `seconds_all` is what planecast-render reports).
+struct TimedRender {
+    render::RenderResult last;          ///< the last timed render
+    std::vector<double> seconds_all;    ///< each timed render's RenderResult::seconds
+    double preint_build_seconds = 0.0;  ///< the pre-integration table (built by the first render)
+};
+TimedRender timed_render(render::Renderer& renderer, const render::Camera& camera,
+                         const window::TransferFunction& tf, const render::RenderSettings& settings,
+                         int repeat);
+
 /// What the renders cost: `seconds_all` the timed renders (the median is "seconds"),
 /// `res` the last of them. Every string (the output path too) is escaped by the JSON library,
 /// invalid UTF-8 replaced by U+FFFD: the line is always valid JSON.
