@@ -3,34 +3,21 @@
 // montage of a volume file or a DICOM series folder. Flags and exit codes: docs/window.md.
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include <planecast/app/app.hpp>
 #include <planecast/core/output_paths.hpp>
+#include <planecast/core/text_file.hpp>
 #include <planecast/imageio/image.hpp>
 #include <planecast/imageio/render_image.hpp>
 #include <planecast/volume/source.hpp>
 #include <planecast/window/request.hpp>
 
-namespace {
-
 namespace fs = std::filesystem;
 namespace pw = planecast::window;
 using planecast::Errc;
 using planecast::Error;
-
-std::string read_text(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    if (!f) throw Error(Errc::InputMissing, path + ": cannot read");
-    std::ostringstream s;
-    s << f.rdbuf();
-    return s.str();
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
     CLI::App cli{
@@ -67,7 +54,8 @@ int main(int argc, char** argv) {
 
     return planecast::app::run(cli, argc, argv, [&] {
         pw::WindowPresets presets;
-        if (!presets_file.empty()) presets.add_json(read_text(presets_file), presets_file);
+        if (!presets_file.empty())
+            presets.add_json(planecast::core::read_text_file(presets_file), presets_file);
         if (list) {
             std::fputs(pw::presets_listing(presets, json).c_str(), stdout);
             return 0;

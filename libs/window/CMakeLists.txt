@@ -6,6 +6,7 @@ planecast_add_module(window
   DEPS planecast::core
   PRIVATE_DEPS nlohmann_json::nlohmann_json
   TEST_SOURCES test/transfer_test.cpp test/voi_test.cpp test/presets_test.cpp test/mpr_test.cpp
+               test/request_test.cpp
   TEST_DEPS nlohmann_json::nlohmann_json)
 
 # Windowing throughput on the head-paper volume vs memcpy bandwidth (docs/window.md).

@@ -41,6 +41,10 @@ CheckedRequest check_request(const WindowRequest& r, const WindowPresets& preset
     c.function = *func;
     c.view = parse_view(r.view);
     c.slice = parse_slice(r.slice);
+    // planecast-window's flags exclude each other already (CLI11); the Python module's may not
+    if (int(bool(r.preset)) + int(bool(r.wl)) + int(bool(r.wl_values)) + int(bool(r.file_window)) >
+        1)
+        throw Error(Errc::Usage, "only one of preset, window or file_window may be given");
     if (r.preset) {
         const auto& p = presets.get(*r.preset);
         c.window = {p.level, p.width, *func};
@@ -49,6 +53,11 @@ CheckedRequest check_request(const WindowRequest& r, const WindowPresets& preset
         c.window = parse_width_level(*r.wl);
         c.window.function = *func;
         c.label = "--window " + *r.wl;
+    } else if (r.wl_values) {
+        c.window = {(*r.wl_values)[1], (*r.wl_values)[0], *func};
+        char text[96];  // the label is the flag's text, "--window W,L"
+        std::snprintf(text, sizeof text, "--window %g,%g", c.window.width, c.window.center);
+        c.label = text;
     } else if (!r.file_window) {
         throw Error(Errc::Usage, "one of --preset, --window or --file-window is required");
     }

@@ -3,6 +3,7 @@
 // montage of a volume with the image's parameters. No I/O: the app reads and writes.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -20,7 +21,9 @@ namespace planecast::window {
 struct WindowRequest {
     std::optional<std::string> preset;  ///< --preset NAME
     std::optional<std::string> wl;      ///< --window W,L
-    std::optional<int> file_window;     ///< --file-window [INDEX] (given without INDEX: 0)
+    /// The window as numbers {W, L} (the Python module's window=(W, L)); labelled "--window W,L"
+    std::optional<std::array<double, 2>> wl_values;
+    std::optional<int> file_window;  ///< --file-window [INDEX] (given without INDEX: 0)
     std::string function = "linear", view = "axial", slice = "mid";
     int bits = 8;                ///< 8 or 16
     std::optional<int> montage;  ///< --montage N (N >= 1)
@@ -36,8 +39,9 @@ struct CheckedRequest {
     std::string label;  ///< names the window in messages
 };
 
-/// Throws Error{Usage} naming the flag (bits, montage, function, view, slice, an unknown preset,
-/// a malformed W,L, no window option, a window check_window() refuses).
+/// Throws Error{Usage} naming the flag (bits, montage, function, view, slice, more than one
+/// window option, an unknown preset, a malformed W,L, no window option, a window check_window()
+/// refuses).
 CheckedRequest check_request(const WindowRequest& request, const WindowPresets& presets);
 
 /// "W,L" → {centre L, width W}; throws Error{Usage} ("--window TEXT: expected W,L (e.g. 80,40)").
