@@ -11,6 +11,7 @@
 
 #include "binding.hpp"
 
+#include <planecast/bench/options.hpp>
 #include <planecast/bench/sweep.hpp>
 #include <planecast/core/error.hpp>
 #include <planecast/core/statistics.hpp>
@@ -19,15 +20,15 @@
 #include <planecast/imageio/image.hpp>
 #include <planecast/imageio/render_image.hpp>
 #include <planecast/render/render.hpp>
+#include <planecast/report/options.hpp>
 #include <planecast/report/report.hpp>
 #include <planecast/scene/overrides.hpp>
+#include <planecast/scene/render_stats.hpp>
 #include <planecast/scene/scene.hpp>
 #include <planecast/volume/resample.hpp>
 #include <planecast/volume/source.hpp>
-#include <planecast/window/file_window.hpp>
-#include <planecast/window/mpr.hpp>
 #include <planecast/window/presets.hpp>
-#include <planecast/window/voi.hpp>
+#include <planecast/window/request.hpp>
 
 namespace planecast::python {
 namespace {
@@ -128,8 +129,9 @@ std::shared_ptr<PyVolume> resample(const PyVolume& in, const std::string& spacin
     return out;
 }
 
-// planecast-window: the app's option checks, then Mpr + render_view / render_montage.
-// Returns (grey image as uint8 or uint16 [rows, columns], the "planecast:window" metadata).
+// planecast-window: the app's request checks (window::check_request), then its plane or montage
+// (window::window_image). Returns (grey image as uint8 or uint16 [rows, columns], the
+// "planecast:window" metadata).
 py::tuple window(const PyVolume& in, const std::string& preset, std::optional<py::tuple> wl,
                  std::optional<int> file_window, const std::string& function,
                  const std::string& view_text, const std::string& slice_text, int bits,
@@ -137,85 +139,27 @@ py::tuple window(const PyVolume& in, const std::string& preset, std::optional<py
                  const std::string& presets_source) {
     pw::WindowPresets presets;
     if (!presets_json.empty()) presets.add_json(presets_json, presets_source);
-    if (bits != 8 && bits != 16)
-        throw Error(Errc::Usage, "--bits " + std::to_string(bits) + ": must be 8 or 16");
-    if (montage && *montage < 1)
-        throw Error(Errc::Usage, "--montage " + std::to_string(*montage) + ": must be >= 1");
-    const auto func = pw::parse_voi_function(function);
-    if (!func)
-        throw Error(Errc::Usage,
-                    "--function " + function + ": expected linear, linear-exact or sigmoid");
-    const pw::View view = pw::parse_view(view_text);
-    const pw::SliceSelect slice = pw::parse_slice(slice_text);
-    const int given = int(!preset.empty()) + int(bool(wl)) + int(bool(file_window));
-    if (given > 1)
-        throw Error(Errc::Usage, "only one of preset, window or file_window may be given");
-    pw::VoiWindow w;
-    std::string label;
-    const std::string name = in.what();
-    if (!preset.empty()) {
-        const auto& p = presets.get(preset);
-        w = {p.level, p.width, *func};
-        label = "preset " + p.name;
-    } else if (wl) {
+    pw::WindowRequest r;
+    if (!preset.empty()) r.preset = preset;
+    if (wl) {
         if (wl->size() != 2) throw Error(Errc::Usage, "window: expected (W, L)");
-        w = {(*wl)[1].cast<double>(), (*wl)[0].cast<double>(), *func};
-        char text[96];  // the app's label is its flag text, "--window W,L"
-        std::snprintf(text, sizeof text, "--window %g,%g", w.width, w.center);
-        label = text;
-    } else if (file_window) {
-        const std::size_t n = std::min(in.centers.size(), in.widths.size());
-        if (!in.dicom)
-            throw Error(Errc::Usage, name +
-                                         ": --file-window needs a DICOM series folder "
-                                         "(a volume file carries no window)");
-        if (n == 0)
-            throw Error(Errc::BadInput, name + ": the series has no WindowCenter/WindowWidth");
-        if (*file_window < 0 || static_cast<std::size_t>(*file_window) >= n)
-            throw Error(Errc::Usage, name + ": --file-window " + std::to_string(*file_window) +
-                                         ": the file has " + std::to_string(n) + " window(s), 0.." +
-                                         std::to_string(n - 1));
-        w = {in.centers[static_cast<std::size_t>(*file_window)],
-             in.widths[static_cast<std::size_t>(*file_window)], *func};
-    } else {
-        throw Error(Errc::Usage, "one of --preset, --window or --file-window is required");
+        r.wl_values = {{(*wl)[0].cast<double>(), (*wl)[1].cast<double>()}};
     }
-    pw::GreyImage grey;
-    std::string where, note;
-    double pixel_mm = 0.0;
+    r.file_window = file_window;
+    r.function = function;
+    r.view = view_text;
+    r.slice = slice_text;
+    r.bits = bits;
+    r.montage = montage;
+    const pw::CheckedRequest request = pw::check_request(r, presets);
+    const pw::StoredWindows stored{in.dicom,         in.centers,      in.widths,
+                                   in.slice_centers, in.slice_widths, in.positions};
+    pw::WindowedImage w;
     {
         py::gil_scoped_release nogil;
-        const pw::Mpr mpr(in.volume, view, name);
-        if (file_window) {
-            // planecast-window's rule: one acquired slice uses its own file's window
-            const auto index = static_cast<std::size_t>(*file_window);
-            const int k = montage ? -1
-                                  : pw::acquired_slice(in.volume.geometry(), in.positions, mpr,
-                                                       mpr.resolve(slice));
-            const pw::FileWindowChoice c =
-                pw::choose_file_window(in.slice_centers, in.slice_widths, index, k, w);
-            w = c.window;
-            note = " " + c.note;
-            label = name + ": file window " + std::to_string(index) + " of slice " +
-                    std::to_string(c.slice);
-        }
-        pw::check_window(w, label);
-        const std::uint32_t out_max = bits == 8 ? 255u : 65535u;
-        if (montage) {
-            grey = pw::render_montage(mpr, *montage, w, out_max);
-            where = "montage " + std::to_string(*montage);
-        } else {
-            const double index = mpr.resolve(slice);
-            grey = pw::render_view(mpr, index, w, out_max);
-            where = "plane " + std::to_string(index) + " (" + std::to_string(mpr.plane_mm(index)) +
-                    " mm)";
-        }
-        pixel_mm = mpr.pixel_mm();
+        w = pw::window_image(in.volume, stored, request, in.what());
     }
-    char params[320];
-    std::snprintf(params, sizeof params, "view=%s %s W=%g L=%g function=%s pixel=%gmm%s",
-                  pw::to_string(view).c_str(), where.c_str(), w.width, w.center,
-                  pw::to_string(w.function), pixel_mm, note.c_str());
+    const pw::GreyImage& grey = w.grey;
     py::array image;
     if (bits == 8) {
         py::array_t<std::uint8_t> a({grey.height, grey.width});
@@ -227,7 +171,7 @@ py::tuple window(const PyVolume& in, const std::string& preset, std::optional<py
         std::copy(grey.pixels.begin(), grey.pixels.end(), a.mutable_data());
         image = a;
     }
-    return py::make_tuple(image, std::string(params));
+    return py::make_tuple(image, w.params);
 }
 
 // A grey uint8/uint16 [rows, columns] array to .png/.tif as planecast-window writes it.
@@ -260,15 +204,10 @@ void write_rgba(py::array_t<float, py::array::c_style | py::array::forcecast> rg
                 const std::string& path, const py::dict& metadata) {
     if (rgba.ndim() != 3 || rgba.shape(2) != 4)
         throw Error(Errc::Usage, path + ": expected an (H, W, 4) float RGBA image");
-    std::string ext = fs::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return std::tolower(c); });
-    if (ext != ".png" && ext != ".exr")
-        throw Error(Errc::Usage, path + ": output must end in .png or .exr");
+    const imageio::PixelType type = imageio::render_pixel_type(path);
     auto im = imageio::render_to_image(
         std::span<const float>(rgba.data(), static_cast<std::size_t>(rgba.size())),
-        static_cast<int>(rgba.shape(1)), static_cast<int>(rgba.shape(0)),
-        ext == ".png" ? imageio::PixelType::U8 : imageio::PixelType::F32);
+        static_cast<int>(rgba.shape(1)), static_cast<int>(rgba.shape(0)), type);
     for (const auto& [k, v] : metadata)
         im.metadata.emplace_back(k.cast<std::string>(), v.cast<std::string>());
     py::gil_scoped_release nogil;
@@ -301,11 +240,9 @@ py::tuple render(std::shared_ptr<PyVolume> vol, const std::string& text, const s
         const core::Volume& v = vol ? vol->volume : loaded;
         render::Renderer renderer(v);
         const render::Camera cam = scene::resolve_camera(sc.camera, v.geometry());
-        if (o.repeat > 1) (void)renderer.render(cam, sc.tf, s);
-        for (int i = 0; i < o.repeat; ++i) {
-            res = renderer.render(cam, sc.tf, s);
-            times.push_back(res.seconds);
-        }
+        scene::TimedRender t = scene::timed_render(renderer, cam, sc.tf, s, o.repeat);
+        res = std::move(t.last);
+        times = std::move(t.seconds_all);
         median = core::median(times);
         volume_bytes = v.bytes();
         extra_bytes = renderer.extra_bytes();
@@ -350,19 +287,6 @@ py::tuple render(std::shared_ptr<PyVolume> vol, const std::string& text, const s
     return py::make_tuple(rgba, st);
 }
 
-template <class T, class Parse>
-std::vector<T> parse_list(const std::string& flag, const std::vector<std::string>& items,
-                          Parse parse, const char* allowed) {
-    std::vector<T> out;
-    for (const std::string& item : items) {
-        const auto v = parse(item);
-        if (!v)
-            throw Error(Errc::Usage, flag + ": unknown value \"" + item + "\" (" + allowed + ")");
-        out.push_back(*v);
-    }
-    return out;
-}
-
 // planecast-bench: bench::run_sweep on a scene file (and its volume), or on the scene file's text
 // and a Volume in memory (nothing written to be read back); returns whether it completed.
 bool bench(std::shared_ptr<PyVolume> vol, const std::string& scene, const std::string& out,
@@ -375,30 +299,14 @@ bool bench(std::shared_ptr<PyVolume> vol, const std::string& scene, const std::s
     c.scene = scene;
     c.out = out;
     c.cache = cache;
-    c.variants = parse_list<bench::Variant>("--samplers", samplers, bench::parse_variant,
-                                            "trilinear, plane, plane-paper, plane-crossings");
-    c.families = parse_list<render::PlaneFamily>(
-        "--plane-families", families, render::parse_plane_family, "most, fewest, x, y, z");
-    for (double v : steps)
-        if (!std::isfinite(v) || !(v > 0.0))
-            throw Error(Errc::Usage,
-                        "--steps: \"" + std::to_string(v) + "\" is not a positive number of mm");
-    c.steps = steps;
-    c.classifications = parse_list<render::Classification>(
-        "--classification", classes, render::parse_classification, "post, pre, preintegrated");
-    for (int t : threads)
-        if (t < 0 || t > 1024)
-            throw Error(Errc::Usage,
-                        "--threads: \"" + std::to_string(t) + "\" is not a count in [0, 1024]");
-    c.threads = threads;
+    c.variants = bench::parse_samplers(samplers);
+    c.families = bench::parse_plane_families(families);
+    c.steps = bench::check_steps(steps);
+    c.classifications = bench::parse_classifications(classes);
+    c.threads = bench::check_threads(threads);
     c.repeat = repeat;
     c.reference_divisor = reference_divisor;
-    if (!truth.empty()) {
-        const auto a = phantom::parse_anatomy(truth);
-        if (!a)
-            throw Error(Errc::Usage, "--truth: unknown phantom \"" + truth + "\" (head, heart)");
-        c.truth = *a;
-    }
+    if (const auto a = bench::parse_truth(truth)) c.truth = *a;
     c.truth_refine = truth_refine;
     c.heatmap_step = heatmap_step;
     c.plots = plots;
@@ -419,9 +327,7 @@ py::dict report(const std::string& dicom_dir, const std::string& out, const std:
                 const std::vector<double>& bench_steps, int bench_repeat,
                 const std::string& chromium, int threads) {
     report::ReportOptions o;
-    const auto r = report::parse_region(region);
-    if (!r) throw Error(Errc::Usage, "--region: \"" + region + "\" (head, heart or auto)");
-    o.region = *r;
+    o.region = report::region_option(region);
     o.dicom_dir = dicom_dir;
     o.out_dir = out;
     o.pdf = pdf;
@@ -432,11 +338,7 @@ py::dict report(const std::string& dicom_dir, const std::string& out, const std:
     o.montage_planes = planes;
     o.bench = do_bench;
     o.bench_size = bench_size;
-    for (double v : bench_steps)
-        if (!std::isfinite(v) || !(v > 0.0))
-            throw Error(Errc::Usage,
-                        "--bench-steps: \"" + std::to_string(v) + "\" is not a positive number");
-    o.bench_steps = bench_steps;
+    o.bench_steps = report::check_bench_steps(bench_steps);
     o.bench_repeat = bench_repeat;
     o.chromium = chromium;
     o.threads = threads;
