@@ -7,9 +7,8 @@
 #include <planecast/bench/options.hpp>
 #include <planecast/bench/sweep.hpp>
 
-namespace bench = planecast::bench;
-
 int main(int argc, char** argv) {
+    namespace bench = planecast::bench;
     CLI::App cli{
         "Sweep samplers x steps x classification x threads on one scene: render time, "
         "samples/s and error against the reference (docs/bench.md)",

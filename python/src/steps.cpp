@@ -139,18 +139,20 @@ py::tuple window(const PyVolume& in, const std::string& preset, std::optional<py
                  const std::string& presets_source) {
     pw::WindowPresets presets;
     if (!presets_json.empty()) presets.add_json(presets_json, presets_source);
-    pw::WindowRequest r;
-    if (!preset.empty()) r.preset = preset;
+    std::optional<std::array<double, 2>> wl_values;
     if (wl) {
         if (wl->size() != 2) throw Error(Errc::Usage, "window: expected (W, L)");
-        r.wl_values = {{(*wl)[0].cast<double>(), (*wl)[1].cast<double>()}};
+        wl_values = {{(*wl)[0].cast<double>(), (*wl)[1].cast<double>()}};
     }
-    r.file_window = file_window;
-    r.function = function;
-    r.view = view_text;
-    r.slice = slice_text;
-    r.bits = bits;
-    r.montage = montage;
+    const pw::WindowRequest r{.preset = preset.empty() ? std::nullopt : std::optional(preset),
+                              .wl = std::nullopt,
+                              .wl_values = wl_values,
+                              .file_window = file_window,
+                              .function = function,
+                              .view = view_text,
+                              .slice = slice_text,
+                              .bits = bits,
+                              .montage = montage};
     const pw::CheckedRequest request = pw::check_request(r, presets);
     const pw::StoredWindows stored{in.dicom,         in.centers,      in.widths,
                                    in.slice_centers, in.slice_widths, in.positions};

@@ -116,7 +116,8 @@ TEST(BenchOptions, NumericListsAreChecked) {
                   pb::check_steps({1.0, -0.5});
               }),
               "--steps: \"-0.500000\" is not a positive number of mm");
-    EXPECT_NE(usage_error([] { pb::check_steps({std::numeric_limits<double>::infinity()}); }), "");
+    EXPECT_EQ(usage_error([] { pb::check_steps({std::numeric_limits<double>::infinity()}); }),
+              "--steps: \"inf\" is not a positive number of mm");
     EXPECT_EQ(pb::check_threads({0, 1024}), (std::vector<int>{0, 1024}));
     EXPECT_EQ(usage_error([] { pb::check_threads({2000}); }),
               "--threads: \"2000\" is not a count in [0, 1024]");
