@@ -75,11 +75,10 @@ int main(int argc, char** argv) {
         // its slice positions are irregular (then resampled to LPS at the true positions)
         std::error_code ec;
         if (!fs::exists(in, ec)) throw Error(Errc::InputMissing, in + ": no such file or folder");
-        planecast::volume::SourceOptions so;
-        so.threads = threads;
-        so.series = which;
-        so.grid = planecast::volume::SourceGrid::AcquiredUnlessIrregular;
-        const planecast::volume::VolumeSource src = planecast::volume::load_volume_source(in, so);
+        namespace pv = planecast::volume;
+        const pv::VolumeSource src = pv::load_volume_source(
+            in,
+            {.threads = threads, .series = which, .grid = pv::SourceGrid::AcquiredUnlessIrregular});
         for (const auto& note : src.provenance.notes)
             std::fprintf(stderr, "planecast-window: note: %s\n", note.c_str());
         const auto& p = src.provenance;
