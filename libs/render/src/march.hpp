@@ -234,6 +234,39 @@ inline RayFrame make_frame(const Grid& g, const RaySetup& rs, float offset) noex
     return f;
 }
 
+/// A consumer that only folds the values into a running max (kFold 0) or min (1) and counts
+/// them, ignoring tau and dt (ScalarComp MIP/MinIP), exposes `m`, `count` and kFold: the knot
+/// cursors then hand it whole runs of knots (PlaneLine::fold), else one value per call.
+template <class C>
+constexpr int fold_kind() noexcept {
+    if constexpr (requires { C::kFold; })
+        return C::kFold;
+    else
+        return -1;
+}
+
+/// The smallest i in [lo, hi) with pred(i) (pred monotone: false ... false true ... true), else
+/// hi; galloping from lo, as the answer is usually near it.
+template <class P>
+inline int first_true(int lo, int hi, P&& pred) noexcept {
+    int step = 1, a = lo;  // pred is false below a
+    int b = lo;
+    while (b < hi && !pred(b)) {
+        a = b + 1;
+        b = std::min(hi, b + step);
+        step *= 2;
+    }
+    // pred(b) or b == hi; pred false on [lo, a)
+    while (a < b) {
+        const int mid = a + (b - a) / 2;
+        if (pred(mid))
+            b = mid;
+        else
+            a = mid + 1;
+    }
+    return b;
+}
+
 // ---- cursors ------------------------------------------------------------------------------
 // A cursor reconstructs the samples of one ray. run(ta, tb, c) emits every sample whose tau is
 // in [ta, tb] and not yet emitted, in order, calling c(tau, dt, value); it returns false when
@@ -510,8 +543,60 @@ public:
 #endif
         for (int i = 0; i < cnt; ++i) prefetch(k0 + i * dk);
     }
+    /// MIP (kKind 0) or MinIP (1) of the knots k0, k0 + dk, ... (cnt of them) folded into m, as
+    /// `m = v > m ? v : m` (MinIP: <) would fold them one by one: the crossing kernel with
+    /// neither a store nor a consumer per knot, the batch kFoldAhead batches on prefetched.
+    template <int kKind>
+    float fold(int k0, int dk, int cnt, float m) const noexcept {
+#if PLANECAST_RENDER_X86
+        if constexpr (kIsInt16Field<F>) {
+            if (m_simd && cnt >= kBatch) return fold_simd<kKind>(k0, dk, cnt, m);
+        }
+#endif
+        for (int i = 0; i < cnt; ++i) {
+            if (i % kBatch == 0) prefetch8(k0 + (i + kFoldAhead * kBatch) * dk, dk, kBatch);
+            const float v = knot_value(k0 + i * dk);
+            m = kKind == 0 ? (v > m ? v : m) : (v < m ? v : m);
+        }
+        return m;
+    }
 
 private:
+    static constexpr int kFoldAhead = 2;
+    /// Value of knot k, as crossing() and knots8() compute it.
+    Value knot_value(int k) const noexcept {
+        const int j = plane_of(k);
+        const float tau = (static_cast<float>(j) - m_fr.p0[m_pa.a]) * m_inv_da;
+        return in_plane<kPaper>(m_f, m_pa, j, m_fr.p0[m_pa.u] + tau * m_fr.d[m_pa.u],
+                                m_fr.p0[m_pa.v] + tau * m_fr.d[m_pa.v]);
+    }
+#if PLANECAST_RENDER_X86
+    template <int kKind>
+    PLANECAST_AVX2 float fold_simd(int k0, int dk, int cnt, float m) const noexcept {
+        const simd::PlaneParams q = plane_params();
+        __m256 acc = _mm256_set1_ps(m);
+        const int dj = dk * m_n;
+        int i = 0;
+        for (; i + kBatch <= cnt; i += kBatch) {
+            const int k = k0 + i * dk, k7 = k + 7 * dk;
+            simd::plane_prefetch8_i16(m_f.p, q, plane_of(k + kFoldAhead * kBatch * dk), dj);
+            if (std::min(k, k7) >= m_jlo && std::max(k, k7) <= m_jhi) {
+                acc = simd::fold8<kKind>(simd::plane8v_i16<kPaper>(m_f.p, q, plane_of(k), dj), acc);
+            } else {
+                for (int l = 0; l < kBatch; ++l) {
+                    const float v = knot_value(k + l * dk);
+                    m = kKind == 0 ? (v > m ? v : m) : (v < m ? v : m);
+                }
+            }
+        }
+        for (; i < cnt; ++i) {
+            const float v = knot_value(k0 + i * dk);
+            m = kKind == 0 ? (v > m ? v : m) : (v < m ? v : m);
+        }
+        return simd::fold_lanes<kKind>(acc, m);
+    }
+#endif
+
     /// Makes crossings n_near and n_near + 1 available in the ring, and one batch beyond them
     /// so that the next batch's loads overlap the samples of this one: continues the ring when
     /// n_near is in it, else restarts it at n_near (a skipped stretch of the ray).
@@ -758,6 +843,24 @@ public:
             const float tau = 0.5f * m_end;
             return m_end > 0.0f ? consume(tau, m_end, m_line.at(m_p0a + tau * m_line.da())) : true;
         }
+        if constexpr (fold_kind<C>() >= 0) {
+            // Every crossing stands for a length > 0 here (dt > 0 below), so the crossings
+            // with tau in [ta, tb] (monotone in n) are folded whole
+            if (m_end > 0.0f && 0.5f * m_h > 1e-6f * m_end) {
+                auto tau = [&](int i) {
+                    return std::clamp(m_line.tau_of(m_first + m_dir * i), 0.0f, m_end);
+                };
+                const int a = first_true(m_next, m_count, [&](int i) { return tau(i) >= ta; });
+                const int b = first_true(a, m_count, [&](int i) { return tau(i) > tb; });
+                if (b > a) {
+                    consume.m = m_line.template fold<fold_kind<C>()>(m_first + m_dir * a, m_dir,
+                                                                     b - a, consume.m);
+                    consume.count += b - a;
+                }
+                m_next = b;
+                return true;
+            }
+        }
         for (int n = m_next; n < m_count;) {
             Value v8[8];
             const int cnt = m_ring.batch(m_line, n, m_count - n, v8);
@@ -840,6 +943,23 @@ public:
                 const Value v = n == 0 ? m_line.at(m_p0a) : m_line.at(m_p0a + m_end * m_line.da());
                 if (!consume(tau, dt, v)) return false;
                 ++n;
+                continue;
+            }
+            if constexpr (fold_kind<C>() >= 0) {
+                // The interior points with tau in [ta, tb] (tau_at is monotone), folded whole
+                const int a = first_true(n, last, [&](int i) { return tau_at(i) >= ta; });
+                const int b = first_true(a, last, [&](int i) { return tau_at(i) > tb; });
+                if (b > a) {
+                    consume.m = m_line.template fold<fold_kind<C>()>(m_first + m_dir * (a - 1),
+                                                                     m_dir, b - a, consume.m);
+                    consume.count += b - a;
+                    m_next = b;
+                }
+                if (b < last) {
+                    m_next = b;
+                    return true;
+                }
+                n = last;
                 continue;
             }
             // Interior knots n .. n + cnt − 1, from one batch of the ring

@@ -317,6 +317,8 @@ struct ScalarComp {
     /// MIP/MinIP skipping: can a cell whose values lie in [lo, hi] change the result? (The
     /// running extremum only grows (MIP) or shrinks (MinIP), so a stale one is conservative.)
     static constexpr bool kExtremum = kKind != 2;
+    /// MIP/MinIP fold whole runs of knots into m (march.hpp, fold_kind): tau and dt unused.
+    static constexpr int kFold = kKind != 2 ? kKind : -1;
     [[gnu::always_inline]] bool needs(float lo, float hi) const noexcept {
         if constexpr (kKind == 0) return hi > m;
         return lo < m;

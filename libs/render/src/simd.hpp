@@ -133,8 +133,8 @@ PLANECAST_AVX2 inline void plane_prefetch8_i16(const std::int16_t* p, const Plan
 /// In-plane values at crossings j0 + dj·lane (as PlaneLine computes them), bilinear or the
 /// paper's eq. 10. Needs an x extent >= 2 and, when x is the normal axis, j <= E_x − 2.
 template <bool kPaper>
-PLANECAST_AVX2 inline void plane8_i16(const std::int16_t* p, const PlaneParams& q, int j0, int dj,
-                                      float* out) noexcept {
+PLANECAST_AVX2 inline __m256 plane8v_i16(const std::int16_t* p, const PlaneParams& q, int j0,
+                                         int dj) noexcept {
     __m256 fu, fv;
     const __m256i b = plane_index8(q, j0, dj, fu, fv);
     const __m256i ou = _mm256_set1_epi32(q.off_u), ov = _mm256_set1_epi32(q.off_v);
@@ -164,7 +164,27 @@ PLANECAST_AVX2 inline void plane8_i16(const std::int16_t* p, const PlaneParams& 
     } else {
         r = lerp8(lerp8(i0, i1, fu), lerp8(i3, i2, fu), fv);
     }
-    _mm256_storeu_ps(out, r);
+    return r;
+}
+template <bool kPaper>
+PLANECAST_AVX2 inline void plane8_i16(const std::int16_t* p, const PlaneParams& q, int j0, int dj,
+                                      float* out) noexcept {
+    _mm256_storeu_ps(out, plane8v_i16<kPaper>(p, q, j0, dj));
+}
+
+/// MIP (kKind 0: m = v > m ? v : m per lane) or MinIP (1: v < m) of 8 values into acc.
+template <int kKind>
+PLANECAST_AVX2 inline __m256 fold8(__m256 v, __m256 acc) noexcept {
+    if constexpr (kKind == 0) return _mm256_max_ps(v, acc);  // v > acc ? v : acc
+    return _mm256_min_ps(v, acc);                            // v < acc ? v : acc
+}
+/// The 8 lanes' extremum folded into m (the max/min of values without NaN or -0: any order).
+template <int kKind>
+PLANECAST_AVX2 inline float fold_lanes(__m256 acc, float m) noexcept {
+    alignas(32) float l[8];
+    _mm256_store_ps(l, acc);
+    for (float x : l) m = kKind == 0 ? (x > m ? x : m) : (x < m ? x : m);
+    return m;
 }
 
 /// The regular-step samples s0 .. s0 + 7 of the plane reconstruction (as PlaneLine::at_forward
