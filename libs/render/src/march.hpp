@@ -573,15 +573,21 @@ private:
 #if PLANECAST_RENDER_X86
     template <int kKind>
     PLANECAST_AVX2 float fold_simd(int k0, int dk, int cnt, float m) const noexcept {
+        return fold_loop<kKind, simd::kPlainLoads, kFoldAhead>(k0, dk, cnt, m);
+    }
+    template <int kKind, bool kLoads, int kAheadB>
+    PLANECAST_AVX2 float fold_loop(int k0, int dk, int cnt, float m) const noexcept {
         const simd::PlaneParams q = plane_params();
         __m256 acc = _mm256_set1_ps(m);
         const int dj = dk * m_n;
         int i = 0;
         for (; i + kBatch <= cnt; i += kBatch) {
             const int k = k0 + i * dk, k7 = k + 7 * dk;
-            simd::plane_prefetch8_i16(m_f.p, q, plane_of(k + kFoldAhead * kBatch * dk), dj);
+            if constexpr (kAheadB > 0)
+                simd::plane_prefetch8_i16(m_f.p, q, plane_of(k + kAheadB * kBatch * dk), dj);
             if (std::min(k, k7) >= m_jlo && std::max(k, k7) <= m_jhi) {
-                acc = simd::fold8<kKind>(simd::plane8v_i16<kPaper>(m_f.p, q, plane_of(k), dj), acc);
+                acc = simd::fold8<kKind>(
+                    simd::plane8v_i16<kPaper, kLoads>(m_f.p, q, plane_of(k), dj), acc);
             } else {
                 for (int l = 0; l < kBatch; ++l) {
                     const float v = knot_value(k + l * dk);

@@ -51,21 +51,45 @@ PLANECAST_AVX2 inline __m256i cell8(__m256 x, int cmax) noexcept {
     const __m256i i = _mm256_cvttps_epi32(x);
     return _mm256_min_epi32(_mm256_max_epi32(i, _mm256_setzero_si256()), _mm256_set1_epi32(cmax));
 }
+/// The kernels read their 32-bit voxel pairs with plain loads, not gathers: on the AMD EPYC
+/// (Zen 4 class) head MIP, 1 thread, loaded machine, medians of 4-5 interleaved runs: knots
+/// 178 -> 213 M crossings/s, trilinear 0.3 mm 160 -> 204 M samples/s (2026-12-16).
+inline constexpr bool kPlainLoads = true;
+
+/// The 32-bit words at int16 indices idx (voxels idx and idx + 1): one gather, or (kLoads) eight
+/// plain 32-bit loads inserted into a vector.
+template <bool kLoads = false>
+[[gnu::always_inline]] PLANECAST_AVX2 inline __m256i word8(const std::int16_t* p,
+                                                           __m256i idx) noexcept {
+    if constexpr (kLoads) {
+        alignas(32) int ix[8];
+        _mm256_store_si256(reinterpret_cast<__m256i*>(ix), idx);
+        int w[8];
+        for (int l = 0; l < 8; ++l) __builtin_memcpy(&w[l], p + ix[l], 4);
+        return _mm256_setr_epi32(w[0], w[1], w[2], w[3], w[4], w[5], w[6], w[7]);
+    } else {
+        return _mm256_i32gather_epi32(reinterpret_cast<const int*>(p), idx, 2);
+    }
+}
 /// Voxels idx and idx + 1 (one 32-bit gather of two int16), as floats.
-PLANECAST_AVX2 inline void pair8(const std::int16_t* p, __m256i idx, __m256& lo,
-                                 __m256& hi) noexcept {
-    const __m256i w = _mm256_i32gather_epi32(reinterpret_cast<const int*>(p), idx, 2);
+template <bool kLoads = false>
+[[gnu::always_inline]] PLANECAST_AVX2 inline void pair8(const std::int16_t* p, __m256i idx,
+                                                        __m256& lo, __m256& hi) noexcept {
+    const __m256i w = word8<kLoads>(p, idx);
     lo = _mm256_cvtepi32_ps(_mm256_srai_epi32(_mm256_slli_epi32(w, 16), 16));
     hi = _mm256_cvtepi32_ps(_mm256_srai_epi32(w, 16));
 }
 /// Voxel idx alone (the gather reads idx + 1 too: callers guarantee it is inside the row).
-PLANECAST_AVX2 inline __m256 single8(const std::int16_t* p, __m256i idx) noexcept {
-    const __m256i w = _mm256_i32gather_epi32(reinterpret_cast<const int*>(p), idx, 2);
+template <bool kLoads = false>
+[[gnu::always_inline]] PLANECAST_AVX2 inline __m256 single8(const std::int16_t* p,
+                                                            __m256i idx) noexcept {
+    const __m256i w = word8<kLoads>(p, idx);
     return _mm256_cvtepi32_ps(_mm256_srai_epi32(_mm256_slli_epi32(w, 16), 16));
 }
 
 /// Trilinear samples s0 .. s0 + 7 at tau = off + s·step (as TrilinearCursor computes them).
 /// Needs an x extent >= 2 (the x neighbour is the next int16 of the row).
+template <bool kLoads = kPlainLoads>
 PLANECAST_AVX2 inline void trilinear8_i16(const std::int16_t* p, const TriParams& q, int s0,
                                           float* out) noexcept {
     const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
@@ -87,18 +111,19 @@ PLANECAST_AVX2 inline void trilinear8_i16(const std::int16_t* p, const TriParams
                          _mm256_mullo_epi32(k, _mm256_set1_epi32(q.st2)));
     const __m256i oy = _mm256_set1_epi32(q.oy), oz = _mm256_set1_epi32(q.oz);
     __m256 a0, a1, b0, b1, c0, c1, d0, d1;
-    pair8(p, b, a0, a1);
-    pair8(p, _mm256_add_epi32(b, oy), b0, b1);
-    pair8(p, _mm256_add_epi32(b, oz), c0, c1);
-    pair8(p, _mm256_add_epi32(_mm256_add_epi32(b, oz), oy), d0, d1);
+    pair8<kLoads>(p, b, a0, a1);
+    pair8<kLoads>(p, _mm256_add_epi32(b, oy), b0, b1);
+    pair8<kLoads>(p, _mm256_add_epi32(b, oz), c0, c1);
+    pair8<kLoads>(p, _mm256_add_epi32(_mm256_add_epi32(b, oz), oy), d0, d1);
     const __m256 c00 = lerp8(a0, a1, fx), c10 = lerp8(b0, b1, fx);
     const __m256 c01 = lerp8(c0, c1, fx), c11 = lerp8(d0, d1, fx);
     _mm256_storeu_ps(out, lerp8(lerp8(c00, c10, fy), lerp8(c01, c11, fy), fz));
 }
 
 /// Voxel index of the cell corner of crossings j0 + dj·lane, and the in-plane fractions.
-PLANECAST_AVX2 inline __m256i plane_index8(const PlaneParams& q, int j0, int dj, __m256& fu,
-                                           __m256& fv) noexcept {
+[[gnu::always_inline]] PLANECAST_AVX2 inline __m256i plane_index8(const PlaneParams& q, int j0,
+                                                                  int dj, __m256& fu,
+                                                                  __m256& fv) noexcept {
     const __m256i lanes =
         _mm256_mullo_epi32(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), _mm256_set1_epi32(dj));
     const __m256i j = _mm256_add_epi32(_mm256_set1_epi32(j0), lanes);
@@ -132,30 +157,31 @@ PLANECAST_AVX2 inline void plane_prefetch8_i16(const std::int16_t* p, const Plan
 
 /// In-plane values at crossings j0 + dj·lane (as PlaneLine computes them), bilinear or the
 /// paper's eq. 10. Needs an x extent >= 2 and, when x is the normal axis, j <= E_x − 2.
-template <bool kPaper>
-PLANECAST_AVX2 inline __m256 plane8v_i16(const std::int16_t* p, const PlaneParams& q, int j0,
-                                         int dj) noexcept {
+template <bool kPaper, bool kLoads = kPlainLoads>
+[[gnu::always_inline]] PLANECAST_AVX2 inline __m256 plane8v_i16(const std::int16_t* p,
+                                                                const PlaneParams& q, int j0,
+                                                                int dj) noexcept {
     __m256 fu, fv;
     const __m256i b = plane_index8(q, j0, dj, fu, fv);
     const __m256i ou = _mm256_set1_epi32(q.off_u), ov = _mm256_set1_epi32(q.off_v);
     __m256 i0, i1, i2, i3;
     if (q.x_role == 1) {  // u = x: (i0, i1) and (i3, i2) are pairs
-        pair8(p, b, i0, i1);
+        pair8<kLoads>(p, b, i0, i1);
         if constexpr (kPaper)
-            i3 = single8(p, _mm256_add_epi32(b, ov)), i2 = i3;
+            i3 = single8<kLoads>(p, _mm256_add_epi32(b, ov)), i2 = i3;
         else
-            pair8(p, _mm256_add_epi32(b, ov), i3, i2);
+            pair8<kLoads>(p, _mm256_add_epi32(b, ov), i3, i2);
     } else if (q.x_role == 2) {  // v = x: (i0, i3) and (i1, i2) are pairs
-        pair8(p, b, i0, i3);
+        pair8<kLoads>(p, b, i0, i3);
         if constexpr (kPaper)
-            i1 = single8(p, _mm256_add_epi32(b, ou)), i2 = i1;
+            i1 = single8<kLoads>(p, _mm256_add_epi32(b, ou)), i2 = i1;
         else
-            pair8(p, _mm256_add_epi32(b, ou), i1, i2);
+            pair8<kLoads>(p, _mm256_add_epi32(b, ou), i1, i2);
     } else {
-        i0 = single8(p, b);
-        i1 = single8(p, _mm256_add_epi32(b, ou));
-        i3 = single8(p, _mm256_add_epi32(b, ov));
-        i2 = kPaper ? i3 : single8(p, _mm256_add_epi32(_mm256_add_epi32(b, ou), ov));
+        i0 = single8<kLoads>(p, b);
+        i1 = single8<kLoads>(p, _mm256_add_epi32(b, ou));
+        i3 = single8<kLoads>(p, _mm256_add_epi32(b, ov));
+        i2 = kPaper ? i3 : single8<kLoads>(p, _mm256_add_epi32(_mm256_add_epi32(b, ou), ov));
     }
     __m256 r;
     if constexpr (kPaper) {
