@@ -4,8 +4,10 @@
 // plane at 0.3 mm, `crossings` and `knots`, reported as samples (crossings) per CPU second of
 // the process, so that a loaded machine slows the numbers less than wall time would. With
 // --benchmark_enable_random_interleaving=true the configurations are interleaved, so their
-// ratios come from the same run. Roofline helpers: sequential read bandwidth over the volume,
-// and the throughput of AVX2 32-bit gathers from an L1-resident buffer and from the volume.
+// ratios come from the same run, and the summary at the end gives each configuration's rate
+// over all repetitions against trilinear's. Roofline helpers: sequential read bandwidth over the
+// volume, and the throughput of AVX2 32-bit gathers and of the same words by plain loads, from
+// an L1-resident buffer and from the volume.
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
@@ -14,6 +16,7 @@
 #include <fstream>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -87,7 +90,24 @@ struct Config {
     bool crossings, knots;
     bool small = false;
     double step = 0.3;
+    const char* name = "";
 };
+
+/// Samples and CPU seconds of every configuration over all its repetitions: the summary at the
+/// end gives each one's rate against trilinear's on the same volume, from the same run.
+struct Tally {
+    double samples = 0, cpu = 0;
+};
+std::vector<std::pair<std::string, Tally>>& tallies() {
+    static std::vector<std::pair<std::string, Tally>> t;
+    return t;
+}
+Tally& tally(const std::string& name) {
+    for (auto& [n, t] : tallies())
+        if (n == name) return t;
+    tallies().emplace_back(name, Tally{});
+    return tallies().back().second;
+}
 
 void mip(benchmark::State& state, Config c) {
     const core::Volume& v = c.small ? small_head() : head();
@@ -115,6 +135,9 @@ void mip(benchmark::State& state, Config c) {
         cpu += dt;
         samples = res.samples;
     }
+    Tally& t = tally(c.name);
+    t.samples += static_cast<double>(samples) * static_cast<double>(state.iterations());
+    t.cpu += cpu;
     state.counters["Msamples"] = static_cast<double>(samples) * 1e-6;
     state.counters["M_per_cpu_s"] =
         static_cast<double>(samples) * static_cast<double>(state.iterations()) / cpu * 1e-6;
@@ -163,7 +186,56 @@ __attribute__((target("avx2"))) void gathers(benchmark::State& state) {
     state.counters["Mgathers_per_s"] =
         benchmark::Counter(static_cast<double>(count) * 1e-6, benchmark::Counter::kIsRate);
 }
+
+/// The same eight 32-bit words per step as gathers() reads, by eight plain loads inserted into
+/// a vector (what the kernels do, simd.hpp kPlainLoads).
+__attribute__((target("avx2"))) void loads(benchmark::State& state) {
+    const bool in_l1 = state.range(0) == 0;
+    const auto d = head().int16();
+    const std::int32_t span =
+        in_l1 ? 8192 - 2 : static_cast<std::int32_t>(std::min<std::size_t>(d.size(), 1u << 30) - 2);
+    std::mt19937 rng(1);
+    std::vector<std::int32_t> idx(1 << 16);
+    for (auto& i : idx) i = static_cast<std::int32_t>(rng() % static_cast<std::uint32_t>(span));
+    const std::int16_t* base = d.data();
+    std::int64_t count = 0;
+    for (auto _ : state) {
+        const double c0 = cpu_seconds();
+        __m256i acc = _mm256_setzero_si256();
+        for (std::size_t i = 0; i < idx.size(); i += 8) {
+            int w[8];
+            for (int l = 0; l < 8; ++l) __builtin_memcpy(&w[l], base + idx[i + l], 4);
+            acc = _mm256_add_epi32(
+                acc, _mm256_setr_epi32(w[0], w[1], w[2], w[3], w[4], w[5], w[6], w[7]));
+        }
+        benchmark::DoNotOptimize(acc);
+        state.SetIterationTime(cpu_seconds() - c0);
+        count += static_cast<std::int64_t>(idx.size() / 8);
+    }
+    state.counters["Mvectors_per_s"] =
+        benchmark::Counter(static_cast<double>(count) * 1e-6, benchmark::Counter::kIsRate);
+}
 #endif
+
+/// Each configuration's samples (crossings) per CPU second over all its repetitions, and its
+/// cost per sample against the trilinear sampler's on the same volume.
+void print_summary() {
+    const auto rate = [](const Tally& t) { return t.cpu > 0 ? t.samples / t.cpu * 1e-6 : 0.0; };
+    double tri = 0, tri_small = 0;
+    for (const auto& [n, t] : tallies()) {
+        if (n == "mip/trilinear-0.3mm") tri = rate(t);
+        if (n == "mip-cached/trilinear-1.2mm") tri_small = rate(t);
+    }
+    std::printf("\nsummary (all repetitions, per CPU second of the process, 1 thread):\n");
+    for (const auto& [n, t] : tallies()) {
+        const double ref = n.rfind("mip-cached/", 0) == 0 ? tri_small : tri;
+        std::printf("  %-28s %8.1f M/s", n.c_str(), rate(t));
+        if (ref > 0)
+            std::printf("  = %.2fx trilinear's samples/s (cost %.2f of a trilinear sample)",
+                        rate(t) / ref, ref / rate(t));
+        std::printf("\n");
+    }
+}
 
 }  // namespace
 
@@ -178,11 +250,14 @@ int main(int argc, char** argv) {
                    {"mip/plane-knots", {K::Plane, false, true}},
                    {"mip-cached/trilinear-1.2mm", {K::Trilinear, false, false, true, 1.2}},
                    {"mip-cached/plane-knots", {K::Plane, false, true, true}}};
-    for (const auto& c : configs)
-        benchmark::RegisterBenchmark(c.name, mip, c.c)
+    for (const auto& c : configs) {
+        Config cc = c.c;
+        cc.name = c.name;
+        benchmark::RegisterBenchmark(c.name, mip, cc)
             ->Iterations(3)
             ->UseManualTime()
             ->Unit(benchmark::kMillisecond);
+    }
 #if KB_X86
     if (__builtin_cpu_supports("avx2")) {
         benchmark::RegisterBenchmark("roofline/read_bandwidth", bandwidth)
@@ -195,10 +270,17 @@ int main(int argc, char** argv) {
             ->Iterations(200)
             ->UseManualTime()
             ->Unit(benchmark::kMicrosecond);
+        benchmark::RegisterBenchmark("roofline/loads32x8", loads)
+            ->Arg(0)
+            ->Arg(1)
+            ->Iterations(200)
+            ->UseManualTime()
+            ->Unit(benchmark::kMicrosecond);
     }
 #endif
     benchmark::Initialize(&argc, argv);
     benchmark::RunSpecifiedBenchmarks();
+    print_summary();
     benchmark::Shutdown();
     return 0;
 }

@@ -561,6 +561,17 @@ public:
         return m;
     }
 
+#if PLANECAST_RENDER_X86
+    /// This ray as lane l of a packet of its family (the family's shared fields too).
+    void lane(simd::PacketParams& q, int l) const noexcept {
+        const simd::PlaneParams p = plane_params();
+        q.p0a[l] = p.p0a, q.inv_da[l] = p.inv_da, q.p0u[l] = p.p0u, q.du[l] = p.du;
+        q.p0v[l] = p.p0v, q.dv[l] = p.dv;
+        q.n = m_n, q.st_a = p.st_a, q.st_u = p.st_u, q.st_v = p.st_v, q.off_u = p.off_u;
+        q.off_v = p.off_v, q.cmax_u = p.cmax_u, q.cmax_v = p.cmax_v, q.x_role = p.x_role;
+    }
+#endif
+
 private:
     static constexpr int kFoldAhead = 2;
     /// Value of knot k, as crossing() and knots8() compute it.
@@ -888,6 +899,22 @@ public:
         return true;
     }
 
+    /// Ray packets, as KnotCursor::packet_begin; -1 when the crossings must go through run()
+    /// (a crossing that may stand for no length).
+    template <class C>
+    int packet_begin(C& consume) noexcept {
+        if (m_count == 0) {
+            run(0.0f, m_end, consume);
+            return 0;
+        }
+        if (!(m_end > 0.0f && 0.5f * m_h > 1e-6f * m_end)) return -1;
+        m_next = m_count;
+        return m_count;
+    }
+    int first() const noexcept { return m_first; }
+    int dir() const noexcept { return m_dir; }
+    const PlaneLine<F, kPaper>& line() const noexcept { return m_line; }
+
 private:
     PlaneLine<F, kPaper> m_line;
     float m_end, m_p0a = 0;
@@ -986,6 +1013,24 @@ public:
         m_next = last + 1;
         return true;
     }
+
+    /// Ray packets (MIP/MinIP, brute force, cast_packets): consumes the points other than the
+    /// interior knots (the segment's ends), returns how many interior knots are left to fold:
+    /// knots first() + dir()·n, n = 0 .. count − 1, all of them (the whole segment is sampled).
+    template <class C>
+    int packet_begin(C& consume) noexcept {
+        m_next = m_count + 2;
+        if (!(m_end > 0.0f)) {  // a grazing ray: one point standing for itself
+            consume(0.0f, 1.0f, m_line.at(m_p0a));
+            return 0;
+        }
+        consume(0.0f, 0.0f, m_line.at(m_p0a));
+        consume(m_end, 0.0f, m_line.at(m_p0a + m_end * m_line.da()));
+        return m_count;
+    }
+    int first() const noexcept { return m_first; }
+    int dir() const noexcept { return m_dir; }
+    const PlaneLine<F, kPaper>& line() const noexcept { return m_line; }
 
 private:
     float tau_at(int n) const noexcept {

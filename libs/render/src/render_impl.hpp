@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
+#include <optional>
 #include <type_traits>
 #include <vector>
 
@@ -421,12 +423,132 @@ inline float jitter01(std::uint64_t seed, int x, int y) noexcept {
     return static_cast<float>(z >> 40) * (1.0f / 16777216.0f);
 }
 
+/// Writes pixel (x, y): the ray's colour over the background, composited last.
+inline void put_pixel(const Job& job, int x, int y, const float px[4]) noexcept {
+    const auto& bg = job.s->background;
+    const float rest = (1.0f - px[3]) * static_cast<float>(bg[3]);
+    float* o = job.out + 4 * (static_cast<std::size_t>(y) * job.width + x);
+    o[0] = px[0] + rest * static_cast<float>(bg[0]);
+    o[1] = px[1] + rest * static_cast<float>(bg[1]);
+    o[2] = px[2] + rest * static_cast<float>(bg[2]);
+    o[3] = px[3] + rest;
+}
+
+/// Knot and crossing MIP/MinIP of an int16 volume with the AVX2 kernels and no skipping: rays
+/// go in packets of 8 neighbouring pixels of a row.
+template <class Cursor, class Comp, class F>
+inline constexpr bool kPacketed = [] {
+    if constexpr (requires(Cursor & c, Comp & m) { c.packet_begin(m); })
+        return fold_kind<Comp>() >= 0 && kIsInt16Field<F> && PLANECAST_RENDER_X86;
+    else
+        return false;
+}();
+
+#if PLANECAST_RENDER_X86
+/// The image loop of kPacketed: per packet, each ray's segment ends (and any ray whose family
+/// differs from the packet's first) one by one, the interior knots of the others by one
+/// packet_fold_i16, eight rays a plane at a time. Every ray folds the same values as alone.
+template <class Cursor, class Comp, class F, class GF>
+void cast_packets(const Job& job, const F& field, const GF& gfield) {
+    const RenderSettings& s = *job.s;
+    constexpr int kKind = fold_kind<Comp>();
+    const std::int64_t tiles = static_cast<std::int64_t>(job.tiles_x) * job.tiles_y;
+    core::parallel_for(tiles, s.threads, [&](std::int64_t t) {
+        const int tx = static_cast<int>(t % job.tiles_x), ty = static_cast<int>(t / job.tiles_x);
+        const int x0 = tx * job.tile, y0 = ty * job.tile;
+        const int x1 = std::min(x0 + job.tile, job.width), y1 = std::min(y0 + job.tile, job.height);
+        std::int64_t samples = 0, hits = 0;
+        for (int y = y0; y < y1; ++y) {
+            for (int xp = x0; xp < x1; xp += 8) {
+                const int lanes = std::min(8, x1 - xp);
+                std::optional<Cursor> cur[8];
+                std::optional<Comp> comp[8];
+                int cnt[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+                simd::PacketParams q;
+                int family = -1, kmin = std::numeric_limits<int>::max(), kmax = -1;
+                for (int l = 0; l < 8; ++l) q.klo[l] = 1, q.khi[l] = 0;
+                for (int l = 0; l < lanes; ++l) {
+                    const core::Ray r = job.rays->ray(xp + l, y);
+                    const RaySetup rs = setup_ray(job.grid, job.p2i, r, s.effects);
+                    if (!rs.hit) continue;
+                    ++hits;
+                    const float off = kEffectsBuilt && s.effects.jitter_seed
+                                          ? jitter01(*s.effects.jitter_seed, xp + l, y) * job.step
+                                          : 0.0f;
+                    const RayFrame fr = make_frame(job.grid, rs, off);
+                    cur[l].emplace(field, job.grid, rs, fr, job.step, s.plane_family);
+                    comp[l].emplace(job, gfield, fr, r);
+                    cnt[l] = cur[l]->packet_begin(*comp[l]);
+                    if (cnt[l] < 0) {
+                        cur[l]->run(0.0f, fr.tau_end, *comp[l]);
+                        cnt[l] = 0;
+                    }
+                    if (cnt[l] == 0) continue;
+                    const auto& line = cur[l]->line();
+                    const int k0 = cur[l]->first();
+                    const int k1 = k0 + cur[l]->dir() * (cnt[l] - 1);
+                    int lo = std::min(k0, k1), hi = std::max(k0, k1);
+                    if (family < 0) family = line.axis();
+                    if (line.axis() == family) {
+                        // x normal: the kernel reads voxel pairs (x, x + 1), so x <= E_x − 2
+                        const int cap = family == 0 ? (job.grid.ext[0] - 2) / line.plane_of(1) : hi;
+                        if (hi > cap) {
+                            const int from = std::max(lo, cap + 1);
+                            comp[l]->m =
+                                line.template fold<kKind>(from, 1, hi - from + 1, comp[l]->m);
+                            hi = cap;
+                        }
+                        if (lo <= hi) {
+                            line.lane(q, l);
+                            q.klo[l] = lo, q.khi[l] = hi;
+                            kmin = std::min(kmin, lo), kmax = std::max(kmax, hi);
+                        }
+                    } else {  // another family than the packet's: alone
+                        comp[l]->m = line.template fold<kKind>(lo, 1, hi - lo + 1, comp[l]->m);
+                    }
+                    comp[l]->count += cnt[l];
+                }
+                if (kmin <= kmax) {
+                    alignas(32) float m[8];
+                    for (int l = 0; l < 8; ++l) m[l] = comp[l] ? comp[l]->m : 0.0f;
+                    constexpr bool kPaper = !std::is_same_v<Cursor, KnotCursor<F, false>> &&
+                                            !std::is_same_v<Cursor, CrossingCursor<F, false>>;
+                    if constexpr (kPaper)
+                        simd::packet_fold_i16<true, kKind>(field.p, q, kmin, kmax, m);
+                    else
+                        simd::packet_fold_i16<false, kKind>(field.p, q, kmin, kmax, m);
+                    for (int l = 0; l < lanes; ++l)
+                        if (comp[l] && q.klo[l] <= q.khi[l]) comp[l]->m = m[l];
+                }
+                for (int l = 0; l < lanes; ++l) {
+                    float px[4] = {0, 0, 0, 0};
+                    if (comp[l]) {
+                        comp[l]->finish(px);
+                        samples += comp[l]->count;
+                    }
+                    put_pixel(job, xp + l, y, px);
+                }
+            }
+        }
+        (*job.tile_samples)[static_cast<std::size_t>(t)] = samples;
+        (*job.tile_hits)[static_cast<std::size_t>(t)] = hits;
+    });
+}
+#endif
+
 /// The image loop: tiles in parallel, each pixel independent of the others and of the thread
 /// that renders it (bit-identical for any thread count).
 template <class Cursor, class Comp, class F, class GF>
 void cast_image(const Job& job, const F& field, const GF& gfield) {
+#if PLANECAST_RENDER_X86
+    if constexpr (kPacketed<Cursor, Comp, F>) {
+        if (job.grid.simd && !(kEffectsBuilt && job.ess)) {
+            cast_packets<Cursor, Comp>(job, field, gfield);
+            return;
+        }
+    }
+#endif
     const RenderSettings& s = *job.s;
-    const auto& bg = s.background;
     const std::int64_t tiles = static_cast<std::int64_t>(job.tiles_x) * job.tiles_y;
     core::parallel_for(tiles, s.threads, [&](std::int64_t t) {
         const int tx = static_cast<int>(t % job.tiles_x), ty = static_cast<int>(t / job.tiles_x);
@@ -472,13 +594,7 @@ void cast_image(const Job& job, const F& field, const GF& gfield) {
                     comp.finish(px);
                     samples += comp.count;
                 }
-                // Background composited last
-                const float rest = (1.0f - px[3]) * static_cast<float>(bg[3]);
-                float* o = job.out + 4 * (static_cast<std::size_t>(y) * job.width + x);
-                o[0] = px[0] + rest * static_cast<float>(bg[0]);
-                o[1] = px[1] + rest * static_cast<float>(bg[1]);
-                o[2] = px[2] + rest * static_cast<float>(bg[2]);
-                o[3] = px[3] + rest;
+                put_pixel(job, x, y, px);  // background composited last
             }
         }
         (*job.tile_samples)[static_cast<std::size_t>(t)] = samples;

@@ -155,23 +155,20 @@ PLANECAST_AVX2 inline void plane_prefetch8_i16(const std::int16_t* p, const Plan
     }
 }
 
-/// In-plane values at crossings j0 + dj·lane (as PlaneLine computes them), bilinear or the
-/// paper's eq. 10. Needs an x extent >= 2 and, when x is the normal axis, j <= E_x − 2.
+/// The bilinear (or eq. 10) value at cell corners b with in-plane fractions (fu, fv).
 template <bool kPaper, bool kLoads = kPlainLoads>
-[[gnu::always_inline]] PLANECAST_AVX2 inline __m256 plane8v_i16(const std::int16_t* p,
-                                                                const PlaneParams& q, int j0,
-                                                                int dj) noexcept {
-    __m256 fu, fv;
-    const __m256i b = plane_index8(q, j0, dj, fu, fv);
-    const __m256i ou = _mm256_set1_epi32(q.off_u), ov = _mm256_set1_epi32(q.off_v);
+[[gnu::always_inline]] PLANECAST_AVX2 inline __m256 plane_values8(const std::int16_t* p, __m256i b,
+                                                                  __m256 fu, __m256 fv, int off_u,
+                                                                  int off_v, int x_role) noexcept {
+    const __m256i ou = _mm256_set1_epi32(off_u), ov = _mm256_set1_epi32(off_v);
     __m256 i0, i1, i2, i3;
-    if (q.x_role == 1) {  // u = x: (i0, i1) and (i3, i2) are pairs
+    if (x_role == 1) {  // u = x: (i0, i1) and (i3, i2) are pairs
         pair8<kLoads>(p, b, i0, i1);
         if constexpr (kPaper)
             i3 = single8<kLoads>(p, _mm256_add_epi32(b, ov)), i2 = i3;
         else
             pair8<kLoads>(p, _mm256_add_epi32(b, ov), i3, i2);
-    } else if (q.x_role == 2) {  // v = x: (i0, i3) and (i1, i2) are pairs
+    } else if (x_role == 2) {  // v = x: (i0, i3) and (i1, i2) are pairs
         pair8<kLoads>(p, b, i0, i3);
         if constexpr (kPaper)
             i1 = single8<kLoads>(p, _mm256_add_epi32(b, ou)), i2 = i1;
@@ -183,14 +180,23 @@ template <bool kPaper, bool kLoads = kPlainLoads>
         i3 = single8<kLoads>(p, _mm256_add_epi32(b, ov));
         i2 = kPaper ? i3 : single8<kLoads>(p, _mm256_add_epi32(_mm256_add_epi32(b, ou), ov));
     }
-    __m256 r;
     if constexpr (kPaper) {
-        r = _mm256_add_ps(_mm256_add_ps(i0, _mm256_mul_ps(fu, _mm256_sub_ps(i1, i0))),
-                          _mm256_mul_ps(fv, _mm256_sub_ps(i3, i0)));
+        return _mm256_add_ps(_mm256_add_ps(i0, _mm256_mul_ps(fu, _mm256_sub_ps(i1, i0))),
+                             _mm256_mul_ps(fv, _mm256_sub_ps(i3, i0)));
     } else {
-        r = lerp8(lerp8(i0, i1, fu), lerp8(i3, i2, fu), fv);
+        return lerp8(lerp8(i0, i1, fu), lerp8(i3, i2, fu), fv);
     }
-    return r;
+}
+
+/// In-plane values at crossings j0 + dj·lane (as PlaneLine computes them), bilinear or the
+/// paper's eq. 10. Needs an x extent >= 2 and, when x is the normal axis, j <= E_x − 2.
+template <bool kPaper, bool kLoads = kPlainLoads>
+[[gnu::always_inline]] PLANECAST_AVX2 inline __m256 plane8v_i16(const std::int16_t* p,
+                                                                const PlaneParams& q, int j0,
+                                                                int dj) noexcept {
+    __m256 fu, fv;
+    const __m256i b = plane_index8(q, j0, dj, fu, fv);
+    return plane_values8<kPaper, kLoads>(p, b, fu, fv, q.off_u, q.off_v, q.x_role);
 }
 template <bool kPaper>
 PLANECAST_AVX2 inline void plane8_i16(const std::int16_t* p, const PlaneParams& q, int j0, int dj,
@@ -211,6 +217,64 @@ PLANECAST_AVX2 inline float fold_lanes(__m256 acc, float m) noexcept {
     _mm256_store_ps(l, acc);
     for (float x : l) m = kKind == 0 ? (x > m ? x : m) : (x < m ? x : m);
     return m;
+}
+
+/// Eight rays of one plane family, lane = ray (ray packets, knot MIP/MinIP): knot k of lane l
+/// lies on plane N·k at tau = (N·k − p0a[l])·inv_da[l], in-plane at p0u[l] + tau·du[l],
+/// p0v[l] + tau·dv[l], exactly as PlaneParams's crossings of that ray. Lane l folds knots
+/// klo[l] .. khi[l] (none when klo > khi).
+struct PacketParams {
+    alignas(32) float p0a[8]{}, inv_da[8]{}, p0u[8]{}, du[8]{}, p0v[8]{}, dv[8]{};
+    alignas(32) int klo[8]{}, khi[8]{};
+    int n = 1;
+    int st_a = 0, st_u = 0, st_v = 0, off_u = 0, off_v = 0, cmax_u = 0, cmax_v = 0, x_role = 0;
+};
+/// MIP (kKind 0) / MinIP (1) of the knots k0 .. k1 of the packet's lanes, folded into m[lane].
+/// The lanes' crossings of one plane lie side by side, so one plane's cache lines serve all
+/// eight rays at once (one ray at a time would read them eight times, each time from L2 or
+/// further). Needs what plane8_i16 needs (x extent >= 2; N·k1 <= E_x − 2 when x_role = 0).
+/// The cache lines of lanes 0 and 7 kAheadP knots on are prefetched (head MIP, 1 thread, 3
+/// interleaved runs: none 265-274 M/s, 2 ahead 281-288, 4 ahead 306-320, 8 ahead 275-316;
+/// gathers instead of plain loads 189-207).
+template <bool kPaper, int kKind, bool kLoads = kPlainLoads, int kAheadP = 4>
+PLANECAST_AVX2 inline void packet_fold_i16(const std::int16_t* p, const PacketParams& q, int k0,
+                                           int k1, float* m) noexcept {
+    const __m256 p0a = _mm256_load_ps(q.p0a), inv_da = _mm256_load_ps(q.inv_da);
+    const __m256 p0u = _mm256_load_ps(q.p0u), du = _mm256_load_ps(q.du);
+    const __m256 p0v = _mm256_load_ps(q.p0v), dv = _mm256_load_ps(q.dv);
+    const __m256i klo = _mm256_load_si256(reinterpret_cast<const __m256i*>(q.klo));
+    const __m256i khi = _mm256_load_si256(reinterpret_cast<const __m256i*>(q.khi));
+    const __m256i st_u = _mm256_set1_epi32(q.st_u), st_v = _mm256_set1_epi32(q.st_v);
+    __m256 acc = _mm256_loadu_ps(m);
+    for (int k = k0; k <= k1; ++k) {
+        const int j = k * q.n;
+        const __m256i kv = _mm256_set1_epi32(k);
+        const __m256 tau =
+            _mm256_mul_ps(_mm256_sub_ps(_mm256_cvtepi32_ps(_mm256_set1_epi32(j)), p0a), inv_da);
+        const __m256 u = _mm256_add_ps(p0u, _mm256_mul_ps(tau, du));
+        const __m256 v = _mm256_add_ps(p0v, _mm256_mul_ps(tau, dv));
+        const __m256i iu = cell8(u, q.cmax_u), iv = cell8(v, q.cmax_v);
+        const __m256 fu = _mm256_sub_ps(u, _mm256_cvtepi32_ps(iu));
+        const __m256 fv = _mm256_sub_ps(v, _mm256_cvtepi32_ps(iv));
+        const __m256i b = _mm256_add_epi32(
+            _mm256_add_epi32(_mm256_set1_epi32(j * q.st_a), _mm256_mullo_epi32(iu, st_u)),
+            _mm256_mullo_epi32(iv, st_v));
+        if constexpr (kAheadP > 0) {
+            const std::int64_t ahead = static_cast<std::int64_t>(kAheadP) * q.n * q.st_a;
+            const std::int64_t far = q.off_u + q.off_v;
+            const std::int64_t b0 = _mm256_extract_epi32(b, 0) + ahead;
+            const std::int64_t b7 = _mm256_extract_epi32(b, 7) + ahead;
+            __builtin_prefetch(p + b0);
+            __builtin_prefetch(p + b0 + far);
+            __builtin_prefetch(p + b7);
+            __builtin_prefetch(p + b7 + far);
+        }
+        const __m256 val = plane_values8<kPaper, kLoads>(p, b, fu, fv, q.off_u, q.off_v, q.x_role);
+        const __m256i out =
+            _mm256_or_si256(_mm256_cmpgt_epi32(klo, kv), _mm256_cmpgt_epi32(kv, khi));
+        acc = _mm256_blendv_ps(fold8<kKind>(val, acc), acc, _mm256_castsi256_ps(out));
+    }
+    _mm256_storeu_ps(m, acc);
 }
 
 /// The regular-step samples s0 .. s0 + 7 of the plane reconstruction (as PlaneLine::at_forward

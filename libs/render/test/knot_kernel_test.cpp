@@ -1,0 +1,152 @@
+// SPDX-License-Identifier: Apache-2.0 — libs/render/test/knot_kernel_test.cpp: the knot and
+// crossing MIP/MinIP kernel (issue 12 point 4) on int16 volumes, where the AVX2 paths run: ray
+// packets (8 rays a plane at a time), runs of knots folded whole (with MIP skipping) and the
+// scalar path give the same pixels and sample counts, for every plane family, partial packets,
+// both threads counts; and every pixel is the max (min) over the knots trace() lists for its
+// ray (trace() takes the cursor's one-value-at-a-time path).
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "test_util.hpp"
+#include <gtest/gtest.h>
+
+#include <planecast/render/camera.hpp>
+
+namespace planecast::render::test {
+namespace {
+
+core::Volume int16_blob(std::array<std::int64_t, 3> ext) {
+    core::Geometry g;
+    g.extent = ext;
+    g.spacing = {0.9, 1.1, 1.4};
+    core::Volume v = core::Volume::make_int16(g);
+    for (std::int64_t k = 0; k < ext[2]; ++k)
+        for (std::int64_t j = 0; j < ext[1]; ++j)
+            for (std::int64_t i = 0; i < ext[0]; ++i) {
+                const double r = std::hypot(i - 0.45 * ext[0], j - 0.5 * ext[1], k - 0.55 * ext[2]);
+                const double hu = 1500.0 * std::exp(-r * r / 40.0) - 1000.0 +
+                                  300.0 * std::sin(0.9 * i + 0.4 * k) * std::cos(0.7 * j);
+                v.set(i, j, k, std::round(hu));
+            }
+    return v;
+}
+
+bool same_bits(const RenderResult& a, const RenderResult& b) {
+    return a.rgba.size() == b.rgba.size() &&
+           std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)) == 0;
+}
+
+// Opaque everywhere, grey linear in HU over [-2000, 2000]: a pixel's red is (m + 2000) / 4000
+window::TransferFunction linear_grey() {
+    window::TransferFunction tf;
+    tf.name = "linear-grey";
+    tf.opacity = {{-2000.0, 1.0}, {2000.0, 1.0}};
+    tf.color = {{-2000.0, 0.0, 0.0, 0.0}, {2000.0, 1.0, 1.0, 1.0}};
+    return tf;
+}
+
+std::vector<SamplerConfig> knot_configs() {
+    using K = SamplerKind;
+    using F = PlaneFamily;
+    using I = PlaneInterp;
+    const auto P = Classification::Post;
+    return {{"knots", K::Plane, I::Bilinear, F::Most, false, 1, P, true},
+            {"knots_paper", K::Plane, I::Paper, F::Most, false, 1, P, true},
+            {"knots_fewest_stride2", K::Plane, I::Bilinear, F::Fewest, false, 2, P, true},
+            {"knots_x", K::Plane, I::Bilinear, F::X, false, 1, P, true},
+            {"knots_x_stride4", K::Plane, I::Bilinear, F::X, false, 4, P, true},
+            {"crossings", K::Plane, I::Bilinear, F::Most, true},
+            {"crossings_paper_stride2", K::Plane, I::Paper, F::Most, true, 2}};
+}
+
+// Views whose rays run mostly along y, z and x; a camera inside the volume too
+struct View {
+    PatientView view;
+    Projection proj;
+    double dist;
+};
+const View kViews[] = {{PatientView::Anterior, Projection::Perspective, 1.0},
+                       {PatientView::Superior, Projection::Perspective, 1.0},
+                       {PatientView::Left, Projection::Orthographic, 1.0},
+                       {PatientView::Inferior, Projection::Perspective, 0.0}};
+
+TEST(KnotKernel, PacketsGiveTheScalarAndTheSkippingPixelsOnInt16) {
+    const core::Volume vol = int16_blob({37, 33, 29});
+    Renderer r(vol);
+    const auto tf = linear_grey();
+    for (const View& v : kViews) {
+        const Camera cam =
+            patient_view_camera(vol.geometry(), v.view, 25, 15, v.proj, 40.0, v.dist);
+        for (const SamplerConfig& c : knot_configs()) {
+            for (Mode m : {Mode::Mip, Mode::Minip}) {
+                RenderSettings s = c.settings(0.37);
+                s.width = 37, s.height = 23;  // a partial packet at the end of every tile row
+                s.mode = m;
+                s.threads = 1;
+                const RenderResult packets = r.render(cam, tf, s);
+                const std::string what = c.name + " " + to_string(m) + " " + to_string(v.view);
+                EXPECT_GT(packets.samples, 0) << what;
+                s.threads = 2;
+                const RenderResult two = r.render(cam, tf, s);
+                EXPECT_TRUE(same_bits(packets, two)) << what;
+                s.threads = 1;
+                s.simd = false;
+                const RenderResult scalar = r.render(cam, tf, s);
+                EXPECT_TRUE(same_bits(packets, scalar)) << what;
+                EXPECT_EQ(packets.samples, scalar.samples) << what;
+                s.simd = true;
+                s.effects.empty_space_skipping = true;  // one ray at a time, runs of knots
+                const RenderResult skip = r.render(cam, tf, s);
+                EXPECT_TRUE(same_bits(packets, skip)) << what;
+                EXPECT_LE(skip.samples, packets.samples) << what;
+            }
+        }
+    }
+}
+
+TEST(KnotKernel, EveryPixelIsTheExtremumOfItsTracedKnots) {
+    const core::Volume vol = int16_blob({41, 30, 27});
+    Renderer r(vol);
+    const auto tf = linear_grey();
+    const int w = 29, h = 19;
+    for (const View& v : kViews) {
+        const Camera cam =
+            patient_view_camera(vol.geometry(), v.view, 35, 10, v.proj, 40.0, v.dist);
+        const RayGenerator rays(cam, w, h);
+        for (const SamplerConfig& c : knot_configs()) {
+            for (Mode m : {Mode::Mip, Mode::Minip}) {
+                for (bool simd : {true, false}) {
+                    RenderSettings s = c.settings(0.37);
+                    s.width = w, s.height = h;
+                    s.mode = m;
+                    s.simd = simd;
+                    const RenderResult img = r.render(cam, tf, s);
+                    std::int64_t traced = 0;
+                    int bad = 0;
+                    for (int y = 0; y < h; ++y) {
+                        for (int x = 0; x < w; ++x) {
+                            const auto ss = r.trace(rays.ray(x, y), s);
+                            traced += static_cast<std::int64_t>(ss.size());
+                            if (ss.empty()) continue;
+                            double e = m == Mode::Mip ? -1e30 : 1e30;
+                            for (const TracedSample& t : ss)
+                                e = m == Mode::Mip ? std::max(e, t.value) : std::min(e, t.value);
+                            const double want = (e + 2000.0) / 4000.0;
+                            const float got = img.rgba[4 * (static_cast<std::size_t>(y) * w + x)];
+                            if (std::abs(got - want) > 2e-6) ++bad;
+                        }
+                    }
+                    const std::string what = c.name + " " + to_string(m) + " " + to_string(v.view) +
+                                             (simd ? " simd" : " scalar");
+                    EXPECT_EQ(bad, 0) << what;
+                    EXPECT_EQ(traced, img.samples) << what;
+                }
+            }
+        }
+    }
+}
+
+}  // namespace
+}  // namespace planecast::render::test
