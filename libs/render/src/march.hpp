@@ -324,6 +324,25 @@ public:
         return go;
     }
 
+#if PLANECAST_RENDER_X86
+    /// Ray packets (MIP/MinIP, brute force): this ray as lane l of q; returns how many samples
+    /// run(0, tau_end) would emit (samples 0 .. count − 1, tau(s) <= the segment's end).
+    int packet_lane(simd::TriPacket& q, int l) const noexcept {
+        const simd::TriParams p = tri_params();
+        q.p0x[l] = p.p0[0], q.p0y[l] = p.p0[1], q.p0z[l] = p.p0[2];
+        q.dx[l] = p.d[0], q.dy[l] = p.d[1], q.dz[l] = p.d[2];
+        q.off[l] = p.off, q.step = p.step, q.geo = p;
+        const float end = m_steps.end(m_fr.tau_end);
+        const int s0 = m_steps.first(0.0f);
+        if (!(m_steps.tau(s0) <= end)) return s0;
+        const float est = (end - m_steps.tau(0)) / m_steps.step();
+        int n = std::max(s0, est < 1e9f ? static_cast<int>(est) : 1000000000);
+        while (n > s0 && !(m_steps.tau(n) <= end)) --n;
+        while (m_steps.tau(n + 1) <= end) ++n;
+        return n + 1;
+    }
+#endif
+
 private:
 #if PLANECAST_RENDER_X86
     /// Blocks of 8 samples (AVX2, the consumer inlined) while 8 fit before `end`; advances s.

@@ -536,11 +536,76 @@ void cast_packets(const Job& job, const F& field, const GF& gfield) {
 }
 #endif
 
+#if PLANECAST_RENDER_X86
+/// Trilinear MIP/MinIP of an int16 volume, AVX2, no skipping: packets of 8 neighbouring pixels
+/// of a row, the 8 rays' samples of one step computed together (tri_packet_fold_i16); every ray
+/// folds the same samples, with the same values, as alone.
+template <class F, class Comp, class GF>
+void cast_tri_packets(const Job& job, const F& field, const GF& gfield) {
+    const RenderSettings& s = *job.s;
+    constexpr int kKind = fold_kind<Comp>();
+    const std::int64_t tiles = static_cast<std::int64_t>(job.tiles_x) * job.tiles_y;
+    core::parallel_for(tiles, s.threads, [&](std::int64_t t) {
+        const int tx = static_cast<int>(t % job.tiles_x), ty = static_cast<int>(t / job.tiles_x);
+        const int x0 = tx * job.tile, y0 = ty * job.tile;
+        const int x1 = std::min(x0 + job.tile, job.width), y1 = std::min(y0 + job.tile, job.height);
+        std::int64_t samples = 0, hits = 0;
+        for (int y = y0; y < y1; ++y) {
+            for (int xp = x0; xp < x1; xp += 8) {
+                const int lanes = std::min(8, x1 - xp);
+                std::optional<Comp> comp[8];
+                simd::TriPacket q;
+                int smax = 0;
+                for (int l = 0; l < lanes; ++l) {
+                    const core::Ray r = job.rays->ray(xp + l, y);
+                    const RaySetup rs = setup_ray(job.grid, job.p2i, r, s.effects);
+                    if (!rs.hit) continue;
+                    ++hits;
+                    const float off = kEffectsBuilt && s.effects.jitter_seed
+                                          ? jitter01(*s.effects.jitter_seed, xp + l, y) * job.step
+                                          : 0.0f;
+                    const RayFrame fr = make_frame(job.grid, rs, off);
+                    const TrilinearCursor<F> cur(field, job.grid, rs, fr, job.step, s.plane_family);
+                    comp[l].emplace(job, gfield, fr, r);
+                    q.count[l] = cur.packet_lane(q, l);
+                    comp[l]->count += q.count[l];
+                    smax = std::max(smax, q.count[l]);
+                }
+                if (smax > 0) {
+                    alignas(32) float m[8];
+                    for (int l = 0; l < 8; ++l) m[l] = comp[l] ? comp[l]->m : 0.0f;
+                    simd::tri_packet_fold_i16<kKind>(field.p, q, smax, m);
+                    for (int l = 0; l < lanes; ++l)
+                        if (comp[l]) comp[l]->m = m[l];
+                }
+                for (int l = 0; l < lanes; ++l) {
+                    float px[4] = {0, 0, 0, 0};
+                    if (comp[l]) {
+                        comp[l]->finish(px);
+                        samples += comp[l]->count;
+                    }
+                    put_pixel(job, xp + l, y, px);
+                }
+            }
+        }
+        (*job.tile_samples)[static_cast<std::size_t>(t)] = samples;
+        (*job.tile_hits)[static_cast<std::size_t>(t)] = hits;
+    });
+}
+#endif
+
 /// The image loop: tiles in parallel, each pixel independent of the others and of the thread
 /// that renders it (bit-identical for any thread count).
 template <class Cursor, class Comp, class F, class GF>
 void cast_image(const Job& job, const F& field, const GF& gfield) {
 #if PLANECAST_RENDER_X86
+    if constexpr (std::is_same_v<Cursor, TrilinearCursor<F>> && fold_kind<Comp>() >= 0 &&
+                  kIsInt16Field<F>) {
+        if (job.grid.simd && !(kEffectsBuilt && job.ess)) {
+            cast_tri_packets<F, Comp>(job, field, gfield);
+            return;
+        }
+    }
     if constexpr (kPacketed<Cursor, Comp, F>) {
         if (job.grid.simd && !(kEffectsBuilt && job.ess)) {
             cast_packets<Cursor, Comp>(job, field, gfield);

@@ -89,19 +89,18 @@ template <bool kLoads = false>
 
 /// Trilinear samples s0 .. s0 + 7 at tau = off + s·step (as TrilinearCursor computes them).
 /// Needs an x extent >= 2 (the x neighbour is the next int16 of the row).
+/// MIP (kKind 0: m = v > m ? v : m per lane) or MinIP (1: v < m) of 8 values into acc.
+template <int kKind>
+PLANECAST_AVX2 inline __m256 fold8(__m256 v, __m256 acc) noexcept {
+    if constexpr (kKind == 0) return _mm256_max_ps(v, acc);  // v > acc ? v : acc
+    return _mm256_min_ps(v, acc);                            // v < acc ? v : acc
+}
+/// Trilinear values at index positions (x, y, z) (as `trilinear` computes them). Needs an x
+/// extent >= 2 (the x neighbour is the next int16 of the row).
 template <bool kLoads = kPlainLoads>
-PLANECAST_AVX2 inline void trilinear8_i16(const std::int16_t* p, const TriParams& q, int s0,
-                                          float* out) noexcept {
-    const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    const __m256 s = _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(s0), lanes));
-    const __m256 tau =
-        _mm256_add_ps(_mm256_set1_ps(q.off), _mm256_mul_ps(s, _mm256_set1_ps(q.step)));
-    const __m256 x =
-        _mm256_add_ps(_mm256_set1_ps(q.p0[0]), _mm256_mul_ps(tau, _mm256_set1_ps(q.d[0])));
-    const __m256 y =
-        _mm256_add_ps(_mm256_set1_ps(q.p0[1]), _mm256_mul_ps(tau, _mm256_set1_ps(q.d[1])));
-    const __m256 z =
-        _mm256_add_ps(_mm256_set1_ps(q.p0[2]), _mm256_mul_ps(tau, _mm256_set1_ps(q.d[2])));
+[[gnu::always_inline]] PLANECAST_AVX2 inline __m256 trilinear_values8(const std::int16_t* p,
+                                                                      const TriParams& q, __m256 x,
+                                                                      __m256 y, __m256 z) noexcept {
     const __m256i i = cell8(x, q.cmax[0]), j = cell8(y, q.cmax[1]), k = cell8(z, q.cmax[2]);
     const __m256 fx = _mm256_sub_ps(x, _mm256_cvtepi32_ps(i));
     const __m256 fy = _mm256_sub_ps(y, _mm256_cvtepi32_ps(j));
@@ -117,7 +116,59 @@ PLANECAST_AVX2 inline void trilinear8_i16(const std::int16_t* p, const TriParams
     pair8<kLoads>(p, _mm256_add_epi32(_mm256_add_epi32(b, oz), oy), d0, d1);
     const __m256 c00 = lerp8(a0, a1, fx), c10 = lerp8(b0, b1, fx);
     const __m256 c01 = lerp8(c0, c1, fx), c11 = lerp8(d0, d1, fx);
-    _mm256_storeu_ps(out, lerp8(lerp8(c00, c10, fy), lerp8(c01, c11, fy), fz));
+    return lerp8(lerp8(c00, c10, fy), lerp8(c01, c11, fy), fz);
+}
+
+/// Trilinear samples s0 .. s0 + 7 at tau = off + s·step (as TrilinearCursor computes them).
+/// Needs an x extent >= 2 (the x neighbour is the next int16 of the row).
+template <bool kLoads = kPlainLoads>
+PLANECAST_AVX2 inline void trilinear8_i16(const std::int16_t* p, const TriParams& q, int s0,
+                                          float* out) noexcept {
+    const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    const __m256 s = _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(s0), lanes));
+    const __m256 tau =
+        _mm256_add_ps(_mm256_set1_ps(q.off), _mm256_mul_ps(s, _mm256_set1_ps(q.step)));
+    const __m256 x =
+        _mm256_add_ps(_mm256_set1_ps(q.p0[0]), _mm256_mul_ps(tau, _mm256_set1_ps(q.d[0])));
+    const __m256 y =
+        _mm256_add_ps(_mm256_set1_ps(q.p0[1]), _mm256_mul_ps(tau, _mm256_set1_ps(q.d[1])));
+    const __m256 z =
+        _mm256_add_ps(_mm256_set1_ps(q.p0[2]), _mm256_mul_ps(tau, _mm256_set1_ps(q.d[2])));
+    _mm256_storeu_ps(out, trilinear_values8<kLoads>(p, q, x, y, z));
+}
+
+/// Eight rays at the regular step, lane = ray (trilinear MIP/MinIP packets): sample s of lane l
+/// at tau = off[l] + s·step, position p0[l] + tau·d[l], as that ray's TrilinearCursor; lane l
+/// folds samples 0 .. count[l] − 1. `geo` holds the shared grid fields (cmax, strides, offsets).
+struct TriPacket {
+    alignas(32) float p0x[8]{}, p0y[8]{}, p0z[8]{}, dx[8]{}, dy[8]{}, dz[8]{}, off[8]{};
+    alignas(32) int count[8]{};
+    float step = 1;
+    TriParams geo{};
+};
+/// MIP (kKind 0) / MinIP (1) of the packet's samples 0 .. s1 − 1 folded into m[lane]: the eight
+/// rays' samples of one step lie side by side, so they share their cache lines, as the plane
+/// packets (packet_fold_i16) do.
+template <int kKind, bool kLoads = kPlainLoads>
+PLANECAST_AVX2 inline void tri_packet_fold_i16(const std::int16_t* p, const TriPacket& q, int s1,
+                                               float* m) noexcept {
+    const __m256 p0x = _mm256_load_ps(q.p0x), p0y = _mm256_load_ps(q.p0y);
+    const __m256 p0z = _mm256_load_ps(q.p0z), dx = _mm256_load_ps(q.dx);
+    const __m256 dy = _mm256_load_ps(q.dy), dz = _mm256_load_ps(q.dz);
+    const __m256 off = _mm256_load_ps(q.off), step = _mm256_set1_ps(q.step);
+    const __m256i count = _mm256_load_si256(reinterpret_cast<const __m256i*>(q.count));
+    __m256 acc = _mm256_loadu_ps(m);
+    for (int s = 0; s < s1; ++s) {
+        const __m256i sv = _mm256_set1_epi32(s);
+        const __m256 tau = _mm256_add_ps(off, _mm256_mul_ps(_mm256_cvtepi32_ps(sv), step));
+        const __m256 x = _mm256_add_ps(p0x, _mm256_mul_ps(tau, dx));
+        const __m256 y = _mm256_add_ps(p0y, _mm256_mul_ps(tau, dy));
+        const __m256 z = _mm256_add_ps(p0z, _mm256_mul_ps(tau, dz));
+        const __m256 val = trilinear_values8<kLoads>(p, q.geo, x, y, z);
+        const __m256i in = _mm256_cmpgt_epi32(count, sv);
+        acc = _mm256_blendv_ps(acc, fold8<kKind>(val, acc), _mm256_castsi256_ps(in));
+    }
+    _mm256_storeu_ps(m, acc);
 }
 
 /// Voxel index of the cell corner of crossings j0 + dj·lane, and the in-plane fractions.
@@ -204,12 +255,6 @@ PLANECAST_AVX2 inline void plane8_i16(const std::int16_t* p, const PlaneParams& 
     _mm256_storeu_ps(out, plane8v_i16<kPaper>(p, q, j0, dj));
 }
 
-/// MIP (kKind 0: m = v > m ? v : m per lane) or MinIP (1: v < m) of 8 values into acc.
-template <int kKind>
-PLANECAST_AVX2 inline __m256 fold8(__m256 v, __m256 acc) noexcept {
-    if constexpr (kKind == 0) return _mm256_max_ps(v, acc);  // v > acc ? v : acc
-    return _mm256_min_ps(v, acc);                            // v < acc ? v : acc
-}
 /// The 8 lanes' extremum folded into m (the max/min of values without NaN or -0: any order).
 template <int kKind>
 PLANECAST_AVX2 inline float fold_lanes(__m256 acc, float m) noexcept {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0 — libs/render/test/knot_kernel_test.cpp: the knot and
-// crossing MIP/MinIP kernel (issue 12 point 4) on int16 volumes, where the AVX2 paths run: ray
-// packets (8 rays a plane at a time), runs of knots folded whole (with MIP skipping) and the
+// crossing MIP/MinIP kernel (issue 12 point 4), and trilinear MIP/MinIP, on int16 volumes, where
+// the AVX2 paths run: ray packets (8 rays a plane, or a step, at a time), runs of knots folded
+// whole (with MIP skipping), one ray at a time (with skipping) and the
 // scalar path give the same pixels and sample counts, for every plane family, partial packets,
 // both threads counts; and every pixel is the max (min) over the knots trace() lists for its
 // ray (trace() takes the cursor's one-value-at-a-time path).
@@ -47,12 +48,13 @@ window::TransferFunction linear_grey() {
     return tf;
 }
 
-std::vector<SamplerConfig> knot_configs() {
+std::vector<SamplerConfig> kernel_configs() {
     using K = SamplerKind;
     using F = PlaneFamily;
     using I = PlaneInterp;
     const auto P = Classification::Post;
-    return {{"knots", K::Plane, I::Bilinear, F::Most, false, 1, P, true},
+    return {{"trilinear", K::Trilinear},  // its MIP goes in packets of 8 rays too
+            {"knots", K::Plane, I::Bilinear, F::Most, false, 1, P, true},
             {"knots_paper", K::Plane, I::Paper, F::Most, false, 1, P, true},
             {"knots_fewest_stride2", K::Plane, I::Bilinear, F::Fewest, false, 2, P, true},
             {"knots_x", K::Plane, I::Bilinear, F::X, false, 1, P, true},
@@ -79,7 +81,7 @@ TEST(KnotKernel, PacketsGiveTheScalarAndTheSkippingPixelsOnInt16) {
     for (const View& v : kViews) {
         const Camera cam =
             patient_view_camera(vol.geometry(), v.view, 25, 15, v.proj, 40.0, v.dist);
-        for (const SamplerConfig& c : knot_configs()) {
+        for (const SamplerConfig& c : kernel_configs()) {
             for (Mode m : {Mode::Mip, Mode::Minip}) {
                 RenderSettings s = c.settings(0.37);
                 s.width = 37, s.height = 23;  // a partial packet at the end of every tile row
@@ -115,7 +117,7 @@ TEST(KnotKernel, EveryPixelIsTheExtremumOfItsTracedKnots) {
         const Camera cam =
             patient_view_camera(vol.geometry(), v.view, 35, 10, v.proj, 40.0, v.dist);
         const RayGenerator rays(cam, w, h);
-        for (const SamplerConfig& c : knot_configs()) {
+        for (const SamplerConfig& c : kernel_configs()) {
             for (Mode m : {Mode::Mip, Mode::Minip}) {
                 for (bool simd : {true, false}) {
                     RenderSettings s = c.settings(0.37);
