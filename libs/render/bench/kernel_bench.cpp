@@ -91,6 +91,7 @@ struct Config {
     bool small = false;
     double step = 0.3;
     const char* name = "";
+    bool skip = false;  ///< MIP skipping (effects.empty_space_skipping)
 };
 
 /// Samples and CPU seconds of every configuration over all its repetitions: the summary at the
@@ -125,6 +126,7 @@ void mip(benchmark::State& state, Config c) {
     s.step_knots = c.knots;
     s.mode = render::Mode::Mip;
     s.threads = 1;
+    s.effects.empty_space_skipping = c.skip;
     std::int64_t samples = 0;
     double cpu = 0;
     for (auto _ : state) {
@@ -229,6 +231,7 @@ void print_summary() {
     std::printf("\nsummary (all repetitions, per CPU second of the process, 1 thread):\n");
     for (const auto& [n, t] : tallies()) {
         const double ref = n.rfind("mip-cached/", 0) == 0 ? tri_small : tri;
+        // (mip-skipping/* counts only the samples taken: its rate is per sample taken)
         std::printf("  %-28s %8.1f M/s", n.c_str(), rate(t));
         if (ref > 0)
             std::printf("  = %.2fx trilinear's samples/s (cost %.2f of a trilinear sample)",
@@ -244,12 +247,15 @@ int main(int argc, char** argv) {
     const struct {
         const char* name;
         Config c;
-    } configs[] = {{"mip/trilinear-0.3mm", {K::Trilinear, false, false}},
-                   {"mip/plane-0.3mm", {K::Plane, false, false}},
-                   {"mip/plane-crossings", {K::Plane, true, false}},
-                   {"mip/plane-knots", {K::Plane, false, true}},
-                   {"mip-cached/trilinear-1.2mm", {K::Trilinear, false, false, true, 1.2}},
-                   {"mip-cached/plane-knots", {K::Plane, false, true, true}}};
+    } configs[] = {
+        {"mip/trilinear-0.3mm", {K::Trilinear, false, false}},
+        {"mip/plane-0.3mm", {K::Plane, false, false}},
+        {"mip/plane-crossings", {K::Plane, true, false}},
+        {"mip/plane-knots", {K::Plane, false, true}},
+        {"mip-skipping/trilinear-0.3mm", {K::Trilinear, false, false, false, 0.3, "", true}},
+        {"mip-skipping/plane-knots", {K::Plane, false, true, false, 0.3, "", true}},
+        {"mip-cached/trilinear-1.2mm", {K::Trilinear, false, false, true, 1.2}},
+        {"mip-cached/plane-knots", {K::Plane, false, true, true}}};
     for (const auto& c : configs) {
         Config cc = c.c;
         cc.name = c.name;
