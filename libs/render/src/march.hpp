@@ -234,6 +234,39 @@ inline RayFrame make_frame(const Grid& g, const RaySetup& rs, float offset) noex
     return f;
 }
 
+/// A consumer that only folds the values into a running max (kFold 0) or min (1) and counts
+/// them, ignoring tau and dt (ScalarComp MIP/MinIP), exposes `m`, `count` and kFold: the knot
+/// cursors then hand it whole runs of knots (PlaneLine::fold), else one value per call.
+template <class C>
+constexpr int fold_kind() noexcept {
+    if constexpr (requires { C::kFold; })
+        return C::kFold;
+    else
+        return -1;
+}
+
+/// The smallest i in [lo, hi) with pred(i) (pred monotone: false ... false true ... true), else
+/// hi; galloping from lo, as the answer is usually near it.
+template <class P>
+inline int first_true(int lo, int hi, P&& pred) noexcept {
+    int step = 1, a = lo;  // pred is false below a
+    int b = lo;
+    while (b < hi && !pred(b)) {
+        a = b + 1;
+        b = std::min(hi, b + step);
+        step *= 2;
+    }
+    // pred(b) or b == hi; pred false on [lo, a)
+    while (a < b) {
+        const int mid = a + (b - a) / 2;
+        if (pred(mid))
+            b = mid;
+        else
+            a = mid + 1;
+    }
+    return b;
+}
+
 // ---- cursors ------------------------------------------------------------------------------
 // A cursor reconstructs the samples of one ray. run(ta, tb, c) emits every sample whose tau is
 // in [ta, tb] and not yet emitted, in order, calling c(tau, dt, value); it returns false when
@@ -290,6 +323,25 @@ public:
         m_steps.m_next = s;
         return go;
     }
+
+#if PLANECAST_RENDER_X86
+    /// Ray packets (MIP/MinIP, brute force): this ray as lane l of q; returns how many samples
+    /// run(0, tau_end) would emit (samples 0 .. count − 1, tau(s) <= the segment's end).
+    int packet_lane(simd::TriPacket& q, int l) const noexcept {
+        const simd::TriParams p = tri_params();
+        q.p0x[l] = p.p0[0], q.p0y[l] = p.p0[1], q.p0z[l] = p.p0[2];
+        q.dx[l] = p.d[0], q.dy[l] = p.d[1], q.dz[l] = p.d[2];
+        q.off[l] = p.off, q.step = p.step, q.geo = p;
+        const float end = m_steps.end(m_fr.tau_end);
+        const int s0 = m_steps.first(0.0f);
+        if (!(m_steps.tau(s0) <= end)) return s0;
+        const float est = (end - m_steps.tau(0)) / m_steps.step();
+        int n = std::max(s0, est < 1e9f ? static_cast<int>(est) : 1000000000);
+        while (n > s0 && !(m_steps.tau(n) <= end)) --n;
+        while (m_steps.tau(n + 1) <= end) ++n;
+        return n + 1;
+    }
+#endif
 
 private:
 #if PLANECAST_RENDER_X86
@@ -510,8 +562,77 @@ public:
 #endif
         for (int i = 0; i < cnt; ++i) prefetch(k0 + i * dk);
     }
+    /// MIP (kKind 0) or MinIP (1) of the knots k0, k0 + dk, ... (cnt of them) folded into m, as
+    /// `m = v > m ? v : m` (MinIP: <) would fold them one by one: the crossing kernel with
+    /// neither a store nor a consumer per knot, the batch kFoldAhead batches on prefetched.
+    template <int kKind>
+    float fold(int k0, int dk, int cnt, float m) const noexcept {
+#if PLANECAST_RENDER_X86
+        if constexpr (kIsInt16Field<F>) {
+            if (m_simd && cnt >= kBatch) return fold_simd<kKind>(k0, dk, cnt, m);
+        }
+#endif
+        for (int i = 0; i < cnt; ++i) {
+            if (i % kBatch == 0) prefetch8(k0 + (i + kFoldAhead * kBatch) * dk, dk, kBatch);
+            const float v = knot_value(k0 + i * dk);
+            m = kKind == 0 ? (v > m ? v : m) : (v < m ? v : m);
+        }
+        return m;
+    }
+
+#if PLANECAST_RENDER_X86
+    /// This ray as lane l of a packet of its family (the family's shared fields too).
+    void lane(simd::PacketParams& q, int l) const noexcept {
+        const simd::PlaneParams p = plane_params();
+        q.p0a[l] = p.p0a, q.inv_da[l] = p.inv_da, q.p0u[l] = p.p0u, q.du[l] = p.du;
+        q.p0v[l] = p.p0v, q.dv[l] = p.dv;
+        q.n = m_n, q.st_a = p.st_a, q.st_u = p.st_u, q.st_v = p.st_v, q.off_u = p.off_u;
+        q.off_v = p.off_v, q.cmax_u = p.cmax_u, q.cmax_v = p.cmax_v, q.x_role = p.x_role;
+    }
+#endif
 
 private:
+    static constexpr int kFoldAhead = 2;
+    /// Value of knot k, as crossing() and knots8() compute it.
+    Value knot_value(int k) const noexcept {
+        const int j = plane_of(k);
+        const float tau = (static_cast<float>(j) - m_fr.p0[m_pa.a]) * m_inv_da;
+        return in_plane<kPaper>(m_f, m_pa, j, m_fr.p0[m_pa.u] + tau * m_fr.d[m_pa.u],
+                                m_fr.p0[m_pa.v] + tau * m_fr.d[m_pa.v]);
+    }
+#if PLANECAST_RENDER_X86
+    template <int kKind>
+    PLANECAST_AVX2 float fold_simd(int k0, int dk, int cnt, float m) const noexcept {
+        return fold_loop<kKind, simd::kPlainLoads, kFoldAhead>(k0, dk, cnt, m);
+    }
+    template <int kKind, bool kLoads, int kAheadB>
+    PLANECAST_AVX2 float fold_loop(int k0, int dk, int cnt, float m) const noexcept {
+        const simd::PlaneParams q = plane_params();
+        __m256 acc = _mm256_set1_ps(m);
+        const int dj = dk * m_n;
+        int i = 0;
+        for (; i + kBatch <= cnt; i += kBatch) {
+            const int k = k0 + i * dk, k7 = k + 7 * dk;
+            if constexpr (kAheadB > 0)
+                simd::plane_prefetch8_i16(m_f.p, q, plane_of(k + kAheadB * kBatch * dk), dj);
+            if (std::min(k, k7) >= m_jlo && std::max(k, k7) <= m_jhi) {
+                acc = simd::fold8<kKind>(
+                    simd::plane8v_i16<kPaper, kLoads>(m_f.p, q, plane_of(k), dj), acc);
+            } else {
+                for (int l = 0; l < kBatch; ++l) {
+                    const float v = knot_value(k + l * dk);
+                    m = kKind == 0 ? (v > m ? v : m) : (v < m ? v : m);
+                }
+            }
+        }
+        for (; i < cnt; ++i) {
+            const float v = knot_value(k0 + i * dk);
+            m = kKind == 0 ? (v > m ? v : m) : (v < m ? v : m);
+        }
+        return simd::fold_lanes<kKind>(acc, m);
+    }
+#endif
+
     /// Makes crossings n_near and n_near + 1 available in the ring, and one batch beyond them
     /// so that the next batch's loads overlap the samples of this one: continues the ring when
     /// n_near is in it, else restarts it at n_near (a skipped stretch of the ray).
@@ -758,6 +879,24 @@ public:
             const float tau = 0.5f * m_end;
             return m_end > 0.0f ? consume(tau, m_end, m_line.at(m_p0a + tau * m_line.da())) : true;
         }
+        if constexpr (fold_kind<C>() >= 0) {
+            // Every crossing stands for a length > 0 here (dt > 0 below), so the crossings
+            // with tau in [ta, tb] (monotone in n) are folded whole
+            if (m_end > 0.0f && 0.5f * m_h > 1e-6f * m_end) {
+                auto tau = [&](int i) {
+                    return std::clamp(m_line.tau_of(m_first + m_dir * i), 0.0f, m_end);
+                };
+                const int a = first_true(m_next, m_count, [&](int i) { return tau(i) >= ta; });
+                const int b = first_true(a, m_count, [&](int i) { return tau(i) > tb; });
+                if (b > a) {
+                    consume.m = m_line.template fold<fold_kind<C>()>(m_first + m_dir * a, m_dir,
+                                                                     b - a, consume.m);
+                    consume.count += b - a;
+                }
+                m_next = b;
+                return true;
+            }
+        }
         for (int n = m_next; n < m_count;) {
             Value v8[8];
             const int cnt = m_ring.batch(m_line, n, m_count - n, v8);
@@ -778,6 +917,22 @@ public:
         m_next = m_count;
         return true;
     }
+
+    /// Ray packets, as KnotCursor::packet_begin; -1 when the crossings must go through run()
+    /// (a crossing that may stand for no length).
+    template <class C>
+    int packet_begin(C& consume) noexcept {
+        if (m_count == 0) {
+            run(0.0f, m_end, consume);
+            return 0;
+        }
+        if (!(m_end > 0.0f && 0.5f * m_h > 1e-6f * m_end)) return -1;
+        m_next = m_count;
+        return m_count;
+    }
+    int first() const noexcept { return m_first; }
+    int dir() const noexcept { return m_dir; }
+    const PlaneLine<F, kPaper>& line() const noexcept { return m_line; }
 
 private:
     PlaneLine<F, kPaper> m_line;
@@ -842,6 +997,23 @@ public:
                 ++n;
                 continue;
             }
+            if constexpr (fold_kind<C>() >= 0) {
+                // The interior points with tau in [ta, tb] (tau_at is monotone), folded whole
+                const int a = first_true(n, last, [&](int i) { return tau_at(i) >= ta; });
+                const int b = first_true(a, last, [&](int i) { return tau_at(i) > tb; });
+                if (b > a) {
+                    consume.m = m_line.template fold<fold_kind<C>()>(m_first + m_dir * (a - 1),
+                                                                     m_dir, b - a, consume.m);
+                    consume.count += b - a;
+                    m_next = b;
+                }
+                if (b < last) {
+                    m_next = b;
+                    return true;
+                }
+                n = last;
+                continue;
+            }
             // Interior knots n .. n + cnt − 1, from one batch of the ring
             Value v8[8];
             const int cnt = m_ring.batch(m_line, n - 1, last - n, v8);
@@ -860,6 +1032,24 @@ public:
         m_next = last + 1;
         return true;
     }
+
+    /// Ray packets (MIP/MinIP, brute force, cast_packets): consumes the points other than the
+    /// interior knots (the segment's ends), returns how many interior knots are left to fold:
+    /// knots first() + dir()·n, n = 0 .. count − 1, all of them (the whole segment is sampled).
+    template <class C>
+    int packet_begin(C& consume) noexcept {
+        m_next = m_count + 2;
+        if (!(m_end > 0.0f)) {  // a grazing ray: one point standing for itself
+            consume(0.0f, 1.0f, m_line.at(m_p0a));
+            return 0;
+        }
+        consume(0.0f, 0.0f, m_line.at(m_p0a));
+        consume(m_end, 0.0f, m_line.at(m_p0a + m_end * m_line.da()));
+        return m_count;
+    }
+    int first() const noexcept { return m_first; }
+    int dir() const noexcept { return m_dir; }
+    const PlaneLine<F, kPaper>& line() const noexcept { return m_line; }
 
 private:
     float tau_at(int n) const noexcept {
