@@ -16,14 +16,6 @@ namespace planecast::bench::detail {
 
 using nlohmann::json;
 
-std::uint64_t fnv1a(std::string_view bytes, std::uint64_t h) noexcept {
-    for (const char ch : bytes) {
-        h ^= static_cast<unsigned char>(ch);
-        h *= 0x100000001b3ull;
-    }
-    return h;
-}
-
 namespace {
 
 std::string hex(std::uint64_t h) {

@@ -13,12 +13,13 @@
 #include <nlohmann/json.hpp>
 
 #include <planecast/bench/sweep.hpp>
+#include <planecast/core/hash.hpp>
 #include <planecast/core/volume.hpp>
 
 namespace planecast::bench::detail {
 
-/// 64-bit FNV-1a, continued from `h`.
-std::uint64_t fnv1a(std::string_view bytes, std::uint64_t h = 0xcbf29ce484222325ull) noexcept;
+/// 64-bit FNV-1a, continued from `h` (core's).
+using core::fnv1a;
 /// Hash of a volume's geometry and voxels, as 16 hex digits.
 std::string volume_hash(const core::Volume& v);
 /// 16 hex digits of fnv1a(text).

@@ -15,6 +15,7 @@
 
 #include <planecast/core/atomic_file.hpp>
 #include <planecast/core/error.hpp>
+#include <planecast/core/hash.hpp>
 
 extern char** environ;
 
@@ -23,11 +24,7 @@ namespace planecast::cohort::detail {
 namespace fs = std::filesystem;
 
 std::string hash_hex(std::string_view text) {
-    std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a 64 offset basis and prime
-    for (const unsigned char c : text) {
-        h ^= c;
-        h *= 0x100000001b3ULL;
-    }
+    const std::uint64_t h = core::fnv1a(text);
     char buf[24];
     std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
     return buf;

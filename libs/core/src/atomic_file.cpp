@@ -19,10 +19,23 @@ std::size_t name_max(const fs::path& dir) {
     return n > 0 ? static_cast<std::size_t>(n) : 255;
 }
 
-// A sibling name unique within this process and among processes: .NAME.tmp-PID-N + `ext`.
-// When that exceeds the folder's NAME_MAX, the middle of NAME is dropped (its start and end kept,
-// cut on UTF-8 character boundaries), so a target of any legal length has a legal temporary.
-fs::path temp_sibling(const fs::path& final_path, const std::string& ext = {}) {
+void require_writable_dir(const fs::path& dir, const fs::path& target) {
+    const fs::path d = dir.empty() ? fs::path(".") : dir;
+    std::error_code ec;
+    if (!fs::is_directory(d, ec))
+        throw Error(Errc::WriteFailed,
+                    target.string() + ": folder " + d.string() + " does not exist");
+    if (::access(d.c_str(), W_OK | X_OK) != 0)
+        throw Error(Errc::WriteFailed,
+                    target.string() + ": folder " + d.string() + " is not writable");
+}
+
+}  // namespace
+
+// When .NAME.tmp-PID-N + `ext` exceeds the folder's NAME_MAX, the middle of NAME is dropped (its
+// start and end kept, cut on UTF-8 character boundaries), so a target of any legal length has a
+// legal temporary.
+fs::path temp_sibling(const fs::path& final_path, const std::string& ext) {
     static std::atomic<unsigned> counter{0};
     const fs::path dir = final_path.has_parent_path() ? final_path.parent_path() : fs::path(".");
     std::string suffix(".tmp-");
@@ -46,19 +59,6 @@ fs::path temp_sibling(const fs::path& final_path, const std::string& ext = {}) {
     name.append(base).append(suffix);
     return dir / name;
 }
-
-void require_writable_dir(const fs::path& dir, const fs::path& target) {
-    const fs::path d = dir.empty() ? fs::path(".") : dir;
-    std::error_code ec;
-    if (!fs::is_directory(d, ec))
-        throw Error(Errc::WriteFailed,
-                    target.string() + ": folder " + d.string() + " does not exist");
-    if (::access(d.c_str(), W_OK | X_OK) != 0)
-        throw Error(Errc::WriteFailed,
-                    target.string() + ": folder " + d.string() + " is not writable");
-}
-
-}  // namespace
 
 AtomicOutput::AtomicOutput(fs::path final_path)
     : m_final(std::move(final_path)), m_temp(temp_sibling(m_final)) {

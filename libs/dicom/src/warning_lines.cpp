@@ -1,25 +1,22 @@
 // SPDX-License-Identifier: Apache-2.0 — libs/dicom/src/warning_lines.cpp: repeated warnings of
 // one kind as one line with the count and the range (planecast-scan, -import, the report).
 #include <algorithm>
-#include <cstdio>
 #include <string>
 #include <vector>
 
+#include <planecast/core/text.hpp>
 #include <planecast/dicom/report_json.hpp>
 
 namespace planecast::dicom {
 namespace {
 
-std::string fmt(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.6g", v);
-    return buf;
-}
+using core::short_number;
 
 // Built by append: GCC 12 warns falsely (-Wrestrict) on chains of std::string operator+
 std::string fmt(const core::Vec3& p) {
     std::string s(1, '(');
-    s.append(fmt(p.x)).append(", ").append(fmt(p.y)).append(", ").append(fmt(p.z)).append(1, ')');
+    s.append(short_number(p.x)).append(", ").append(short_number(p.y)).append(", ");
+    s.append(short_number(p.z)).append(1, ')');
     return s;
 }
 
@@ -32,8 +29,7 @@ std::string group_line(const std::vector<const Warning*>& g) {
         const auto [lo, hi] = std::minmax_element(
             g.begin(), g.end(),
             [](const Warning* a, const Warning* b) { return a->value < b->value; });
-        line += ", steps of " + fmt((*lo)->value) +
-                ((*hi)->value != (*lo)->value ? " to " + fmt((*hi)->value) : std::string()) + " mm";
+        line += ", steps of " + core::value_range((*lo)->value, (*hi)->value) + " mm";
     }
     if (first.position && g.back()->position)
         line += ", from " + fmt(*first.position) + " to " + fmt(*g.back()->position);

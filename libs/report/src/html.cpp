@@ -5,6 +5,7 @@
 #include <iterator>
 
 #include <planecast/core/error.hpp>
+#include <planecast/core/hash.hpp>
 #include <planecast/report/html.hpp>
 
 namespace planecast::report {
@@ -68,11 +69,7 @@ std::string data_uri(std::string_view mime, std::span<const std::uint8_t> bytes)
 }
 
 std::string pseudonym_key(std::string_view study_uid) {
-    std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a 64 offset basis and prime
-    for (const unsigned char c : study_uid) {
-        h ^= c;
-        h *= 0x100000001b3ULL;
-    }
+    const std::uint64_t h = core::fnv1a(study_uid);
     char buf[32];
     std::snprintf(buf, sizeof buf, "PC-%012llx",
                   static_cast<unsigned long long>(h & 0xffffffffffffULL));

@@ -119,16 +119,6 @@ bool only_report_files(const fs::path& dir, OutputKind kind, bool need_manifest)
 }
 
 // The temporary sibling of `target`: .NAME.tmp-PID-N (the naming of core::AtomicDirectory)
-fs::path temp_sibling(const fs::path& target) {
-    static std::atomic<unsigned> counter{0};
-    const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-    std::string name(1, '.');
-    name.append(target.filename().string());
-    name.append(".tmp-").append(std::to_string(::getpid())).append("-");
-    name.append(std::to_string(counter++));
-    return dir / name;
-}
-
 // --- signals: a handler that only writes the signal number to a pipe; a thread does the rest
 
 int g_pipe[2] = {-1, -1};
@@ -215,27 +205,12 @@ int sweep_stale_scratch(const fs::path& tmp) {
 }
 
 OutputFolder::OutputFolder(fs::path target, OutputKind kind, bool force)
-    : m_target(std::move(target)), m_temp(temp_sibling(m_target)), m_kind(kind), m_force(force) {
-    std::error_code ec;
-    const fs::path parent = m_target.has_parent_path() ? m_target.parent_path() : fs::path(".");
-    if (!fs::is_directory(parent, ec))
-        throw Error(Errc::WriteFailed,
-                    m_target.string() + ": folder " + parent.string() + " does not exist");
-    if (::access(parent.c_str(), W_OK | X_OK) != 0)
-        throw Error(Errc::WriteFailed,
-                    m_target.string() + ": folder " + parent.string() + " is not writable");
-    fs::create_directory(m_temp, ec);
-    if (ec) throw Error(Errc::WriteFailed, m_target.string() + ": cannot create: " + ec.message());
-}
+    : m_target(std::move(target)), m_temp(m_target), m_kind(kind), m_force(force) {}
 
-OutputFolder::~OutputFolder() {
-    if (!m_committed) {
-        std::error_code ec;
-        fs::remove_all(m_temp, ec);
-    }
-}
-
+// Every branch moves the temporary away (renamed into place, or its files moved in and it
+// removed), so m_temp's destructor has nothing left to remove; until then it removes it all.
 void OutputFolder::commit() {
+    const fs::path& temp = m_temp.temp_path();
     std::error_code ec;
     auto fail = [&](const std::string& what) {
         throw Error(Errc::WriteFailed, m_target.string() + ": " + what + ": " + ec.message());
@@ -245,15 +220,15 @@ void OutputFolder::commit() {
         ec.clear();
         if (exists) fs::remove(m_target, ec);  // an empty folder only
         if (ec) fail("cannot replace the empty folder");
-        fs::rename(m_temp, m_target, ec);
+        fs::rename(temp, m_target, ec);
         if (ec) fail("cannot rename into place");
     } else if (is_previous_output(m_target, m_kind) ||
                (m_kind == OutputKind::Dicom && only_report_files(m_target, m_kind, false))) {
         // All of it written by an earlier report: moved aside, the new one in, the old removed
-        const fs::path old = temp_sibling(m_target);
+        const fs::path old = core::temp_sibling(m_target);
         fs::rename(m_target, old, ec);
         if (ec) fail("cannot move the previous report aside");
-        fs::rename(m_temp, m_target, ec);
+        fs::rename(temp, m_target, ec);
         if (ec) {
             std::error_code ec2;
             fs::rename(old, m_target, ec2);
@@ -266,12 +241,12 @@ void OutputFolder::commit() {
                         m_target.string() + ": folder is not empty (use --force)");
         // --force into a folder with other files: each new file moved in, nothing else touched
         std::vector<fs::path> files;
-        for (auto it = fs::recursive_directory_iterator(m_temp, ec);
+        for (auto it = fs::recursive_directory_iterator(temp, ec);
              !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
             if (it->is_regular_file()) files.push_back(it->path());
         if (ec) fail("cannot list the new report");
         for (const auto& f : files) {
-            const fs::path dest = m_target / f.lexically_relative(m_temp);
+            const fs::path dest = m_target / f.lexically_relative(temp);
             fs::create_directories(dest.parent_path(), ec);
             if (ec) fail("cannot create " + dest.parent_path().string());
             if (fs::is_directory(fs::symlink_status(dest, ec))) {
@@ -281,9 +256,8 @@ void OutputFolder::commit() {
             fs::rename(f, dest, ec);
             if (ec) fail("cannot move " + dest.string() + " into place");
         }
-        fs::remove_all(m_temp, ec);
+        fs::remove_all(temp, ec);
     }
-    m_committed = true;
 }
 
 SignalCleanup::SignalCleanup() {

@@ -11,6 +11,8 @@
 #include <thread>
 #include <vector>
 
+#include <planecast/core/atomic_file.hpp>
+
 namespace planecast::report::detail {
 
 /// What a folder holds: the HTML report (report.html, images/, scenes/, listed in the manifest
@@ -48,16 +50,14 @@ int sweep_stale_scratch(const std::filesystem::path& tmp);
 class OutputFolder {
 public:
     OutputFolder(std::filesystem::path target, OutputKind kind, bool force);
-    ~OutputFolder();
-    OutputFolder(const OutputFolder&) = delete;
-    OutputFolder& operator=(const OutputFolder&) = delete;
-    const std::filesystem::path& temp_path() const noexcept { return m_temp; }
+    const std::filesystem::path& temp_path() const noexcept { return m_temp.temp_path(); }
     void commit();
 
 private:
-    std::filesystem::path m_target, m_temp;
+    std::filesystem::path m_target;
+    core::AtomicDirectory m_temp;  ///< created beside the target; removed unless moved away
     OutputKind m_kind;
-    bool m_force = false, m_committed = false;
+    bool m_force = false;
 };
 
 /// While alive, SIGINT, SIGTERM and SIGHUP remove the registered paths (the temporaries) and

@@ -1,22 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0 — libs/volume/src/warning_lines.cpp: the gaps resample()
 // filled, as one line when there are several (planecast-resample and the report).
 #include <algorithm>
-#include <cstdio>
 #include <string>
 #include <vector>
 
+#include <planecast/core/text.hpp>
 #include <planecast/volume/resample.hpp>
 
 namespace planecast::volume {
-namespace {
-
-std::string fmt(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.6g", v);
-    return buf;
-}
-
-}  // namespace
 
 std::vector<std::string> warning_lines(const std::vector<std::string>& warnings,
                                        const std::vector<SliceGap>& gaps) {
@@ -32,11 +23,11 @@ std::vector<std::string> warning_lines(const std::vector<std::string>& warnings,
         const auto [lo, hi] = std::minmax_element(
             gaps.begin(), gaps.end(),
             [](const SliceGap& a, const SliceGap& b) { return a.gap_mm < b.gap_mm; });
-        lines.push_back(std::to_string(gaps.size()) + " gaps of " + fmt(lo->gap_mm) +
-                        (hi->gap_mm != lo->gap_mm ? " to " + fmt(hi->gap_mm) : std::string()) +
-                        " mm between slices " + std::to_string(gaps.front().after_slice) + " and " +
-                        std::to_string(gaps.back().next_slice) + " (median step " +
-                        fmt(gaps.front().median_mm) + " mm): filled by interpolation");
+        lines.push_back(
+            std::to_string(gaps.size()) + " gaps of " + core::value_range(lo->gap_mm, hi->gap_mm) +
+            " mm between slices " + std::to_string(gaps.front().after_slice) + " and " +
+            std::to_string(gaps.back().next_slice) + " (median step " +
+            core::short_number(gaps.front().median_mm) + " mm): filled by interpolation");
     }
     return lines;
 }

@@ -9,6 +9,11 @@
 
 namespace planecast::core {
 
+/// A sibling name for a temporary of `final_path`, unique within this process and among
+/// processes: `.NAME.tmp-PID-N` + `ext`, shortened to the folder's NAME_MAX (below).
+std::filesystem::path temp_sibling(const std::filesystem::path& final_path,
+                                   const std::string& ext = {});
+
 /// One output file. Write to temp_path(); commit() renames it to the final path. If commit()
 /// is never called (an exception unwinds), the destructor removes the temporary. The temporary
 /// name is shortened (the end of the name and the extension kept) so it never exceeds the
