@@ -12,6 +12,8 @@ start=$SECONDS
 mkdir -p "$out"
 
 step() { echo "main: $*" >&2; }
+# shellcheck source=scene.sh
+source "$root/scripts/scene.sh"
 
 # 1. Phantom studies (DICOM) for every shipped scene
 mkdir -p "$out/phantoms"
@@ -39,16 +41,8 @@ chain() {
     "$bin/planecast-window" "$dir/volume.nrrd" --preset "$preset" --view "$view" --montage 9 \
       --out "$dir/window-$preset-$view.png"
   done
-  cat > "$dir/scene.json" <<JSON
-{
-  "volume": "volume.nrrd",
-  "transfer_function": "$tf",
-  "camera": {"view": "anterior", "azimuth": 30, "elevation": 20},
-  "image": {"width": $size, "height": $size},
-  "step": 0.3,
-  "classification": "preintegrated"
-}
-JSON
+  oblique_scene "$dir/scene.json" volume.nrrd "$tf" "$size" \
+    '"step": 0.3, "classification": "preintegrated"'
   for sampler in trilinear plane; do
     "$bin/planecast-render" --scene "$dir/scene.json" --sampler "$sampler" \
       --out "$dir/render-$sampler.png" --json > "$dir/render-$sampler.json"

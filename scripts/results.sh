@@ -57,11 +57,10 @@ fi
 
 # Render scenes: oblique view (azimuth 30, elevation 20), IMAGE², bone TF for heads, cardiac TF
 # for the heart (SPEC §8); the MIP scenes use CT-MIP
+# shellcheck source=scene.sh
+source "$root/scripts/scene.sh"
 scene() {  # name volume tf mode
-  cat > "$data/$1.json" <<JSON
-{ "volume": "$2", "camera": {"view": "anterior", "azimuth": 30, "elevation": 20},
-  "image": {"width": $image, "height": $image}, "transfer_function": "$3", "mode": "$4" }
-JSON
+  oblique_scene "$data/$1.json" "$2" "$3" "$image" "\"mode\": \"$4\""
 }
 scene head-paper head-paper.nrrd CT-Bone composite
 scene head-paper-mip head-paper.nrrd CT-MIP mip

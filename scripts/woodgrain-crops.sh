@@ -11,6 +11,8 @@ build=${1:-"$root/build"}
 bin="$build/bin"
 out="$build/woodgrain"
 mkdir -p "$out"
+# shellcheck source=scene.sh
+source "$root/scripts/scene.sh"
 volume() {  # study → $out/$study/volume.nrrd (once)
   local study=$1 dir="$out/$1"
   mkdir -p "$dir"
@@ -24,15 +26,7 @@ for spec in "heart-paper CT-Cardiac" "head-paper CT-Bone"; do
   set -- $spec
   study=$1 tf=$2 dir="$out/$1"
   volume "$study"
-  cat > "$dir/scene.json" <<JSON
-{
-  "volume": "volume.nrrd",
-  "transfer_function": "$tf",
-  "camera": {"view": "anterior", "azimuth": 30, "elevation": 20},
-  "image": {"width": 512, "height": 512},
-  "step": 0.3
-}
-JSON
+  oblique_scene "$dir/scene.json" volume.nrrd "$tf" 512 '"step": 0.3'
   "$bin/planecast-render" --scene "$dir/scene.json" --step 0.0375 --out "$dir/reference.exr" \
     --json > "$dir/reference.json"
   for sampler in trilinear plane; do

@@ -5,4 +5,5 @@ planecast_add_module(imageio
   SOURCES src/image.cpp src/render_image.cpp
   DEPS planecast::core
   PRIVATE_DEPS PkgConfig::OIIO
-  TEST_SOURCES test/image_test.cpp)
+  TEST_SOURCES test/image_test.cpp
+  TEST_DEPS planecast::testing)

@@ -10,7 +10,7 @@ planecast_add_module(volume
   PRIVATE_DEPS ${ITK_LIBRARIES}
   TEST_SOURCES ${_volume_tests}
   SLOW_TEST_SOURCES ${_volume_slow_tests}
-  TEST_DEPS planecast::phantom)
+  TEST_DEPS planecast::phantom planecast::testing)
 target_include_directories(planecast_volume SYSTEM PRIVATE ${ITK_INCLUDE_DIRS})
 # ITK translation units: -O2 (not -O3) keeps their compile time down; ITK code is not the hot path.
 file(GLOB _volume_itk_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*_itk.cpp)

@@ -81,6 +81,31 @@ def load_json(path):
         return json.load(f)
 
 
+def gridded_volume(study_dir, folder, name):
+    """`study_dir` imported and resampled onto an LPS grid by the apps, once: WORK/folder/name
+    (a file scenes name)."""
+    d = os.path.join(WORK, folder)
+    os.makedirs(d, exist_ok=True)
+    vol = os.path.join(d, name)
+    if not os.path.exists(vol):
+        acq = os.path.join(d, "acq-" + name)
+        app("import", study_dir, "--out", acq)
+        app("resample", acq, "--out", vol, "--orient", "lps")
+    return vol
+
+
+def write_scene(folder, volume, width=80, height=64, name="scene.json", **extra):
+    """A CT-Bone render scene of `volume` in folder/name (the one place the tests write one);
+    returns its path and the scene as a dict."""
+    scene = {"volume": volume, "transfer_function": "CT-Bone",
+             "image": {"width": width, "height": height}}
+    scene.update(extra)
+    path = os.path.join(folder, name)
+    with open(path, "w") as f:
+        json.dump(scene, f)
+    return path, scene
+
+
 def read_png(path):
     import numpy as np
     from PIL import Image

@@ -5,22 +5,13 @@ import os
 import pytest
 
 import planecast
-from conftest import WORK, app
+from conftest import app, gridded_volume, write_scene
 
 
 @pytest.fixture(scope="module")
 def scene(study):
-    d = os.path.join(WORK, "bench")
-    os.makedirs(d, exist_ok=True)
-    vol = os.path.join(d, "v.nrrd")
-    if not os.path.exists(vol):
-        v = planecast.resample(planecast.import_series(study("heart-small")), orient="lps")
-        v.write(vol)
-    path = os.path.join(d, "tiny.json")
-    with open(path, "w") as f:
-        json.dump({"volume": "v.nrrd", "transfer_function": "CT-Bone",
-                   "image": {"width": 40, "height": 40}}, f)
-    return path
+    vol = gridded_volume(study("heart-small"), "bench", "v.nrrd")
+    return write_scene(os.path.dirname(vol), "v.nrrd", 40, 40, name="tiny.json")[0]
 
 
 def errors(results):

@@ -1,13 +1,12 @@
 # SPDX-License-Identifier: Apache-2.0 — bad input raises planecast.Error with the app's error kind,
 # exit code and message (the app prints "planecast-STEP: MESSAGE" and exits with the code).
-import json
 import os
 import re
 
 import pytest
 
 import planecast
-from conftest import app
+from conftest import app, write_scene
 
 KINDS = {2: "Usage", 3: "InputMissing", 4: "BadDicom", 5: "Unsupported", 6: "WriteFailed",
          7: "BadInput", 8: "LimitExceeded", 70: "Internal"}
@@ -102,16 +101,13 @@ def test_window_errors(tmp, study):
 
 
 def test_render_errors(tmp, study):
-    scene = os.path.join(tmp, "s.json")
-    with open(scene, "w") as f:
-        json.dump({"volume": "v.nrrd", "transfer_function": "CT-Bone", "colour": 1}, f)
+    scene, _ = write_scene(tmp, "v.nrrd", name="s.json", colour=1)
     with pytest.raises(planecast.Error) as ei:
         planecast.render(None, scene)
     same_error(ei, app("render", "--scene", scene, "--out", os.path.join(tmp, "o.png"),
                        check=False), "render")
     assert ei.value.kind == "BadInput"
-    with open(scene, "w") as f:
-        json.dump({"volume": "v.nrrd", "transfer_function": "CT-Bone"}, f)
+    write_scene(tmp, "v.nrrd", name="s.json")
     for kw, flags in ((dict(sampler="cubic"), ["--sampler", "cubic"]),
                       (dict(step=-1), ["--step", "-1.0"]),
                       (dict(size="0x3"), ["--size", "0x3"]),

@@ -11,29 +11,13 @@ import numpy as np
 import pytest
 
 import planecast
-from conftest import WORK, app, file_bytes
+from conftest import app, file_bytes, gridded_volume, write_scene
 
 
 @pytest.fixture(scope="module")
 def gridded(study):
     """head-small imported and resampled onto an LPS grid by the apps (a file scenes name)."""
-    d = os.path.join(WORK, "render")
-    os.makedirs(d, exist_ok=True)
-    vol = os.path.join(d, "head-small.nrrd")
-    if not os.path.exists(vol):
-        app("import", study("head-small"), "--out", os.path.join(d, "acq.nrrd"))
-        app("resample", os.path.join(d, "acq.nrrd"), "--out", vol, "--orient", "lps")
-    return vol
-
-
-def write_scene(folder, volume, **extra):
-    scene = {"volume": volume, "transfer_function": "CT-Bone",
-             "image": {"width": 80, "height": 64}}
-    scene.update(extra)
-    path = os.path.join(folder, "scene.json")
-    with open(path, "w") as f:
-        json.dump(scene, f)
-    return path, scene
+    return gridded_volume(study("head-small"), "render", "head-small.nrrd")
 
 
 @pytest.mark.parametrize("flags", [{}, {"sampler": "plane"},

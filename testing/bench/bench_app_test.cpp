@@ -16,6 +16,7 @@
 #include <planecast/dicom/write.hpp>
 #include <planecast/phantom/phantom.hpp>
 #include <planecast/phantom/scene.hpp>
+#include <planecast/testing/scene_files.hpp>
 #include <planecast/volume/source.hpp>
 #include <planecast/volume/volume_io.hpp>
 
@@ -31,22 +32,23 @@ std::string slurp(const fs::path& p) {
     return ss.str();
 }
 
+// A 32 × 32 × 16 head phantom study (7 mm pixels, 14 mm slices) in `dir`
+void write_tiny_study(const fs::path& dir) {
+    const auto ph = planecast::phantom::parse_scene(
+        R"({"phantom": "head", "geometry": {"extent": [32, 32, 16], "spacing": [7, 7, 14]},
+            "storage": {"rescale_intercept": -1024}})",
+        "tiny-head", "tiny-head");
+    fs::create_directories(dir);
+    planecast::dicom::write_study(ph, dir, 1);
+}
+
 class BenchApp : public ::testing::Test {
 protected:
     static void SetUpTestSuite() {
         s_dir = fs::temp_directory_path() / ("pc-bench-app-" + std::to_string(::getpid()));
         fs::create_directories(s_dir);
         // A 32³ head phantom, 7 mm voxels, centred on the LPS origin like the phantom itself
-        planecast::core::Geometry g;
-        g.extent = {32, 32, 32};
-        g.spacing = {7.0, 7.0, 7.0};
-        g.origin = {-108.5, -108.5, -108.5};
-        planecast::volume::write_volume(
-            s_dir / "vol.nrrd", planecast::phantom::sample(planecast::phantom::Anatomy::Head, g));
-        std::ofstream(s_dir / "scene.json")
-            << R"({"volume": "vol.nrrd", "camera": {"view": "anterior", "azimuth": 30,
-                   "elevation": 20}, "image": {"width": 64, "height": 64},
-                   "transfer_function": "CT-Bone"})";
+        planecast::testing::write_head_scene(s_dir, 64);
     }
     static void TearDownTestSuite() { fs::remove_all(s_dir); }
 
@@ -119,9 +121,8 @@ TEST_F(BenchApp, WritesCsvAndJsonForEveryPoint) {
 TEST_F(BenchApp, SweepsPlaneStridesAndKnotsAndSkipsRefusedConfigurations) {
     const fs::path dir = s_dir / "mip";
     fs::create_directories(dir);
-    std::ofstream(dir / "scene.json") << R"({"volume": "../vol.nrrd", "camera": {"view":
-        "anterior", "azimuth": 30, "elevation": 20}, "image": {"width": 64, "height": 64},
-        "transfer_function": "CT-Bone", "mode": "mip"})";
+    std::ofstream(dir / "scene.json")
+        << planecast::testing::scene_json("../vol.nrrd", 64, 64, R"(, "mode": "mip")");
     const std::string args =
         " --samplers trilinear,plane --steps 4,2,knots --plane-strides 1,2"
         " --threads 1 --repeat 1 --reference-divisor 4 --no-plots";
@@ -284,16 +285,9 @@ TEST_F(BenchApp, StepsBelowTheReferenceMinimumNameTheFlagAndTheDivisor) {
 
 // Issue 19, point 10: a scene whose volume is a DICOM folder, as planecast-render accepts
 TEST_F(BenchApp, SceneWithADicomFolderVolumeIsBenchmarked) {
-    const auto ph = planecast::phantom::parse_scene(
-        R"({"phantom": "head", "geometry": {"extent": [32, 32, 16], "spacing": [7, 7, 14]},
-            "storage": {"rescale_intercept": -1024}})",
-        "tiny-head", "tiny-head");
-    const fs::path study = s_dir / "dicom-study";
-    fs::create_directories(study);
-    planecast::dicom::write_study(ph, study, 1);
-    std::ofstream(s_dir / "dicom-scene.json")
-        << R"({"volume": "dicom-study", "camera": {"view": "anterior"},
-               "image": {"width": 32, "height": 32}, "transfer_function": "CT-Bone"})";
+    write_tiny_study(s_dir / "dicom-study");
+    std::ofstream(s_dir / "dicom-scene.json") << planecast::testing::scene_json(
+        "dicom-study", 32, 32, {}, planecast::testing::kAnteriorCamera);
     const fs::path out = s_dir / "o-dicom";
     std::string err;
     ASSERT_EQ(run("--scene " + (s_dir / "dicom-scene.json").string() + " --out " + out.string() +
@@ -313,16 +307,10 @@ TEST_F(BenchApp, SceneWithADicomFolderVolumeIsBenchmarked) {
 // back, and the same sweep from the scene file then finds every point in the cache (same scene
 // text, same voxels and geometry, so the same keys)
 TEST_F(BenchApp, InMemoryVolumeAndSceneOfADicomFolderHitTheFilesCache) {
-    const auto ph = planecast::phantom::parse_scene(
-        R"({"phantom": "head", "geometry": {"extent": [32, 32, 16], "spacing": [7, 7, 14]},
-            "storage": {"rescale_intercept": -1024}})",
-        "tiny-head", "tiny-head");
     const fs::path study = s_dir / "dicom-memory-study";
-    fs::create_directories(study);
-    planecast::dicom::write_study(ph, study, 1);
-    const std::string text =
-        R"({"volume": "dicom-memory-study", "camera": {"view": "anterior"},
-            "image": {"width": 32, "height": 32}, "transfer_function": "CT-Bone"})";
+    write_tiny_study(study);
+    const std::string text = planecast::testing::scene_json("dicom-memory-study", 32, 32, {},
+                                                            planecast::testing::kAnteriorCamera);
     std::ofstream(s_dir / "memory-scene.json") << text;
     const planecast::volume::VolumeSource src = planecast::volume::load_volume_source(study);
     ASSERT_TRUE(src.provenance.dicom);

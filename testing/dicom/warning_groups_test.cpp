@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include <planecast/testing/process.hpp>
+#include <planecast/testing/test_dir.hpp>
 
 namespace {
 
@@ -48,10 +49,7 @@ protected:
         const fs::path series =
             fs::path(PLANECAST_SHARED_DIR) / "dicom" / "ct_tcia_pancreas_reversed_missing_slice";
         if (!fs::is_directory(series)) GTEST_SKIP() << "no shared DICOM data at " << series;
-        dir = fs::temp_directory_path() /
-              ("planecast_warning_groups_" + std::to_string(::getpid()) + "_" +
-               ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(dir);
+        dir = planecast::testing::fresh_test_dir("planecast_warning_groups");
         fs::create_directories(dir / "dicom");
         const std::set<std::string> left_out = {"1-044.dcm", "1-047.dcm", "1-050.dcm", "1-059.dcm",
                                                 "1-062.dcm"};

@@ -3,7 +3,7 @@
 # label slow (scripts/test.sh runs every label on the Release tree).
 if(TARGET planecast-report AND TARGET planecast-bench)
   planecast_add_test(planecast_crash_safety_tests LABEL slow SOURCES crash_safety_test.cpp
-                     DEPS planecast::volume planecast::phantom planecast::dicom planecast::dicom_write planecast::core
+                     DEPS planecast::testing planecast::volume planecast::phantom planecast::dicom planecast::dicom_write planecast::core
                           nlohmann_json::nlohmann_json)
   add_dependencies(planecast_crash_safety_tests planecast-import planecast-resample
                    planecast-window planecast-render planecast-bench planecast-report
@@ -15,7 +15,7 @@ endif()
 find_package(DCMTK REQUIRED CONFIG)  # imported targets are directory-scoped
 if(TARGET planecast-report AND TARGET planecast-cohort)
   planecast_add_test(planecast_phi_canary_tests LABEL slow SOURCES phi_canary_test.cpp
-                     DEPS planecast::volume planecast::phantom planecast::dicom planecast::dicom_write planecast::imageio
+                     DEPS planecast::testing planecast::volume planecast::phantom planecast::dicom planecast::dicom_write planecast::imageio
                           planecast::core DCMTK::dcmdata nlohmann_json::nlohmann_json)
   add_dependencies(planecast_phi_canary_tests planecast-import planecast-resample
                    planecast-window planecast-render planecast-bench planecast-report

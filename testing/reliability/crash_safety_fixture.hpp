@@ -23,6 +23,7 @@
 #include <planecast/dicom/write.hpp>
 #include <planecast/phantom/phantom.hpp>
 #include <planecast/phantom/scene.hpp>
+#include <planecast/testing/scene_files.hpp>
 #include <planecast/volume/volume_io.hpp>
 
 namespace reliability_test {
@@ -142,17 +143,7 @@ inline void write_small_study(const fs::path& dir, const std::string& identity =
 /// A 32³ head phantom volume (7 mm voxels) and a 48² render scene of it: `dir`/vol.nrrd,
 /// `dir`/scene.json
 inline void write_small_scene(const fs::path& dir) {
-    planecast::core::Geometry g;
-    g.extent = {32, 32, 32};
-    g.spacing = {7.0, 7.0, 7.0};
-    g.origin = {-108.5, -108.5, -108.5};
-    fs::create_directories(dir);
-    planecast::volume::write_volume(
-        dir / "vol.nrrd", planecast::phantom::sample(planecast::phantom::Anatomy::Head, g));
-    std::ofstream(dir / "scene.json")
-        << R"({"volume": "vol.nrrd", "camera": {"view": "anterior", "azimuth": 30,
-               "elevation": 20}, "image": {"width": 48, "height": 48},
-               "transfer_function": "CT-Bone"})";
+    planecast::testing::write_head_scene(dir, 48);
 }
 
 }  // namespace reliability_test

@@ -243,9 +243,8 @@ TEST_F(PhiCanary, NoCanaryInAnyOutputOfAnyApp) {
                           out("window/brain16.tif")});
     run("window-montage", {exe("window"), vol, "--preset", "bone", "--montage", "4", "--view",
                            "coronal", "--out", out("window/montage.png")});
-    std::ofstream(kRoot / "out" / "render" / "scene.json")
-        << R"({"volume": "../resample/iso.nrrd", "camera": {"view": "anterior"},
-               "image": {"width": 48, "height": 48}, "transfer_function": "CT-Bone"})";
+    std::ofstream(kRoot / "out" / "render" / "scene.json") << planecast::testing::scene_json(
+        "../resample/iso.nrrd", 48, 48, {}, planecast::testing::kAnteriorCamera);
     const std::string scene = out("render/scene.json");
     run("render-png", {exe("render"), "--scene", scene, "--out", out("render/r.png"), "--json"});
     run("render-exr", {exe("render"), "--scene", scene, "--out", out("render/r.exr")});

@@ -14,6 +14,8 @@
 
 #include <planecast/core/volume.hpp>
 #include <planecast/imageio/image.hpp>
+#include <planecast/testing/scene_files.hpp>
+#include <planecast/testing/test_dir.hpp>
 #include <planecast/volume/volume_io.hpp>
 
 namespace fs = std::filesystem;
@@ -25,11 +27,7 @@ inline const fs::path kApp = fs::path(PLANECAST_BINARY_DIR) / "bin" / "planecast
 class RenderApp : public ::testing::Test {
 protected:
     void SetUp() override {
-        dir = fs::temp_directory_path() /
-              ("planecast_render_app_" + std::to_string(::getpid()) + "_" +
-               ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(dir);
-        fs::create_directories(dir);
+        dir = planecast::testing::fresh_test_dir("planecast_render_app");
         planecast::core::Geometry g;
         g.extent = {24, 20, 16};
         g.spacing = {1.0, 1.2, 1.5};
@@ -63,10 +61,7 @@ protected:
         return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
     }
     std::string scene(const std::string& extra = "") {
-        return R"({"volume": "vol.nrrd", "transfer_function": "CT-Bone",
-                   "camera": {"view": "anterior", "azimuth": 30, "elevation": 20},
-                   "image": {"width": 48, "height": 40}, "step": 0.4)" +
-               extra + "}";
+        return planecast::testing::scene_json("vol.nrrd", 48, 40, R"(, "step": 0.4)" + extra);
     }
     fs::path dir;
 };

@@ -49,9 +49,7 @@ TEST_F(RenderApp, DicomFolderIsImportedAndResampledOnTheFly) {
     if (!fs::is_directory(series)) GTEST_SKIP() << "no shared DICOM data at " << series;
     const fs::path bin = fs::path(PLANECAST_BINARY_DIR) / "bin";
     auto scene_for = [&](const fs::path& volume) {
-        return R"({"volume": ")" + volume.string() + R"(", "transfer_function": "CT-Bone",
-                   "camera": {"view": "anterior", "azimuth": 30, "elevation": 20},
-                   "image": {"width": 64, "height": 64}, "step": 0.8})";
+        return planecast::testing::scene_json(volume.string(), 64, 64, R"(, "step": 0.8)");
     };
     write("folder.json", scene_for(series));
     std::string err;

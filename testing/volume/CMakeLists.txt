@@ -15,7 +15,7 @@ endif()
 if(TARGET planecast-resample)
   planecast_add_test(planecast_volume_app_tests LABEL fast
     SOURCES resample_app_test.cpp
-    DEPS planecast::volume nlohmann_json::nlohmann_json)
+    DEPS planecast::volume planecast::testing nlohmann_json::nlohmann_json)
   add_dependencies(planecast_volume_app_tests planecast-resample)
 endif()
 # The documented two-step chain import → file → resample, as processes (issue 11 point 1).

@@ -12,6 +12,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <planecast/testing/test_dir.hpp>
 #include <planecast/volume/volume_io.hpp>
 
 namespace fs = std::filesystem;
@@ -26,11 +27,7 @@ struct AppRun {
 class ResampleApp : public ::testing::Test {
 protected:
     void SetUp() override {
-        m_dir = fs::temp_directory_path() /
-                ("planecast_resample_app_" + std::to_string(::getpid()) + "_" +
-                 ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(m_dir);
-        fs::create_directories(m_dir);
+        m_dir = planecast::testing::fresh_test_dir("planecast_resample_app");
         // A small tilted stack: 15° shear in the y-z plane
         planecast::core::Geometry g;
         g.extent = {20, 16, 8};

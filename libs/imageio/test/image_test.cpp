@@ -8,19 +8,14 @@
 
 #include <planecast/core/error.hpp>
 #include <planecast/imageio/image.hpp>
+#include <planecast/testing/test_dir.hpp>
 
 namespace fs = std::filesystem;
 namespace pio = planecast::imageio;
 
 namespace {
 
-fs::path temp_dir() {
-    const fs::path d = fs::temp_directory_path() /
-                       ("planecast_imageio_test_" + std::to_string(::getpid()) + "_" +
-                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(d);
-    return d;
-}
+fs::path temp_dir() { return planecast::testing::fresh_test_dir("planecast_imageio_test"); }
 
 // A deterministic non-trivial pattern so that row/column swaps or flips are caught.
 pio::Image pattern(int w, int h, int ch, pio::PixelType t) {

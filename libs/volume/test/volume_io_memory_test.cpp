@@ -14,6 +14,7 @@
 #include <malloc.h>
 #include <unistd.h>
 
+#include <planecast/testing/test_dir.hpp>
 #include <planecast/volume/volume_io.hpp>
 
 namespace fs = std::filesystem;
@@ -22,14 +23,7 @@ using planecast::core::Volume;
 
 namespace {
 
-fs::path temp_dir() {
-    const fs::path d = fs::temp_directory_path() /
-                       ("planecast_volume_io_memory_" + std::to_string(::getpid()) + "_" +
-                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-}
+fs::path temp_dir() { return planecast::testing::fresh_test_dir("planecast_volume_io_memory"); }
 
 // kB of a /proc/self/status field (VmRSS, VmHWM).
 std::int64_t status_kb(const std::string& field) {

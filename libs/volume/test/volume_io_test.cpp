@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <planecast/core/error.hpp>
+#include <planecast/testing/test_dir.hpp>
 #include <planecast/volume/volume_io.hpp>
 
 namespace fs = std::filesystem;
@@ -24,14 +25,7 @@ using planecast::core::Volume;
 
 namespace {
 
-fs::path temp_dir() {
-    const fs::path d = fs::temp_directory_path() /
-                       ("planecast_volume_io_" + std::to_string(::getpid()) + "_" +
-                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-}
+fs::path temp_dir() { return planecast::testing::fresh_test_dir("planecast_volume_io"); }
 
 // An oblique geometry (rotation about z by 20°, then about x by 10°), anisotropic spacing.
 Geometry oblique_geometry() {
