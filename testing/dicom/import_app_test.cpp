@@ -9,21 +9,16 @@
 #include <sstream>
 #include <string>
 
-#include "synthetic_fixture.hpp"
+#include "dicom_apps.hpp"
 #include <dcmtk/dcmdata/dcrleerg.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
-#include <planecast/testing/process.hpp>
-
 namespace {
 
 namespace fs = std::filesystem;
-using namespace planecast::dicom::test;  // Slice, TempDir, write_stack, entries
+using namespace planecast::dicom::test;  // Slice, TempDir, write_stack, entries, kImport
 using namespace planecast::testing;      // run, q, cmd, bytes_of
-
-const std::string kImport = PLANECAST_IMPORT_EXE;
-const std::string kScan = PLANECAST_SCAN_EXE;
 
 TEST(ImportApp, WritesVolumeAndSidecarWithoutLeftovers) {
     TempDir in, out;

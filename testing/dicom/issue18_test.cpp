@@ -7,22 +7,19 @@
 #include <sstream>
 #include <string>
 
-#include "synthetic_fixture.hpp"
+#include "dicom_apps.hpp"
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
 #include <planecast/imageio/image.hpp>
-#include <planecast/testing/process.hpp>
 
 namespace {
 
 namespace fs = std::filesystem;
-using namespace planecast::dicom::test;  // Slice, TempDir, write_stack, entries
+using namespace planecast::dicom::test;  // Slice, TempDir, write_stack, entries, kImport
 using namespace planecast::testing;      // run, q, cmd, bytes_of
 
-const std::string kImport = PLANECAST_IMPORT_EXE;
-const std::string kScan = PLANECAST_SCAN_EXE;
 const std::string kWindow = std::string(PLANECAST_BINARY_DIR) + "/bin/planecast-window";
 
 TEST(Issue18, P01_ImportNeverOverwritesItsInputsOrOneOutputWithAnother) {
@@ -56,11 +53,7 @@ TEST(Issue18, P01_ImportNeverOverwritesItsInputsOrOneOutputWithAnother) {
 
 TEST(Issue18, P02_ScanVisitsEachFolderOnceThroughSymlinkLoops) {
     TempDir root;
-    const fs::path a = root.path() / "a";
-    fs::create_directories(a);
-    write_stack(a, 4);
-    fs::create_directory_symlink("../a", a / "self");
-    fs::create_directory_symlink("..", a / "up");
+    const fs::path a = write_symlink_loop_stack(root.path());
     // Bounded in time by `timeout`: the old walk did not end (2^32 paths)
     const Outcome r = run(cmd({"timeout", "60", kScan, "--json", q(a)}));
     ASSERT_EQ(r.code, 0) << r.out.substr(0, 2000);

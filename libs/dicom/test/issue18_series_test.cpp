@@ -18,13 +18,18 @@ using namespace planecast;
 using namespace planecast::dicom;
 using namespace planecast::dicom::test;  // Slice, TempDir, write_stack, find
 
+// A 4-slice stack in `dir` whose slice 2 stands at ImagePositionPatient `position`, scanned
+std::vector<SeriesInfo> scan_with_slice_2_at(const fs::path& dir, const std::string& position) {
+    write_stack(dir, 4, [&](Slice& s) {
+        if (s.z == 2) s.position = position;
+    });
+    ScanReport r;
+    return scan(dir, r);
+}
+
 TEST(Issue18, P02_ScanCountsEachFileOnceThroughSymlinkLoops) {
     TempDir t;
-    const fs::path a = t.path() / "a";
-    fs::create_directories(a);
-    write_stack(a, 4);
-    fs::create_directory_symlink("../a", a / "self");
-    fs::create_directory_symlink("..", a / "up");
+    const fs::path a = write_symlink_loop_stack(t.path());
     fs::create_symlink("s0.dcm", a / "again.dcm");  // a second name for one file
     ScanReport r;
     const auto series = scan(a, r);
@@ -37,11 +42,7 @@ TEST(Issue18, P02_ScanCountsEachFileOnceThroughSymlinkLoops) {
 TEST(Issue18, P07_OffAxisSliceIsWarnedAndRefused) {
     TempDir t;
     // Slice 2 moved 10 mm sideways (x), i.e. 20 pixels of 0.5 mm
-    write_stack(t.path(), 4, [](Slice& s) {
-        if (s.z == 2) s.position = "0\\-20\\2";
-    });
-    ScanReport r;
-    const auto series = scan(t.path(), r);
+    const auto series = scan_with_slice_2_at(t.path(), "0\\-20\\2");
     ASSERT_EQ(series.size(), 1u);
     const Warning* w = find(series[0].warnings, WarningKind::OffAxisSlice);
     ASSERT_NE(w, nullptr) << "no warning for a slice 10 mm off the stack";
@@ -56,11 +57,7 @@ TEST(Issue18, P07_OffAxisSliceIsWarnedAndRefused) {
     }
     // A sub-threshold offset (0.02 pixel) is not an off-axis slice
     TempDir u;
-    write_stack(u.path(), 4, [](Slice& s) {
-        if (s.z == 2) s.position = "-9.99\\-20\\2";
-    });
-    ScanReport r2;
-    const auto ok = scan(u.path(), r2);
+    const auto ok = scan_with_slice_2_at(u.path(), "-9.99\\-20\\2");
     ASSERT_EQ(ok.size(), 1u);
     EXPECT_EQ(find(ok[0].warnings, WarningKind::OffAxisSlice), nullptr);
     EXPECT_NO_THROW((void)import_series(ok[0]));

@@ -41,8 +41,9 @@ fs::path reference(const std::string& folder, const std::string& suffix) {
     return {};
 }
 
-std::vector<SeriesInfo> scan_folder(const std::string& folder, ScanReport& report) {
-    return scan(kShared / "dicom" / folder, report);
+std::vector<SeriesInfo> scan_folder(const std::string& folder, ScanReport* report = nullptr) {
+    ScanReport unused;
+    return scan(kShared / "dicom" / folder, report ? *report : unused);
 }
 
 const SeriesInfo* by_number(const std::vector<SeriesInfo>& all, int number,
@@ -63,10 +64,17 @@ const Warning* find_warning(const std::vector<Warning>& ws, WarningKind k) {
     return it == ws.end() ? nullptr : &*it;
 }
 
+// Imports `s` and matches it, voxels and geometry, to dcm2niix's output `folder`/*`suffix`
+ImportedSeries import_matching(const SeriesInfo& s, const std::string& folder,
+                               const std::string& suffix, const test::ValueCompare& vc = {}) {
+    auto im = import_series(s);
+    test::expect_matches(im.volume, test::read_nifti(reference(folder, suffix)), Compare::Full, vc);
+    return im;
+}
+
 TEST(ReferenceSeries, TiltedHeadKeepsShearAndWarnsTilt) {
     REQUIRE_SHARED();
-    ScanReport report;
-    const auto all = scan_folder("ct_philips_head_tilt_minus18p5", report);
+    const auto all = scan_folder("ct_philips_head_tilt_minus18p5");
     ASSERT_EQ(all.size(), 1u);
     const Warning* tilt = find_warning(all[0].warnings, WarningKind::GantryTilt);
     ASSERT_NE(tilt, nullptr);
@@ -87,7 +95,7 @@ TEST(ReferenceSeries, TiltedHeadKeepsShearAndWarnsTilt) {
 TEST(ReferenceSeries, MixedFolderSkipsLocalizerAndNonImages) {
     REQUIRE_SHARED();
     ScanReport report;
-    const auto all = scan_folder("ct_philips_head_study_mixed_localizer", report);
+    const auto all = scan_folder("ct_philips_head_study_mixed_localizer", &report);
     EXPECT_NE(find_warning(report.notes, WarningKind::LocalizerSkipped), nullptr);
     EXPECT_NE(find_warning(report.notes, WarningKind::NonImageSkipped), nullptr);
     const SeriesInfo* axial = by_number(all, 201);
@@ -107,24 +115,16 @@ TEST(ReferenceSeries, MixedFolderSkipsLocalizerAndNonImages) {
         << dose.unsupported;
     for (const auto& sk : report.skipped) EXPECT_NE(sk.file.filename(), "S4010_I50") << sk.reason;
     EXPECT_THROW(import_series(dose), Error);
-    const auto im = import_series(*axial);
-    test::expect_matches(
-        im.volume,
-        test::read_nifti(reference("ct_philips_head_study_mixed_localizer", "_201.nii.hdr")),
-        Compare::Full);
+    import_matching(*axial, "ct_philips_head_study_mixed_localizer", "_201.nii.hdr");
     // The secondary-capture survey (series 401) carries geometry and voxels
     const SeriesInfo* survey = by_number(all, 401);
     ASSERT_NE(survey, nullptr);
-    const auto sv = import_series(*survey);
-    test::expect_matches(
-        sv.volume, test::read_nifti(reference("ct_philips_head_study_mixed_localizer", "_401.nii")),
-        Compare::Full);
+    import_matching(*survey, "ct_philips_head_study_mixed_localizer", "_401.nii");
 }
 
 TEST(ReferenceSeries, ReversedPancreasFindsTheMissingSlice) {
     REQUIRE_SHARED();
-    ScanReport report;
-    const auto all = scan_folder("ct_tcia_pancreas_reversed_missing_slice", report);
+    const auto all = scan_folder("ct_tcia_pancreas_reversed_missing_slice");
     ASSERT_EQ(all.size(), 1u);
     const Warning* gap = find_warning(all[0].warnings, WarningKind::MissingSlice);
     ASSERT_NE(gap, nullptr);
@@ -132,34 +132,25 @@ TEST(ReferenceSeries, ReversedPancreasFindsTheMissingSlice) {
     EXPECT_NEAR(gap->value, 6.0, 1e-3);
     ASSERT_TRUE(gap->position.has_value());
     EXPECT_NEAR(gap->position->z, 319.91, 1e-3);
-    const auto im = import_series(all[0]);
-    test::expect_matches(
-        im.volume,
-        test::read_nifti(reference("ct_tcia_pancreas_reversed_missing_slice", "_201.nii.hdr")),
-        Compare::Full);
+    import_matching(all[0], "ct_tcia_pancreas_reversed_missing_slice", "_201.nii.hdr");
 }
 
 TEST(ReferenceSeries, TransferSyntaxZooDecodesEveryFileIdentically) {
     REQUIRE_SHARED();
-    ScanReport report;
-    const auto all = scan_folder("mr_siemens_transfer_syntax_zoo", report);
+    const auto all = scan_folder("mr_siemens_transfer_syntax_zoo");
     ASSERT_EQ(all.size(), 9u);
     for (int n = 1; n <= 9; ++n) {
         SCOPED_TRACE(numbered(n));
         const SeriesInfo* s = by_number(all, n);
         ASSERT_NE(s, nullptr);
         EXPECT_NE(find_warning(s->warnings, WarningKind::Mosaic), nullptr);
-        const auto im = import_series(*s);
-        test::expect_matches(
-            im.volume, test::read_nifti(reference("mr_siemens_transfer_syntax_zoo", numbered(n))),
-            Compare::Full);
+        import_matching(*s, "mr_siemens_transfer_syntax_zoo", numbered(n));
     }
 }
 
 TEST(ReferenceSeries, EnhancedMrSplitsMagnitudeAndFieldMap) {
     REQUIRE_SHARED();
-    ScanReport report;
-    const auto all = scan_folder("mr_philips_enhanced_multiframe_fmap", report);
+    const auto all = scan_folder("mr_philips_enhanced_multiframe_fmap");
     ASSERT_EQ(all.size(), 2u);
     EXPECT_NE(find_warning(all[0].warnings, WarningKind::MixedAcquisition), nullptr);
     const SeriesInfo* mag = by_number(all, 801, "\\M");
@@ -169,15 +160,11 @@ TEST(ReferenceSeries, EnhancedMrSplitsMagnitudeAndFieldMap) {
     // dcm2niix scales Philips data with its private scale factors (2005,100E; "Philips precise"
     // values) rather than the standard per-frame RescaleSlope/Intercept, so stored values are
     // compared, and our rescale is checked against the per-frame tags below.
-    const auto m = import_series(*mag);
-    test::expect_matches(
-        m.volume, test::read_nifti(reference("mr_philips_enhanced_multiframe_fmap", "_e1.nii")),
-        Compare::Full, {1e-3, true, mag->slices[0].slope, mag->slices[0].intercept, nullptr});
-    const auto f = import_series(*fmap);
-    test::expect_matches(
-        f.volume,
-        test::read_nifti(reference("mr_philips_enhanced_multiframe_fmap", "_e2_fieldmaphz.nii")),
-        Compare::Full, {1e-3, true, fmap->slices[0].slope, fmap->slices[0].intercept, nullptr});
+    import_matching(*mag, "mr_philips_enhanced_multiframe_fmap", "_e1.nii",
+                    {1e-3, true, mag->slices[0].slope, mag->slices[0].intercept, nullptr});
+    const auto f =
+        import_matching(*fmap, "mr_philips_enhanced_multiframe_fmap", "_e2_fieldmaphz.nii",
+                        {1e-3, true, fmap->slices[0].slope, fmap->slices[0].intercept, nullptr});
     // Per-frame Pixel Value Transformation: each frame type keeps its own rescale
     EXPECT_NEAR(mag->slices[0].slope, 1.27985347985347, 1e-9);
     EXPECT_NEAR(fmap->slices[0].slope, 0.24420024420024, 1e-9);
@@ -188,19 +175,14 @@ TEST(ReferenceSeries, EnhancedMrSplitsMagnitudeAndFieldMap) {
 
 TEST(ReferenceSeries, EnhancedCtUsesPerFramePositions) {
     REQUIRE_SHARED();
-    ScanReport report;
-    const auto all = scan_folder("ct_enhanced_multiframe_nema_ct0012", report);
+    const auto all = scan_folder("ct_enhanced_multiframe_nema_ct0012");
     ASSERT_EQ(all.size(), 1u);
-    const auto im = import_series(all[0]);
-    test::expect_matches(
-        im.volume, test::read_nifti(reference("ct_enhanced_multiframe_nema_ct0012", "_3.nii")),
-        Compare::Full);
+    import_matching(all[0], "ct_enhanced_multiframe_nema_ct0012", "_3.nii");
 }
 
 TEST(ReferenceSeries, TwelveBitMasksJunkHighBitsAndSignExtends) {
     REQUIRE_SHARED();
-    ScanReport report;
-    const auto all = scan_folder("mr_siemens_12bit_dirty_high_bits", report);
+    const auto all = scan_folder("mr_siemens_12bit_dirty_high_bits");
     ASSERT_EQ(all.size(), 3u);
     for (int n = 2; n <= 4; ++n) {
         SCOPED_TRACE(numbered(n));
@@ -224,8 +206,7 @@ TEST(ReferenceSeries, TwelveBitMasksJunkHighBitsAndSignExtends) {
 
 TEST(ReferenceSeries, DeflateImageDecodesWithExplicitNoGeometryWarning) {
     REQUIRE_SHARED();
-    ScanReport report;
-    const auto all = scan_folder("ot_deflate_single_image", report);
+    const auto all = scan_folder("ot_deflate_single_image");
     ASSERT_EQ(all.size(), 1u);
     ASSERT_NE(find_warning(all[0].warnings, WarningKind::NoGeometry), nullptr);
     const auto im = import_series(all[0]);
@@ -243,14 +224,10 @@ TEST(ReferenceSeries, DeflateImageDecodesWithExplicitNoGeometryWarning) {
 
 TEST(ReferenceSeries, FragmentedJpeg2000SagittalMatches) {
     REQUIRE_SHARED();
-    ScanReport report;
-    const auto all = scan_folder("mr_siemens_t1_sag_j2k_fragmented", report);
+    const auto all = scan_folder("mr_siemens_t1_sag_j2k_fragmented");
     ASSERT_EQ(all.size(), 1u);
     EXPECT_EQ(all[0].orientation, "sagittal");
-    const auto im = import_series(all[0]);
-    test::expect_matches(
-        im.volume, test::read_nifti(reference("mr_siemens_t1_sag_j2k_fragmented", "_6001.nii")),
-        Compare::Full);
+    import_matching(all[0], "mr_siemens_t1_sag_j2k_fragmented", "_6001.nii");
 }
 
 }  // namespace

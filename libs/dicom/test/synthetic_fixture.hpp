@@ -131,6 +131,17 @@ inline void write_stack(const std::filesystem::path& dir, int n,
     }
 }
 
+/// `root`/a holding a 4-slice stack and two symlinks that loop back (a/self → a, a/up → `root`);
+/// returns `root`/a.
+inline std::filesystem::path write_symlink_loop_stack(const std::filesystem::path& root) {
+    const std::filesystem::path a = root / "a";
+    std::filesystem::create_directories(a);
+    write_stack(a, 4);
+    std::filesystem::create_directory_symlink("../a", a / "self");
+    std::filesystem::create_directory_symlink("..", a / "up");
+    return a;
+}
+
 /// The first warning of kind `k`, or nullptr.
 inline const Warning* find(const std::vector<Warning>& ws, WarningKind k) {
     for (const auto& w : ws)

@@ -2,7 +2,9 @@
 // their boundaries (values worked out by hand from PS3.3 C.11.2.1.2), and whole-volume windowing.
 #include <cmath>
 #include <cstdint>
+#include <initializer_list>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -19,6 +21,16 @@ constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 pw::VoiWindow lin(double c, double w) { return {c, w, VoiFunction::Linear}; }
 pw::VoiWindow exact(double c, double w) { return {c, w, VoiFunction::LinearExact}; }
 pw::VoiWindow sig(double c, double w) { return {c, w, VoiFunction::Sigmoid}; }
+
+// voi(w, x, 0, 255) is exactly y, for each {x, y}
+void expect_voi(const pw::VoiWindow& w, std::initializer_list<std::pair<double, double>> xy) {
+    for (const auto& [x, y] : xy) EXPECT_DOUBLE_EQ(pw::voi(w, x, 0, 255), y) << "x = " << x;
+}
+// voi_quantized(w, x, 255) is q, for each {x, q}
+void expect_quantized(const pw::VoiWindow& w,
+                      std::initializer_list<std::pair<double, unsigned>> xq) {
+    for (const auto& [x, q] : xq) EXPECT_EQ(pw::voi_quantized(w, x, 255), q) << "x = " << x;
+}
 }  // namespace
 
 TEST(VoiLinear, BrainWindowBordersAndInterior) {
@@ -42,24 +54,15 @@ TEST(VoiLinear, BrainWindowBordersAndInterior) {
 TEST(VoiLinear, WidthOneIsAThresholdAtCentreMinusHalf) {
     // w = 1: both borders at c - 0.5 = 39.5
     const auto w = lin(40, 1);
-    EXPECT_DOUBLE_EQ(pw::voi(w, 39.5, 0, 255), 0.0);
-    EXPECT_DOUBLE_EQ(pw::voi(w, 39.5000001, 0, 255), 255.0);
-    EXPECT_EQ(pw::voi_quantized(w, 39.0, 255), 0u);
-    EXPECT_EQ(pw::voi_quantized(w, 39.5, 255), 0u);
-    EXPECT_EQ(pw::voi_quantized(w, 40.0, 255), 255u);
+    expect_voi(w, {{39.5, 0.0}, {39.5000001, 255.0}});
+    expect_quantized(w, {{39.0, 0u}, {39.5, 0u}, {40.0, 255u}});
 }
 
 TEST(VoiLinear, WidthTwoRampsOverOneUnit) {
     // w = 2: borders 39 and 40; y = ((x - 39.5)/1 + 0.5)·255
     const auto w = lin(40, 2);
-    EXPECT_DOUBLE_EQ(pw::voi(w, 39.0, 0, 255), 0.0);
-    EXPECT_DOUBLE_EQ(pw::voi(w, 39.25, 0, 255), 63.75);
-    EXPECT_DOUBLE_EQ(pw::voi(w, 39.5, 0, 255), 127.5);
-    EXPECT_DOUBLE_EQ(pw::voi(w, 40.0, 0, 255), 255.0);
-    EXPECT_DOUBLE_EQ(pw::voi(w, 40.5, 0, 255), 255.0);
-    EXPECT_EQ(pw::voi_quantized(w, 39.25, 255), 63u);
-    EXPECT_EQ(pw::voi_quantized(w, 39.0, 255), 0u);
-    EXPECT_EQ(pw::voi_quantized(w, 40.0, 255), 255u);
+    expect_voi(w, {{39.0, 0.0}, {39.25, 63.75}, {39.5, 127.5}, {40.0, 255.0}, {40.5, 255.0}});
+    expect_quantized(w, {{39.25, 63u}, {39.0, 0u}, {40.0, 255u}});
 }
 
 TEST(VoiLinear, VeryLargeWidthStaysNearMidGrey) {
@@ -86,12 +89,8 @@ TEST(VoiLinear, NegativeCentreLungWindow) {
 
 TEST(VoiLinearExact, BordersAtCentrePlusMinusHalfWidth) {
     const auto w = exact(40, 80);  // borders 0 and 80
-    EXPECT_DOUBLE_EQ(pw::voi(w, 0.0, 0, 255), 0.0);
-    EXPECT_DOUBLE_EQ(pw::voi(w, 20.0, 0, 255), 63.75);
-    EXPECT_DOUBLE_EQ(pw::voi(w, 40.0, 0, 255), 127.5);
-    EXPECT_DOUBLE_EQ(pw::voi(w, 80.0, 0, 255), 255.0);
-    EXPECT_DOUBLE_EQ(pw::voi(w, 80.5, 0, 255), 255.0);
-    EXPECT_EQ(pw::voi_quantized(w, 20.0, 255), 63u);
+    expect_voi(w, {{0.0, 0.0}, {20.0, 63.75}, {40.0, 127.5}, {80.0, 255.0}, {80.5, 255.0}});
+    expect_quantized(w, {{20.0, 63u}});
     // w below 1 is valid for LINEAR_EXACT: w = 0.5 around c = 0 has borders ±0.25
     const auto narrow = exact(0, 0.5);
     EXPECT_DOUBLE_EQ(pw::voi(narrow, -0.25, 0, 1), 0.0);
@@ -99,9 +98,7 @@ TEST(VoiLinearExact, BordersAtCentrePlusMinusHalfWidth) {
     EXPECT_DOUBLE_EQ(pw::voi(narrow, 0.125, 0, 1), 0.75);
     EXPECT_DOUBLE_EQ(pw::voi(narrow, 0.3, 0, 1), 1.0);
     const auto lung = exact(-600, 1500);  // borders -1350 and 150
-    EXPECT_DOUBLE_EQ(pw::voi(lung, -600.0, 0, 255), 127.5);
-    EXPECT_DOUBLE_EQ(pw::voi(lung, 150.0, 0, 255), 255.0);
-    EXPECT_DOUBLE_EQ(pw::voi(lung, -1350.0, 0, 255), 0.0);
+    expect_voi(lung, {{-600.0, 127.5}, {150.0, 255.0}, {-1350.0, 0.0}});
 }
 
 TEST(VoiSigmoid, UsesFactorFourFromPs33) {
