@@ -3,5 +3,5 @@
 # (munged, slurmctld, slurmd on 127.0.0.1) started by the fixture; headless Chromium. Label slow.
 planecast_add_test(planecast_cohort_e2e_tests LABEL slow
   SOURCES cohort_e2e_test.cpp slurm_e2e_test.cpp
-  DEPS planecast::dicom planecast::dicom_write planecast::phantom planecast::core nlohmann_json::nlohmann_json)
+  DEPS planecast::testing planecast::dicom planecast::dicom_write planecast::phantom planecast::core nlohmann_json::nlohmann_json)
 add_dependencies(planecast_cohort_e2e_tests planecast-cohort planecast-report)

@@ -19,6 +19,9 @@
 
 #include <planecast/dicom/write.hpp>
 #include <planecast/phantom/scene.hpp>
+#include <planecast/testing/canaries.hpp>
+#include <planecast/testing/chromium.hpp>
+#include <planecast/testing/process.hpp>
 
 namespace cohort_test {
 
@@ -29,24 +32,12 @@ inline const std::string kCohort = (kBin / "planecast-cohort").string();
 // Small and fast: every report is a 32-pixel render of a 32 × 32 × 10 stack, no bench sweep
 inline const std::string kReportArgs = "--size 32 --planes 3 --no-bench";
 
-// Canary strings: patient name, ID, birth date, accession, institution, study date and time
-inline const std::vector<std::string> kCanaries{
-    "ZQXCANARYNAME", "ZQXID4711", "19230817", "ZQXACC0815", "ZQXINSTITUT", "20190923", "235959"};
-
-inline std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-inline bool have(const char* tool) {
-    return std::system((std::string("command -v ") + tool + " > /dev/null 2>&1").c_str()) == 0;
-}
-
-// Runs a shell command, stdout+stderr into `log`; returns the exit status
-inline int run(const std::string& cmd, const fs::path& log) {
-    const int rc = std::system((cmd + " > '" + log.string() + "' 2>&1").c_str());
-    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
+// The canaries and the search for them, the apps run as processes, files read
+using planecast::testing::bytes_of;
+using planecast::testing::expect_no_canary;
+using planecast::testing::have;
+using planecast::testing::kCanaries;
+using planecast::testing::run;
 
 inline fs::path fresh_dir(const std::string& name) {
     const fs::path d = fs::path(PLANECAST_BINARY_DIR) / "testing-cohort" / name;
@@ -169,22 +160,10 @@ inline std::string key_of(const nlohmann::json& plan, const Study& s) {
                  : plan["tasks"][static_cast<std::size_t>(i)]["key"].get<std::string>();
 }
 
-// Every file under `dir` (names and contents) must be free of the canaries
-inline void expect_no_canary(const fs::path& dir) {
-    for (const auto& e : fs::recursive_directory_iterator(dir)) {
-        for (const auto& c : kCanaries)
-            EXPECT_EQ(e.path().string().find(c), std::string::npos) << c << " in a file name";
-        if (!e.is_regular_file()) continue;
-        const std::string bytes = slurp(e.path());
-        for (const auto& c : kCanaries)
-            EXPECT_EQ(bytes.find(c), std::string::npos) << c << " in " << e.path();
-    }
-}
-
 // cohort.json rows by key, without what depends on the machine or the engine (timings)
 inline std::map<std::string, nlohmann::json> comparable_rows(const fs::path& out) {
     std::map<std::string, nlohmann::json> rows;
-    const auto summary = nlohmann::json::parse(slurp(out / "cohort.json"));
+    const auto summary = nlohmann::json::parse(bytes_of(out / "cohort.json"));
     for (auto row : summary["rows"]) {
         row.erase("seconds");
         rows[row["key"].get<std::string>()] = row;

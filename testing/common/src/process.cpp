@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0 — testing/common/src/process.cpp
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -20,6 +21,19 @@ Outcome run(const std::string& command) {
     const int st = ::pclose(p);
     r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
     return r;
+}
+
+int run(const std::string& command, const std::filesystem::path& log) {
+    std::string c = command;
+    c.append(" > ").append(q(log)).append(" 2>&1");
+    const int st = std::system(c.c_str());
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+bool have(const std::string& tool) {
+    std::string c("command -v ");
+    c.append(tool).append(" > /dev/null 2>&1");
+    return std::system(c.c_str()) == 0;
 }
 
 // Built by append: GCC 12 warns falsely (-Wrestrict) on chains of std::string operator+.

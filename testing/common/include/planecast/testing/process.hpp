@@ -15,6 +15,11 @@ struct Outcome {
 
 /// Runs `command` through the shell, stdout and stderr captured together.
 Outcome run(const std::string& command);
+/// Runs `command` through the shell, stdout and stderr together into the file `log`; returns
+/// the exit code, -1 when the process did not exit normally.
+int run(const std::string& command, const std::filesystem::path& log);
+/// True when `tool` is a command on the PATH.
+bool have(const std::string& tool);
 /// `p` single-quoted for the shell (a path holding no single quote).
 std::string q(const std::filesystem::path& p);
 /// The parts joined by single spaces.
