@@ -62,9 +62,13 @@ def secs(t):
     return f"{t['seconds']:.3f} s ({t['curve']}{at})"
 
 
-def psnr(p):
-    v = p["error"]["psnr_db"]
+def db(v):
+    """A PSNR in dB to two decimals; a text value ("inf", "–") as it is."""
     return v if isinstance(v, str) else f"{v:.2f}"
+
+
+def psnr(p):
+    return db(p["error"]["psnr_db"])
 
 
 def main():
@@ -141,8 +145,7 @@ def main():
                 continue
             for i, p in enumerate(j["points"]):
                 pp = paper[n] if i == 0 else ("", "", "")
-                tr = p.get("error_vs_truth", {}).get("psnr_db", "–")
-                tr = tr if isinstance(tr, str) else f"{tr:.2f}"
+                tr = db(p.get("error_vs_truth", {}).get("psnr_db", "–"))
                 w(f"| {n if i == 0 else ''} | {pp[0]} | {pp[1]} | {pp[2]} | {p['sampler']} | "
                   f"{p['seconds']['median']:.3f} | {g3(p['error']['rmse'])} | {psnr(p)} | {tr} |")
         w("")
@@ -177,14 +180,12 @@ def main():
         if not j:
             continue
         r = j["reference"]
-        chk = r["vs_check_reference"]["psnr_db"]
-        chk = chk if isinstance(chk, str) else f"{chk:.2f}"
+        chk = db(r["vs_check_reference"]["psnr_db"])
         tr, grid = "–", "–"
         if "truth" in j:
             t = j["truth"]
             grid = f"{'×'.join(map(str, t['extent']))} (refine {t['refine']})"
-            v = t["reference_vs_truth"]["psnr_db"]
-            tr = v if isinstance(v, str) else f"{v:.2f}"
+            tr = db(t["reference_vs_truth"]["psnr_db"])
         w(f"| {name} | {r['step_mm']:.4g} | {chk} | {r['max_point_psnr_shift_db']:.3f} dB | "
           f"{grid} | {tr} |")
     w("")
