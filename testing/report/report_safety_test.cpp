@@ -42,12 +42,15 @@ fs::path fresh_dir(const std::string& name) {
     return d;
 }
 
-// A small head phantom study (60 files) written into `study`
-void write_study(const fs::path& study) {
+// A fresh folder `name` holding a small head phantom study (60 files) in study/; returns the
+// study folder (the fresh one is its parent)
+fs::path fresh_study(const std::string& name) {
+    const fs::path study = fresh_dir(name) / "study";
     const auto scene = planecast::phantom::parse_scene(bytes_of(kScenes / "head-small.json"),
                                                        "head-small", "head-small");
     fs::create_directories(study);
     planecast::dicom::write_study(scene, study, 0);
+    return study;
 }
 
 const std::string kFast = " --size 32 --bench-size 16 --bench-steps 1 --bench-repeat 1";
@@ -80,9 +83,8 @@ pid_t dead_pid() {
 }  // namespace
 
 TEST(ReportOutputFolder, OutputIsContainsOrInsideAnInputOrTheOtherOutputIsRefused) {
-    const fs::path w = fresh_dir("overlap");
-    const fs::path study = w / "study";
-    write_study(study);
+    const fs::path study = fresh_study("overlap");
+    const fs::path w = study.parent_path();
     std::ofstream(w / "notes.txt") << "my notes\n";
     ASSERT_EQ(count_files(study), 60u);
 
@@ -121,9 +123,8 @@ TEST(ReportOutputFolder, OutputIsContainsOrInsideAnInputOrTheOtherOutputIsRefuse
 }
 
 TEST(ReportOutputFolder, NonEmptyFolderNeedsForceAndItsOtherFilesAreKept) {
-    const fs::path w = fresh_dir("nonempty");
-    const fs::path study = w / "study";
-    write_study(study);
+    const fs::path study = fresh_study("nonempty");
+    const fs::path w = study.parent_path();
     const fs::path other = w / "other";
     fs::create_directories(other / "images");
     std::ofstream(other / "notes.txt") << "keep me\n";
@@ -161,9 +162,8 @@ TEST(ReportOutputFolder, NonEmptyFolderNeedsForceAndItsOtherFilesAreKept) {
 }
 
 TEST(ReportOutputFolder, InterruptedReportLeavesNoTemporaryAndStaleOnesAreSwept) {
-    const fs::path w = fresh_dir("interrupt");
-    const fs::path study = w / "study";
-    write_study(study);
+    const fs::path study = fresh_study("interrupt");
+    const fs::path w = study.parent_path();
     const fs::path out = w / "out";
     // A report big enough to be caught at work, ended by SIGTERM once its temporary exists
     const std::string exe = (kBin / "planecast-report").string();
@@ -215,9 +215,8 @@ TEST(ReportOutputFolder, InterruptedReportLeavesNoTemporaryAndStaleOnesAreSwept)
 }
 
 TEST(ReportFlags, BadFlagsAreRefusedBeforeAnyWorkNamingTheFlagGiven) {
-    const fs::path w = fresh_dir("flags");
-    const fs::path study = w / "study";
-    write_study(study);
+    const fs::path study = fresh_study("flags");
+    const fs::path w = study.parent_path();
     const std::string exe = (kBin / "planecast-report").string() + " '" + study.string() + "'";
     struct Case {
         std::string args, flag;
