@@ -17,7 +17,7 @@ fs::file_time_type mtime(const fs::path& p) { return fs::last_write_time(p); }
 
 // Loads cohort.html in headless Chromium with every host unresolvable; a screenshot beside it
 void check_in_chromium(const fs::path& out, const fs::path& dir) {
-    const std::string html = bytes_of(out / "cohort.html");
+    const std::string html = slurp(out / "cohort.html");
     EXPECT_EQ(html.find("<script"), std::string::npos);
     EXPECT_EQ(html.find("src="), std::string::npos);  // nothing to fetch: plots are inline SVG
     EXPECT_EQ(html.find("https://"), std::string::npos);
@@ -27,9 +27,9 @@ void check_in_chromium(const fs::path& out, const fs::path& dir) {
                       planecast::testing::q(dir / "chromium-dom.err"),
                   dir / "chromium-dom.html"),
               0);
-    const std::string dom = bytes_of(dir / "chromium-dom.html");
+    const std::string dom = slurp(dir / "chromium-dom.html");
     EXPECT_NE(dom.find("Cohort summary"), std::string::npos);
-    EXPECT_EQ(bytes_of(dir / "chromium-dom.err").find("net::ERR_"), std::string::npos);
+    EXPECT_EQ(slurp(dir / "chromium-dom.err").find("net::ERR_"), std::string::npos);
     planecast::testing::expect_screenshot(3000, out / "cohort.html", "1400,1400",
                                           dir / "screenshot.png", dir / "chromium-shot.log");
 }
@@ -46,11 +46,10 @@ TEST(CohortLocal, PlanRunResumeTouchSummaryAndNoPhi) {
                       "' --report-args '" + kReportArgs + "'",
                   dir / "plan.log"),
               0)
-        << bytes_of(dir / "plan.log");
-    EXPECT_NE(bytes_of(dir / "plan.log").find("plan: 14 studies, 1 files ignored"),
-              std::string::npos)
-        << bytes_of(dir / "plan.log");
-    const json plan = json::parse(bytes_of(out / "plan.json"));
+        << slurp(dir / "plan.log");
+    EXPECT_NE(slurp(dir / "plan.log").find("plan: 14 studies, 1 files ignored"), std::string::npos)
+        << slurp(dir / "plan.log");
+    const json plan = json::parse(slurp(out / "plan.json"));
     ASSERT_EQ(plan["tasks"].size(), studies.size());
     std::set<int> seen;
     for (const auto& s : studies) {
@@ -64,41 +63,41 @@ TEST(CohortLocal, PlanRunResumeTouchSummaryAndNoPhi) {
     }
     ASSERT_EQ(plan["ignored"].size(), 1u);
     EXPECT_NE(plan["ignored"][0]["file"].get<std::string>().find("README.txt"), std::string::npos);
-    const std::string plan_csv = bytes_of(out / "plan.csv");
+    const std::string plan_csv = slurp(out / "plan.csv");
     EXPECT_EQ(std::count(plan_csv.begin(), plan_csv.end(), '\n'), 15);
 
     // Run: every good study reported, the corrupt and the non-image one failed with a reason;
     // exit 1 says "the run worked, some studies failed"
     ASSERT_EQ(
         run(kCohort + " run '" + out.string() + "' --engine local --jobs 2", dir / "run1.log"), 1)
-        << bytes_of(dir / "run1.log");
-    EXPECT_NE(bytes_of(dir / "run1.log").find("run: 14 tasks, 0 skipped, 14 ran: 12 ok, 2 failed"),
+        << slurp(dir / "run1.log");
+    EXPECT_NE(slurp(dir / "run1.log").find("run: 14 tasks, 0 skipped, 14 ran: 12 ok, 2 failed"),
               std::string::npos)
-        << bytes_of(dir / "run1.log");
+        << slurp(dir / "run1.log");
     std::map<std::string, std::string> key;
     for (const auto& s : studies) key[s.name] = key_of(plan, s);
     for (const auto& s : studies) {
-        const json st = json::parse(bytes_of(out / "studies" / key[s.name] / "status.json"));
+        const json st = json::parse(slurp(out / "studies" / key[s.name] / "status.json"));
         EXPECT_EQ(st["exit_code"].get<int>() == 0, s.good) << s.name << ": " << st.dump();
         EXPECT_TRUE(fs::exists(out / "studies" / key[s.name] / "report" / "report.html")) << s.name;
         if (s.good) {
             EXPECT_EQ(st["error"], "") << s.name;
         }
     }
-    const json corrupt = json::parse(bytes_of(out / "studies" / key["corrupt"] / "status.json"));
+    const json corrupt = json::parse(slurp(out / "studies" / key["corrupt"] / "status.json"));
     EXPECT_EQ(corrupt["exit_code"], 4) << corrupt.dump();
     const std::string reason = corrupt["error"].get<std::string>();
     EXPECT_NE(reason.find("planecast-report: "), std::string::npos) << reason;
     EXPECT_EQ(reason.find('\n'), std::string::npos) << reason;
     EXPECT_EQ(reason.find(root.string()), std::string::npos) << reason;  // no input path
-    const json nonimage = json::parse(bytes_of(out / "studies" / key["non-image"] / "status.json"));
+    const json nonimage = json::parse(slurp(out / "studies" / key["non-image"] / "status.json"));
     EXPECT_EQ(nonimage["exit_code"], 4) << nonimage.dump();
     EXPECT_NE(nonimage["error"].get<std::string>().find("no usable image series"),
               std::string::npos)
         << nonimage.dump();
 
     // Summary rows: the failure reason, the tilt, the gap and the split study's two folders
-    const json summary = json::parse(bytes_of(out / "cohort.json"));
+    const json summary = json::parse(slurp(out / "cohort.json"));
     EXPECT_EQ(summary["studies"], 14);
     EXPECT_EQ(summary["ok"], 12);
     EXPECT_EQ(summary["failed"], 2);
@@ -114,9 +113,9 @@ TEST(CohortLocal, PlanRunResumeTouchSummaryAndNoPhi) {
     EXPECT_EQ(rows[key["s01"]]["slices"], 10);
     EXPECT_EQ(rows[key["s01"]]["region"], "head");
     EXPECT_TRUE(rows[key["s01"]]["rmse_plane_vs_trilinear"].is_number());
-    const std::string csv = bytes_of(out / "cohort.csv");
+    const std::string csv = slurp(out / "cohort.csv");
     EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 15);
-    const std::string html = bytes_of(out / "cohort.html");
+    const std::string html = slurp(out / "cohort.html");
     EXPECT_NE(html.find("<a href=\"studies/" + key["s01"] + "/report/report.html\">"),
               std::string::npos);
     EXPECT_EQ(html.find(root.string()), std::string::npos);  // no input path in the page
@@ -126,9 +125,8 @@ TEST(CohortLocal, PlanRunResumeTouchSummaryAndNoPhi) {
     for (const auto& s : studies)
         before[s.name] = mtime(out / "studies" / key[s.name] / "status.json");
     ASSERT_EQ(run(kCohort + " run '" + out.string() + "' --jobs 2", dir / "run2.log"), 1);
-    EXPECT_NE(bytes_of(dir / "run2.log").find("run: 14 tasks, 14 skipped, 0 ran"),
-              std::string::npos)
-        << bytes_of(dir / "run2.log");
+    EXPECT_NE(slurp(dir / "run2.log").find("run: 14 tasks, 14 skipped, 0 ran"), std::string::npos)
+        << slurp(dir / "run2.log");
     for (const auto& s : studies)
         EXPECT_EQ(mtime(out / "studies" / key[s.name] / "status.json"), before[s.name]) << s.name;
 
@@ -136,9 +134,9 @@ TEST(CohortLocal, PlanRunResumeTouchSummaryAndNoPhi) {
     const fs::path touched = studies[3].files[2];
     fs::last_write_time(touched, fs::last_write_time(touched) + std::chrono::seconds(5));
     ASSERT_EQ(run(kCohort + " run '" + out.string() + "' --jobs 2", dir / "run3.log"), 1);
-    EXPECT_NE(bytes_of(dir / "run3.log").find("run: 14 tasks, 13 skipped, 1 ran: 1 ok, 0 failed"),
+    EXPECT_NE(slurp(dir / "run3.log").find("run: 14 tasks, 13 skipped, 1 ran: 1 ok, 0 failed"),
               std::string::npos)
-        << bytes_of(dir / "run3.log");
+        << slurp(dir / "run3.log");
     for (const auto& s : studies) {
         const bool rerun = mtime(out / "studies" / key[s.name] / "status.json") != before[s.name];
         EXPECT_EQ(rerun, s.name == studies[3].name) << s.name;
@@ -148,6 +146,6 @@ TEST(CohortLocal, PlanRunResumeTouchSummaryAndNoPhi) {
     expect_no_canary(out);
     for (const char* log : {"plan.log", "run1.log", "run2.log", "run3.log"})
         for (const auto& c : kCanaries)
-            EXPECT_EQ(bytes_of(dir / log).find(c), std::string::npos) << c << " in " << log;
+            EXPECT_EQ(slurp(dir / log).find(c), std::string::npos) << c << " in " << log;
     check_in_chromium(out, dir);
 }

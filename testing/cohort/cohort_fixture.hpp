@@ -33,11 +33,11 @@ inline const std::string kCohort = (kBin / "planecast-cohort").string();
 inline const std::string kReportArgs = "--size 32 --planes 3 --no-bench";
 
 // The canaries and the search for them, the apps run as processes, files read
-using planecast::testing::bytes_of;
 using planecast::testing::expect_no_canary;
 using planecast::testing::have;
 using planecast::testing::kCanaries;
 using planecast::testing::run;
+inline constexpr auto& slurp = planecast::testing::bytes_of;
 
 inline fs::path fresh_dir(const std::string& name) {
     const fs::path d = fs::path(PLANECAST_BINARY_DIR) / "testing-cohort" / name;
@@ -163,7 +163,7 @@ inline std::string key_of(const nlohmann::json& plan, const Study& s) {
 // cohort.json rows by key, without what depends on the machine or the engine (timings)
 inline std::map<std::string, nlohmann::json> comparable_rows(const fs::path& out) {
     std::map<std::string, nlohmann::json> rows;
-    const auto summary = nlohmann::json::parse(bytes_of(out / "cohort.json"));
+    const auto summary = nlohmann::json::parse(slurp(out / "cohort.json"));
     for (auto row : summary["rows"]) {
         row.erase("seconds");
         rows[row["key"].get<std::string>()] = row;

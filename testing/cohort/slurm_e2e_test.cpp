@@ -50,7 +50,7 @@ std::string output_of(const std::string& cmd) {
 }
 
 int pid_from(const fs::path& file) {
-    const std::string text = trim(bytes_of(file));
+    const std::string text = trim(slurp(file));
     return text.empty() ? -1 : std::atoi(text.c_str());
 }
 
@@ -65,7 +65,7 @@ public:
                         fs::perms::owner_all | fs::perms::group_exec | fs::perms::others_exec);
         const fs::path key = dir / "munge" / "munge.key", sock = dir / "munge" / "munge.socket";
         if (run("mungekey --create --keyfile='" + key.string() + "'", dir / "mungekey.log") != 0) {
-            fail("mungekey --create failed: " + bytes_of(dir / "mungekey.log"));
+            fail("mungekey --create failed: " + slurp(dir / "mungekey.log"));
             return;
         }
         if (run("munged --force --socket='" + sock.string() + "' --key-file='" + key.string() +
@@ -73,8 +73,8 @@ public:
                     (dir / "munge" / "munged.log").string() + "' --seed-file='" +
                     (dir / "munge" / "munged.seed").string() + "'",
                 dir / "munged.out") != 0) {
-            fail("munged failed: " + bytes_of(dir / "munged.out") +
-                 bytes_of(dir / "munge" / "munged.log"));
+            fail("munged failed: " + slurp(dir / "munged.out") +
+                 slurp(dir / "munge" / "munged.log"));
             return;
         }
         const int ctld_port = free_port(), d_port = free_port();
@@ -114,8 +114,8 @@ public:
             }
             std::this_thread::sleep_for(std::chrono::milliseconds(200));
         }
-        fail("the node did not become idle in 30 s: " + bytes_of(dir / "slurmctld.out") +
-             bytes_of(dir / "slurmd.out"));
+        fail("the node did not become idle in 30 s: " + slurp(dir / "slurmctld.out") +
+             slurp(dir / "slurmd.out"));
     }
     ~SlurmCluster() {
         // Stop what this fixture started, by the pids the daemons wrote
@@ -179,20 +179,19 @@ TEST(CohortSlurm, ArrayAndGroupJobMatchLocalAndCancelledTaskRerunsAlone) {
                           "' --report-args '" + kReportArgs + "'",
                       dir / "plan.log"),
                   0)
-            << bytes_of(dir / "plan.log");
-    const json plan = json::parse(bytes_of(out / "plan.json"));
+            << slurp(dir / "plan.log");
+    const json plan = json::parse(slurp(out / "plan.json"));
     ASSERT_EQ(plan["tasks"].size(), studies.size());
 
     // Submit without waiting; cancel array task 1 once squeue shows it running
     ASSERT_EQ(run(kCohort + " run '" + out.string() + "' --engine slurm --jobs 2", dir / "sub.log"),
               0)
-        << bytes_of(dir / "sub.log");
-    const json jobs = json::parse(bytes_of(out / "slurm" / "run-0001" / "jobs.json"));
+        << slurp(dir / "sub.log");
+    const json jobs = json::parse(slurp(out / "slurm" / "run-0001" / "jobs.json"));
     const std::string array = jobs["array_job"], group = jobs["group_job"];
-    EXPECT_NE(
-        bytes_of(dir / "sub.log").find("(array job " + array + ", summary job " + group + ")"),
-        std::string::npos)
-        << bytes_of(dir / "sub.log");
+    EXPECT_NE(slurp(dir / "sub.log").find("(array job " + array + ", summary job " + group + ")"),
+              std::string::npos)
+        << slurp(dir / "sub.log");
     ASSERT_EQ(jobs["tasks"].size(), studies.size());
     ASSERT_EQ(jobs["array_jobs"].size(), 2u);  // MaxArraySize=4: tasks 0-3, then 4-5
     const std::string all_jobs =
@@ -207,8 +206,7 @@ TEST(CohortSlurm, ArrayAndGroupJobMatchLocalAndCancelledTaskRerunsAlone) {
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
-    ASSERT_TRUE(cancelled) << "array task 1 was never seen running: "
-                           << bytes_of(dir / "scancel.log");
+    ASSERT_TRUE(cancelled) << "array task 1 was never seen running: " << slurp(dir / "scancel.log");
     ASSERT_TRUE(wait_jobs(all_jobs, 180)) << "jobs still queued after 180 s";
 
     // The array ran through sbatch; the group job (afterany) wrote the summary anyway
@@ -220,8 +218,8 @@ TEST(CohortSlurm, ArrayAndGroupJobMatchLocalAndCancelledTaskRerunsAlone) {
                   .find("JobState=COMPLETED"),
               std::string::npos);
     ASSERT_TRUE(fs::exists(out / "cohort.json"))
-        << bytes_of(out / "slurm" / "run-0001" / "summary.log");
-    const json first = json::parse(bytes_of(out / "cohort.json"));
+        << slurp(out / "slurm" / "run-0001" / "summary.log");
+    const json first = json::parse(slurp(out / "cohort.json"));
     EXPECT_EQ(first["pending"], 1) << first.dump(1);
     EXPECT_EQ(first["ok"].get<int>() + first["failed"].get<int>(),
               static_cast<int>(studies.size()) - 1);
@@ -230,7 +228,7 @@ TEST(CohortSlurm, ArrayAndGroupJobMatchLocalAndCancelledTaskRerunsAlone) {
     for (const auto& t : plan["tasks"]) {
         if (t["key"] == cancelled_key) continue;
         const json st =
-            json::parse(bytes_of(out / "studies" / t["key"].get<std::string>() / "status.json"));
+            json::parse(slurp(out / "studies" / t["key"].get<std::string>() / "status.json"));
         EXPECT_EQ(st["engine"], "slurm");
     }
 
@@ -240,21 +238,21 @@ TEST(CohortSlurm, ArrayAndGroupJobMatchLocalAndCancelledTaskRerunsAlone) {
                       "--wait-timeout 180",
                   dir / "rerun.log"),
               1)  // 1: the corrupt study failed (its input), everything else is ok
-        << bytes_of(dir / "rerun.log");
-    EXPECT_NE(bytes_of(dir / "rerun.log")
+        << slurp(dir / "rerun.log");
+    EXPECT_NE(slurp(dir / "rerun.log")
                   .find("tasks, " + std::to_string(studies.size() - 1) + " skipped, 1 ran"),
               std::string::npos)
-        << bytes_of(dir / "rerun.log");
-    const json second = json::parse(bytes_of(out / "slurm" / "run-0002" / "jobs.json"));
+        << slurp(dir / "rerun.log");
+    const json second = json::parse(slurp(out / "slurm" / "run-0002" / "jobs.json"));
     EXPECT_EQ(second["tasks"], json::array({cancelled_index}));
     EXPECT_TRUE(fs::exists(out / "studies" / cancelled_key / "status.json"));
-    const json done = json::parse(bytes_of(out / "cohort.json"));
+    const json done = json::parse(slurp(out / "cohort.json"));
     EXPECT_EQ(done["pending"], 0);
     EXPECT_EQ(done["failed"], 1);
 
     // The local engine gives the same rows (timings aside)
     ASSERT_EQ(run(kCohort + " run '" + out_local.string() + "' --jobs 2", dir / "local.log"), 1)
-        << bytes_of(dir / "local.log");
+        << slurp(dir / "local.log");
     const auto a = comparable_rows(out), b = comparable_rows(out_local);
     ASSERT_EQ(a.size(), studies.size());
     for (const auto& [key, row] : a) EXPECT_EQ(row, b.at(key)) << key;
@@ -284,11 +282,11 @@ TEST(CohortSlurm, Benchmark) {
                           " --jobs 2 --wait --wait-timeout 1800",
                       dir / (std::string(engine) + ".log")),
                   0)
-            << bytes_of(dir / (std::string(engine) + ".log"));
+            << slurp(dir / (std::string(engine) + ".log"));
         const double wall =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         double report = 0.0;
-        const json summary = json::parse(bytes_of(out / "cohort.json"));
+        const json summary = json::parse(slurp(out / "cohort.json"));
         for (const auto& row : summary["rows"]) report += row["seconds"].get<double>();
         std::printf(
             "%s: %d studies in %.1f s = %.1f studies/min; mean report %.2f s; "

@@ -32,10 +32,10 @@ const fs::path kBin = fs::path(PLANECAST_BINARY_DIR) / "bin";
 const fs::path kScenes = fs::path(PLANECAST_SOURCE_DIR) / "data-synthetic" / "scenes";
 
 // The canaries, the apps run as processes, files read
-using planecast::testing::bytes_of;
 using planecast::testing::have;
 using planecast::testing::kCanaries;
 using planecast::testing::run;
+constexpr auto& slurp = planecast::testing::bytes_of;
 
 fs::path fresh_dir(const std::string& name) {
     const fs::path d = fs::path(PLANECAST_BINARY_DIR) / "testing-report" / name;
@@ -47,7 +47,7 @@ fs::path fresh_dir(const std::string& name) {
 // Writes a phantom study from a scene file (optionally with extra JSON keys merged in)
 fs::path write_phantom(const std::string& scene_name, const fs::path& dir,
                        const std::string& extra_keys = {}) {
-    std::string text = bytes_of(kScenes / (scene_name + ".json"));
+    std::string text = slurp(kScenes / (scene_name + ".json"));
     if (!extra_keys.empty()) {
         const auto brace = text.rfind('}');
         text = text.substr(0, brace) + ", " + extra_keys + "\n}\n";
@@ -73,7 +73,7 @@ void expect_no_canary(const fs::path& dir, const std::string& log) {
 
 // Loads the report in headless Chromium with every host unresolvable; checks images and network
 void check_in_chromium(const fs::path& out) {
-    const std::string html = bytes_of(out / "report.html");
+    const std::string html = slurp(out / "report.html");
     // No network reference: every src is a data URI and no URL scheme appears in markup
     EXPECT_EQ(html.find("http://"), std::string::npos);
     EXPECT_EQ(html.find("https://"), std::string::npos);
@@ -89,12 +89,12 @@ void check_in_chromium(const fs::path& out) {
                                 planecast::testing::file_url(out / "report.html") + " 2> " +
                                 planecast::testing::q(out.parent_path() / "chromium-dom.err");
     ASSERT_EQ(run(dom_cmd, dom_log), 0);
-    const std::string dom = bytes_of(dom_log);
+    const std::string dom = slurp(dom_log);
     const std::string want =
         "data-images-loaded=\"" + std::to_string(images) + "/" + std::to_string(images) + "\"";
     EXPECT_NE(dom.find(want), std::string::npos) << "expected " << want;
     EXPECT_EQ(dom.find("data-loaded=\"0\""), std::string::npos);
-    const std::string err = bytes_of(out.parent_path() / "chromium-dom.err");
+    const std::string err = slurp(out.parent_path() / "chromium-dom.err");
     EXPECT_EQ(err.find("ERR_NAME_NOT_RESOLVED"), std::string::npos) << "a request left: " << err;
     EXPECT_EQ(err.find("net::ERR_"), std::string::npos) << err;
     // A screenshot of the page, for people to look at (testing-report/*/screenshot.png)
@@ -109,8 +109,8 @@ TEST(ReportEndToEnd, HeadPhantomReportLoadsInChromiumWithoutNetwork) {
     const fs::path dir = fresh_dir("head");
     const fs::path study = write_phantom("head-small", dir);
     ASSERT_EQ(run(report_cmd(study, dir / "out", ""), dir / "log.txt"), 0)
-        << bytes_of(dir / "log.txt");
-    const std::string html = bytes_of(dir / "out" / "report.html");
+        << slurp(dir / "log.txt");
+    const std::string html = slurp(dir / "out" / "report.html");
     EXPECT_NE(html.find("Research use only — not for diagnosis"), std::string::npos);
     EXPECT_NE(html.find("BodyPartExamined"), std::string::npos);  // the tag that decided
     for (const char* p : {"brain", "subdural", "stroke", "bone"})
@@ -127,14 +127,14 @@ TEST(ReportEndToEnd, HeartPhantomUsesHeartPresetsAndPrintsPdf) {
     const fs::path study = write_phantom("heart-small", dir);
     const bool pdf = have("chromium");
     ASSERT_EQ(run(report_cmd(study, dir / "out", pdf ? "--pdf" : ""), dir / "log.txt"), 0)
-        << bytes_of(dir / "log.txt");
+        << slurp(dir / "log.txt");
     for (const char* p : {"cardiac", "coronary-cta", "mediastinum", "lung"})
         EXPECT_TRUE(
             fs::exists(dir / "out" / "images" / (std::string("window-") + p + "-sagittal.png")))
             << p;
     check_in_chromium(dir / "out");
     if (pdf) {
-        const std::string head = bytes_of(dir / "out" / "report.pdf").substr(0, 5);
+        const std::string head = slurp(dir / "out" / "report.pdf").substr(0, 5);
         EXPECT_EQ(head, "%PDF-");
     }
 }
@@ -148,18 +148,18 @@ TEST(ReportEndToEnd, CanaryPhiAppearsNowhereAndDicomOutputsAreValid) {
         "\"institution\": \"ZQXINSTITUT\", \"date\": \"20190923\", \"time\": \"235959\"}";
     const fs::path study = write_phantom("head-small", dir, identity);
     // The source really carries the canaries (otherwise the test proves nothing)
-    const std::string first = bytes_of(*fs::directory_iterator(study));
+    const std::string first = slurp(*fs::directory_iterator(study));
     for (const auto& c : kCanaries) ASSERT_NE(first.find(c), std::string::npos) << c;
 
     const fs::path out = dir / "out", dcm = dir / "dcm";
     ASSERT_EQ(
         run(report_cmd(study, out, "--pdf --dicom-out '" + dcm.string() + "'"), dir / "log.txt"), 0)
-        << bytes_of(dir / "log.txt");
-    expect_no_canary(out, bytes_of(dir / "log.txt"));
+        << slurp(dir / "log.txt");
+    expect_no_canary(out, slurp(dir / "log.txt"));
     expect_no_canary(dcm, "");
     if (have("pdftotext")) {
         ASSERT_EQ(run("pdftotext '" + (out / "report.pdf").string() + "' -", dir / "pdf.txt"), 0);
-        const std::string text = bytes_of(dir / "pdf.txt");
+        const std::string text = slurp(dir / "pdf.txt");
         EXPECT_NE(text.find("Research use only"), std::string::npos);
         for (const auto& c : kCanaries) EXPECT_EQ(text.find(c), std::string::npos) << c;
     }
@@ -172,12 +172,12 @@ TEST(ReportEndToEnd, CanaryPhiAppearsNowhereAndDicomOutputsAreValid) {
         doc += name.rfind("DOC_", 0) == 0;
         if (have("dciodvfy")) {
             run("dciodvfy '" + e.path().string() + "'", dir / "dciodvfy.txt");
-            const std::string v = bytes_of(dir / "dciodvfy.txt");
+            const std::string v = slurp(dir / "dciodvfy.txt");
             EXPECT_EQ(v.find("Error"), std::string::npos) << name << ":\n" << v;
         }
         if (have("dcmdump")) {
             EXPECT_EQ(run("dcmdump '" + e.path().string() + "'", dir / "dcmdump.txt"), 0) << name;
-            const std::string dump = bytes_of(dir / "dcmdump.txt");
+            const std::string dump = slurp(dir / "dcmdump.txt");
             EXPECT_NE(dump.find("WSD"), std::string::npos) << name;  // SC Equipment module
             for (const auto& c : kCanaries) EXPECT_EQ(dump.find(c), std::string::npos) << c;
         }
@@ -207,7 +207,7 @@ TEST(ReportEndToEnd, CanaryPhiAppearsNowhereAndDicomOutputsAreValid) {
     }
     auto tag = [&](const fs::path& file, const char* key) {
         run("dcmdump +P " + std::string(key) + " '" + file.string() + "'", dir / "tag.txt");
-        return bytes_of(dir / "tag.txt");
+        return slurp(dir / "tag.txt");
     };
     const fs::path src_file = src_series[0].slices[0].file;
     for (const char* f : {"SC_0001.dcm", "DOC_0001.dcm"}) {
@@ -228,8 +228,8 @@ TEST(ReportEndToEnd, CanaryPhiAppearsNowhereAndDicomOutputsAreValid) {
     fs::copy(dcm, both / "dcm", fs::copy_options::recursive);
     const std::string scan_exe = (kBin / "planecast-scan").string();
     ASSERT_EQ(run(scan_exe + " --json '" + both.string() + "'", dir / "scan.json"), 0)
-        << bytes_of(dir / "scan.json");
-    const auto j = nlohmann::json::parse(bytes_of(dir / "scan.json"));
+        << slurp(dir / "scan.json");
+    const auto j = nlohmann::json::parse(slurp(dir / "scan.json"));
     ASSERT_EQ(j["series"].size(), src_series.size() + 2);
     EXPECT_TRUE(j["skipped"].empty()) << j["skipped"].dump();
     const auto& ct = j["series"][0];
@@ -269,7 +269,7 @@ TEST(ReportEndToEnd, CanaryPhiAppearsNowhereAndDicomOutputsAreValid) {
     std::sort(series_uids.begin(), series_uids.end());
     EXPECT_EQ(std::unique(series_uids.begin(), series_uids.end()), series_uids.end());
     ASSERT_EQ(run(scan_exe + " '" + both.string() + "'", dir / "scan.txt"), 0);
-    const std::string table = bytes_of(dir / "scan.txt");
+    const std::string table = slurp(dir / "scan.txt");
     EXPECT_NE(table.find("not importable: colour Secondary Capture image"), std::string::npos)
         << table;
     EXPECT_NE(table.find("not importable: Encapsulated PDF document"), std::string::npos) << table;
@@ -284,20 +284,20 @@ TEST(ReportEndToEnd, CanaryPhiAppearsNowhereAndDicomOutputsAreValid) {
         run(import_exe + " '" + both.string() + "' --out '" + (dir / "ct.nrrd").string() + "'",
             dir / "import-ct.txt"),
         0)
-        << bytes_of(dir / "import-ct.txt");
+        << slurp(dir / "import-ct.txt");
     const std::string sc_index = std::to_string(src_series.size());
     EXPECT_EQ(run(import_exe + " '" + both.string() + "' --series " + sc_index + " --out '" +
                       (dir / "sc.nrrd").string() + "'",
                   dir / "import-sc.txt"),
               5);
-    const std::string refusal = bytes_of(dir / "import-sc.txt");
+    const std::string refusal = slurp(dir / "import-sc.txt");
     EXPECT_NE(refusal.find("not importable as a volume"), std::string::npos) << refusal;
     EXPECT_EQ(std::count(refusal.begin(), refusal.end(), '\n'), 1) << refusal;
     EXPECT_FALSE(fs::exists(dir / "sc.nrrd"));
     // The report's picker reports the CT and lists the outputs as not importable
     ASSERT_EQ(run(report_cmd(both, dir / "out-both", "--no-bench"), dir / "log-both.txt"), 0)
-        << bytes_of(dir / "log-both.txt");
-    const std::string html_both = bytes_of(dir / "out-both" / "report.html");
+        << slurp(dir / "log-both.txt");
+    const std::string html_both = slurp(dir / "out-both" / "report.html");
     EXPECT_NE(html_both.find("<b>reported</b>"), std::string::npos);
     EXPECT_NE(html_both.find("colour Secondary Capture image"), std::string::npos);
     EXPECT_NE(html_both.find("Encapsulated PDF document"), std::string::npos);
@@ -305,8 +305,8 @@ TEST(ReportEndToEnd, CanaryPhiAppearsNowhereAndDicomOutputsAreValid) {
     EXPECT_EQ(run(report_cmd(both, dir / "out-sc", "--no-bench --series " + sc_index),
                   dir / "log-sc.txt"),
               5)
-        << bytes_of(dir / "log-sc.txt");
-    EXPECT_NE(bytes_of(dir / "out-sc" / "report.html").find("is not importable as a volume"),
+        << slurp(dir / "log-sc.txt");
+    EXPECT_NE(slurp(dir / "out-sc" / "report.html").find("is not importable as a volume"),
               std::string::npos);
 
     // With --show-phi the DICOM outputs carry the source patient module, as documented
@@ -315,8 +315,8 @@ TEST(ReportEndToEnd, CanaryPhiAppearsNowhereAndDicomOutputsAreValid) {
                              "--no-bench --show-phi --dicom-out '" + dcm_phi.string() + "'"),
                   dir / "log-phi.txt"),
               0)
-        << bytes_of(dir / "log-phi.txt");
-    const std::string sc_phi = bytes_of(dcm_phi / "SC_0001.dcm");
+        << slurp(dir / "log-phi.txt");
+    const std::string sc_phi = slurp(dcm_phi / "SC_0001.dcm");
     EXPECT_NE(sc_phi.find("ZQXCANARYNAME"), std::string::npos);
     EXPECT_NE(sc_phi.find("ZQXID4711"), std::string::npos);
 }
@@ -329,14 +329,13 @@ TEST(ReportEndToEnd, BadInputGivesACompleteReportThatSaysSoOrAClearError) {
     // Empty folder: a report that says so, and a non-zero exit
     fs::create_directories(dir / "empty");
     EXPECT_EQ(run(report_cmd(dir / "empty", dir / "out-empty", ""), dir / "log1.txt"), 3);
-    EXPECT_NE(bytes_of(dir / "out-empty" / "report.html").find("holds no files"),
-              std::string::npos);
-    EXPECT_NE(bytes_of(dir / "log1.txt").find("says so"), std::string::npos);
+    EXPECT_NE(slurp(dir / "out-empty" / "report.html").find("holds no files"), std::string::npos);
+    EXPECT_NE(slurp(dir / "log1.txt").find("says so"), std::string::npos);
     // No image series: only a non-DICOM file and nothing usable
     fs::create_directories(dir / "noimage");
     std::ofstream(dir / "noimage" / "notes.txt") << "not DICOM\n";
     EXPECT_EQ(run(report_cmd(dir / "noimage", dir / "out-noimage", ""), dir / "log2.txt"), 4);
-    EXPECT_NE(bytes_of(dir / "out-noimage" / "report.html").find("no usable image series"),
+    EXPECT_NE(slurp(dir / "out-noimage" / "report.html").find("no usable image series"),
               std::string::npos);
     // A series that cannot be represented: one slice moved 7.8 mm off the stack axis. The scan
     // marks it not importable (issue 18 point 7), so the folder holds no usable series: exit 4
@@ -351,8 +350,8 @@ TEST(ReportEndToEnd, BadInputGivesACompleteReportThatSaysSoOrAClearError) {
                 dir / "dcmodify.txt"),
             0);
         EXPECT_EQ(run(report_cmd(study, dir / "out-offaxis", ""), dir / "log3.txt"), 4)
-            << bytes_of(dir / "log3.txt");
-        const std::string html = bytes_of(dir / "out-offaxis" / "report.html");
+            << slurp(dir / "log3.txt");
+        const std::string html = slurp(dir / "out-offaxis" / "report.html");
         EXPECT_NE(html.find("No images could be produced"), std::string::npos);
         EXPECT_NE(html.find("off the stack"), std::string::npos);
         EXPECT_NE(html.find("Series</h2>"), std::string::npos);  // the scan part is there
@@ -373,7 +372,7 @@ TEST(ReportEndToEnd, EveryCtSeriesOfTheSharedSetGetsAReport) {
         const fs::path dir = fresh_dir("shared-" + name);
         ASSERT_EQ(run(report_cmd(e.path(), dir / "out", ""), dir / "log.txt"), 0)
             << name << ":\n"
-            << bytes_of(dir / "log.txt");
+            << slurp(dir / "log.txt");
         EXPECT_TRUE(fs::exists(dir / "out" / "images" / "render-plane.png")) << name;
         check_in_chromium(dir / "out");
         ++done;
@@ -394,7 +393,7 @@ TEST(ReportEndToEnd, TwoStudiesInOneFolderAreRefusedUnlessStudyPicksOne) {
     fs::rename(b, folder / "b");
 
     ASSERT_EQ(run(report_cmd(folder, dir / "out", "--no-bench"), dir / "refused.txt"), 2);
-    const std::string refused = bytes_of(dir / "refused.txt");
+    const std::string refused = slurp(dir / "refused.txt");
     std::printf("[ studies  ] refused:\n%s", refused.c_str());
     EXPECT_NE(refused.find("holds 2 studies; a report covers one: choose it with --study KEY|UID"),
               std::string::npos)
@@ -413,8 +412,8 @@ TEST(ReportEndToEnd, TwoStudiesInOneFolderAreRefusedUnlessStudyPicksOne) {
         ASSERT_EQ(run(report_cmd(folder, out, "--no-bench --study " + key),
                       dir / ("log-" + key + ".txt")),
                   0)
-            << bytes_of(dir / ("log-" + key + ".txt"));
-        const std::string html = bytes_of(out / "report.html");
+            << slurp(dir / ("log-" + key + ".txt"));
+        const std::string html = slurp(out / "report.html");
         EXPECT_NE(html.find(key), std::string::npos) << key;
         for (const auto& other : keys)
             if (other != key) {
@@ -425,14 +424,14 @@ TEST(ReportEndToEnd, TwoStudiesInOneFolderAreRefusedUnlessStudyPicksOne) {
     EXPECT_EQ(run(report_cmd(folder, dir / "out-none", "--no-bench --study PC-000000000000"),
                   dir / "none.txt"),
               2);
-    EXPECT_NE(bytes_of(dir / "none.txt").find("--study PC-000000000000: no such study here"),
+    EXPECT_NE(slurp(dir / "none.txt").find("--study PC-000000000000: no such study here"),
               std::string::npos);
 
     // planecast-scan's table: one heading line per study, each with its series under it
     ASSERT_EQ(
         run((kBin / "planecast-scan").string() + " '" + folder.string() + "'", dir / "scan.txt"),
         0);
-    const std::string table = bytes_of(dir / "scan.txt");
+    const std::string table = slurp(dir / "scan.txt");
     std::printf("[ studies  ] planecast-scan:\n%s", table.c_str());
     const std::regex heading("\nstudy [0-9.]+: 1 series\n");
     EXPECT_EQ(std::distance(std::sregex_iterator(table.begin(), table.end(), heading),

@@ -32,8 +32,8 @@ namespace {
 const fs::path kBin = fs::path(PLANECAST_BINARY_DIR) / "bin";
 const fs::path kScenes = fs::path(PLANECAST_SOURCE_DIR) / "data-synthetic" / "scenes";
 
-using planecast::testing::bytes_of;
 using planecast::testing::run;
+constexpr auto& slurp = planecast::testing::bytes_of;
 
 fs::path fresh_dir(const std::string& name) {
     const fs::path d = fs::path(PLANECAST_BINARY_DIR) / "testing-report-safety" / name;
@@ -46,7 +46,7 @@ fs::path fresh_dir(const std::string& name) {
 // study folder (the fresh one is its parent)
 fs::path fresh_study(const std::string& name) {
     const fs::path study = fresh_dir(name) / "study";
-    const auto scene = planecast::phantom::parse_scene(bytes_of(kScenes / "head-small.json"),
+    const auto scene = planecast::phantom::parse_scene(slurp(kScenes / "head-small.json"),
                                                        "head-small", "head-small");
     fs::create_directories(study);
     planecast::dicom::write_study(scene, study, 0);
@@ -90,21 +90,21 @@ TEST(ReportOutputFolder, OutputIsContainsOrInsideAnInputOrTheOtherOutputIsRefuse
 
     // --out naming the folder that holds the study: refused, nothing deleted
     EXPECT_EQ(run(report(study, "--out '" + w.string() + "'"), w / ".." / "log1.txt"), 2);
-    const std::string log1 = bytes_of(w / ".." / "log1.txt");
+    const std::string log1 = slurp(w / ".." / "log1.txt");
     EXPECT_NE(log1.find("--out"), std::string::npos) << log1;
     EXPECT_NE(log1.find("contains the input folder"), std::string::npos) << log1;
     EXPECT_EQ(count_files(study), 60u);
-    EXPECT_EQ(bytes_of(w / "notes.txt"), "my notes\n");
+    EXPECT_EQ(slurp(w / "notes.txt"), "my notes\n");
     // --out inside the input, --out = input, --dicom-out = input
     EXPECT_EQ(run(report(study, "--out '" + (study / "rep").string() + "'"), w / ".." / "l2.txt"),
               2);
-    EXPECT_NE(bytes_of(w / ".." / "l2.txt").find("lies inside the input"), std::string::npos);
+    EXPECT_NE(slurp(w / ".." / "l2.txt").find("lies inside the input"), std::string::npos);
     EXPECT_EQ(run(report(study, "--out '" + study.string() + "/'"), w / ".." / "l3.txt"), 2);
     EXPECT_EQ(run(report(study,
                          "--out '" + (w / "r").string() + "' --dicom-out '" + study.string() + "'"),
                   w / ".." / "l4.txt"),
               2);
-    EXPECT_NE(bytes_of(w / ".." / "l4.txt").find("--dicom-out"), std::string::npos);
+    EXPECT_NE(slurp(w / ".." / "l4.txt").find("--dicom-out"), std::string::npos);
     EXPECT_EQ(count_files(study), 60u);
     EXPECT_FALSE(fs::exists(study / "rep"));
     EXPECT_FALSE(fs::exists(w / "r"));
@@ -113,7 +113,7 @@ TEST(ReportOutputFolder, OutputIsContainsOrInsideAnInputOrTheOtherOutputIsRefuse
     EXPECT_EQ(run(report(study, "--out '" + x.string() + "' --dicom-out '" + x.string() + "'"),
                   w / ".." / "l5.txt"),
               2);
-    EXPECT_NE(bytes_of(w / ".." / "l5.txt").find("is the --out folder"), std::string::npos);
+    EXPECT_NE(slurp(w / ".." / "l5.txt").find("is the --out folder"), std::string::npos);
     EXPECT_FALSE(fs::exists(x));
     // Through a symlink to the input folder: the same refusal
     fs::create_symlink(study, w / "link");
@@ -130,7 +130,7 @@ TEST(ReportOutputFolder, NonEmptyFolderNeedsForceAndItsOtherFilesAreKept) {
     std::ofstream(other / "notes.txt") << "keep me\n";
     std::ofstream(other / "images" / "mine.png") << "not a report image\n";
     EXPECT_EQ(run(report(study, "--out '" + other.string() + "' --no-bench"), w / "l1.txt"), 6);
-    const std::string log1 = bytes_of(w / "l1.txt");
+    const std::string log1 = slurp(w / "l1.txt");
     EXPECT_NE(log1.find("not a previous planecast-report report (use --force"), std::string::npos)
         << log1;
     EXPECT_EQ(count_files(other), 2u);
@@ -138,26 +138,26 @@ TEST(ReportOutputFolder, NonEmptyFolderNeedsForceAndItsOtherFilesAreKept) {
     // --force: written into it, the other files stay
     ASSERT_EQ(run(report(study, "--out '" + other.string() + "' --no-bench --force"), w / "l2.txt"),
               0)
-        << bytes_of(w / "l2.txt");
+        << slurp(w / "l2.txt");
     EXPECT_TRUE(fs::exists(other / "report.html"));
     EXPECT_TRUE(fs::exists(other / "images" / "render-plane.png"));
-    EXPECT_EQ(bytes_of(other / "notes.txt"), "keep me\n");
-    EXPECT_EQ(bytes_of(other / "images" / "mine.png"), "not a report image\n");
+    EXPECT_EQ(slurp(other / "notes.txt"), "keep me\n");
+    EXPECT_EQ(slurp(other / "images" / "mine.png"), "not a report image\n");
 
     // A previous report of the same kind is replaced without --force: the new one only
     const fs::path rep = w / "rep";
     ASSERT_EQ(run(report(study, "--out '" + rep.string() + "'"), w / "l3.txt"), 0)
-        << bytes_of(w / "l3.txt");
+        << slurp(w / "l3.txt");
     ASSERT_TRUE(fs::exists(rep / "images" / "bench-error-vs-time.png") ||
                 !fs::exists(rep / "scenes" / "bench.json"));
     ASSERT_EQ(run(report(study, "--out '" + rep.string() + "' --no-bench"), w / "l4.txt"), 0)
-        << bytes_of(w / "l4.txt");
+        << slurp(w / "l4.txt");
     EXPECT_FALSE(fs::exists(rep / "scenes" / "bench.json"));  // the old report's, gone
     EXPECT_TRUE(fs::exists(rep / "report.html"));
     // ... but a report folder someone added a file to is no longer only a report
     std::ofstream(rep / "added.txt") << "mine\n";
     EXPECT_EQ(run(report(study, "--out '" + rep.string() + "' --no-bench"), w / "l5.txt"), 6);
-    EXPECT_EQ(bytes_of(rep / "added.txt"), "mine\n");
+    EXPECT_EQ(slurp(rep / "added.txt"), "mine\n");
     EXPECT_FALSE(has_temporary(w));
 }
 
@@ -207,7 +207,7 @@ TEST(ReportOutputFolder, InterruptedReportLeavesNoTemporaryAndStaleOnesAreSwept)
     fs::create_directories(stale_scratch);
     std::ofstream(stale_scratch / "volume.nrrd") << "x";
     ASSERT_EQ(run(report(study, "--out '" + out.string() + "' --no-bench"), w / "l1.txt"), 0)
-        << bytes_of(w / "l1.txt");
+        << slurp(w / "l1.txt");
     EXPECT_FALSE(fs::exists(stale));
     EXPECT_FALSE(fs::exists(stale_scratch));
     EXPECT_TRUE(fs::exists(foreign / "thesis.docx"));
@@ -234,7 +234,7 @@ TEST(ReportFlags, BadFlagsAreRefusedBeforeAnyWorkNamingTheFlagGiven) {
         EXPECT_EQ(
             run(exe + " --out '" + out.string() + "' --size 32 --bench-size 16 " + c.args, log), 2)
             << c.args;
-        const std::string text = bytes_of(log);
+        const std::string text = slurp(log);
         EXPECT_NE(text.find(c.flag), std::string::npos) << c.args << ": " << text;
         EXPECT_EQ(text.find("--repeat "), std::string::npos) << text;        // a flag not given
         EXPECT_EQ(text.find("planecast-bench"), std::string::npos) << text;  // no work started
@@ -250,8 +250,8 @@ TEST(ReportModality, MrOnlyFolderIsReportedAsMrWithoutHuPresets) {
     if (!fs::is_directory(mr)) GTEST_SKIP() << mr << " is absent";
     const fs::path w = fresh_dir("mr");
     ASSERT_EQ(run(report(mr, "--out '" + (w / "out").string() + "'"), w / "log.txt"), 0)
-        << bytes_of(w / "log.txt");
-    const std::string html = bytes_of(w / "out" / "report.html");
+        << slurp(w / "log.txt");
+    const std::string html = slurp(w / "out" / "report.html");
     EXPECT_NE(html.find("Modality MR: the values are not Hounsfield units"), std::string::npos);
     for (const char* ct : {"CT-Bone", "CT-Cardiac", "HU)", "brain — axial", "cardiac — axial"})
         EXPECT_EQ(html.find(ct), std::string::npos) << ct;
@@ -260,7 +260,7 @@ TEST(ReportModality, MrOnlyFolderIsReportedAsMrWithoutHuPresets) {
                                (std::string("window-percentile-1-99-") + view + ".png")))
             << view;
     EXPECT_FALSE(fs::exists(w / "out" / "images" / "window-brain-axial.png"));
-    const std::string scene = bytes_of(w / "out" / "scenes" / "render-trilinear.json");
+    const std::string scene = slurp(w / "out" / "scenes" / "render-trilinear.json");
     EXPECT_NE(scene.find("\"intensity-ramp\""), std::string::npos) << scene;
     EXPECT_NE(html.find("percentile"), std::string::npos);
 }
