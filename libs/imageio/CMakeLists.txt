@@ -6,4 +6,5 @@ planecast_add_module(imageio
   DEPS planecast::core
   PRIVATE_DEPS PkgConfig::OIIO
   TEST_SOURCES test/image_test.cpp
-               test/render_image_test.cpp)
+               test/render_image_test.cpp
+  TEST_DEPS planecast::testing)

@@ -22,26 +22,16 @@ void check_in_chromium(const fs::path& out, const fs::path& dir) {
     EXPECT_EQ(html.find("src="), std::string::npos);  // nothing to fetch: plots are inline SVG
     EXPECT_EQ(html.find("https://"), std::string::npos);
     if (!have("chromium")) GTEST_SKIP() << "chromium is not installed: load check skipped";
-    const std::string common =
-        "chromium --headless --no-sandbox --disable-gpu --disable-background-networking "
-        "--disable-component-update --disable-sync --no-first-run "
-        "'--host-resolver-rules=MAP * ~NOTFOUND' --enable-logging=stderr --v=0 "
-        "--virtual-time-budget=3000 --user-data-dir=$(mktemp -d) ";
-    const std::string url = "'file://" + fs::absolute(out / "cohort.html").string() + "'";
-    ASSERT_EQ(
-        run(common + "--dump-dom " + url + " 2> '" + (dir / "chromium-dom.err").string() + "'",
-            dir / "chromium-dom.html"),
-        0);
+    ASSERT_EQ(run(planecast::testing::offline_chromium(3000) + "--dump-dom " +
+                      planecast::testing::file_url(out / "cohort.html") + " 2> " +
+                      planecast::testing::q(dir / "chromium-dom.err"),
+                  dir / "chromium-dom.html"),
+              0);
     const std::string dom = slurp(dir / "chromium-dom.html");
     EXPECT_NE(dom.find("Cohort summary"), std::string::npos);
     EXPECT_EQ(slurp(dir / "chromium-dom.err").find("net::ERR_"), std::string::npos);
-    const fs::path shot = dir / "screenshot.png";
-    ASSERT_EQ(run(common + "--window-size=1400,1400 --screenshot='" + shot.string() + "' " + url,
-                  dir / "chromium-shot.log"),
-              0);
-    const std::string png = slurp(shot);
-    ASSERT_GT(png.size(), 1000u);
-    EXPECT_EQ(png.substr(1, 3), "PNG");
+    planecast::testing::expect_screenshot(3000, out / "cohort.html", "1400,1400",
+                                          dir / "screenshot.png", dir / "chromium-shot.log");
 }
 
 }  // namespace

@@ -20,6 +20,9 @@
 #include <planecast/dicom/series.hpp>
 #include <planecast/dicom/write.hpp>
 #include <planecast/phantom/scene.hpp>
+#include <planecast/testing/canaries.hpp>
+#include <planecast/testing/chromium.hpp>
+#include <planecast/testing/process.hpp>
 
 namespace fs = std::filesystem;
 
@@ -28,24 +31,11 @@ namespace {
 const fs::path kBin = fs::path(PLANECAST_BINARY_DIR) / "bin";
 const fs::path kScenes = fs::path(PLANECAST_SOURCE_DIR) / "data-synthetic" / "scenes";
 
-// Canary strings: patient name, ID, birth date, accession, institution, study date and time
-const std::vector<std::string> kCanaries{"ZQXCANARYNAME", "ZQXID4711", "19230817", "ZQXACC0815",
-                                         "ZQXINSTITUT",   "20190923",  "235959"};
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-bool have(const char* tool) {
-    return std::system((std::string("command -v ") + tool + " > /dev/null 2>&1").c_str()) == 0;
-}
-
-// Runs a shell command, stdout+stderr into `log`; returns the exit status
-int run(const std::string& cmd, const fs::path& log) {
-    const int rc = std::system((cmd + " > '" + log.string() + "' 2>&1").c_str());
-    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
+// The canaries, the apps run as processes, files read
+using planecast::testing::have;
+using planecast::testing::kCanaries;
+using planecast::testing::run;
+constexpr auto& slurp = planecast::testing::bytes_of;
 
 fs::path fresh_dir(const std::string& name) {
     const fs::path d = fs::path(PLANECAST_BINARY_DIR) / "testing-report" / name;
@@ -78,14 +68,7 @@ std::string report_cmd(const fs::path& study, const fs::path& out, const std::st
 // Every file under `dir` (names and contents) and the log must be free of the canaries
 void expect_no_canary(const fs::path& dir, const std::string& log) {
     for (const auto& c : kCanaries) EXPECT_EQ(log.find(c), std::string::npos) << c << " in log";
-    for (const auto& e : fs::recursive_directory_iterator(dir)) {
-        for (const auto& c : kCanaries)
-            EXPECT_EQ(e.path().string().find(c), std::string::npos) << c << " in a file name";
-        if (!e.is_regular_file()) continue;
-        const std::string bytes = slurp(e.path());
-        for (const auto& c : kCanaries)
-            EXPECT_EQ(bytes.find(c), std::string::npos) << c << " in " << e.path();
-    }
+    planecast::testing::expect_no_canary(dir);
 }
 
 // Loads the report in headless Chromium with every host unresolvable; checks images and network
@@ -101,15 +84,10 @@ void check_in_chromium(const fs::path& out) {
         EXPECT_EQ((*it)[1].str().rfind("data:image/png;base64,", 0), 0u) << (*it)[1].str();
     EXPECT_GE(images, 10u);
     if (!have("chromium")) GTEST_SKIP() << "chromium is not installed: load check skipped";
-    const std::string common =
-        "chromium --headless --no-sandbox --disable-gpu --disable-background-networking "
-        "--disable-component-update --disable-sync --no-first-run "
-        "'--host-resolver-rules=MAP * ~NOTFOUND' --enable-logging=stderr --v=0 "
-        "--virtual-time-budget=5000 --user-data-dir=$(mktemp -d) ";
     const fs::path dom_log = out.parent_path() / "chromium-dom.log";
-    const std::string dom_cmd = common + "--dump-dom 'file://" +
-                                fs::absolute(out / "report.html").string() + "' 2> '" +
-                                (out.parent_path() / "chromium-dom.err").string() + "'";
+    const std::string dom_cmd = planecast::testing::offline_chromium(5000) + "--dump-dom " +
+                                planecast::testing::file_url(out / "report.html") + " 2> " +
+                                planecast::testing::q(out.parent_path() / "chromium-dom.err");
     ASSERT_EQ(run(dom_cmd, dom_log), 0);
     const std::string dom = slurp(dom_log);
     const std::string want =
@@ -120,14 +98,9 @@ void check_in_chromium(const fs::path& out) {
     EXPECT_EQ(err.find("ERR_NAME_NOT_RESOLVED"), std::string::npos) << "a request left: " << err;
     EXPECT_EQ(err.find("net::ERR_"), std::string::npos) << err;
     // A screenshot of the page, for people to look at (testing-report/*/screenshot.png)
-    const fs::path shot = out.parent_path() / "screenshot.png";
-    ASSERT_EQ(run(common + "--window-size=1280,4000 --screenshot='" + shot.string() + "' 'file://" +
-                      fs::absolute(out / "report.html").string() + "'",
-                  out.parent_path() / "chromium-shot.log"),
-              0);
-    const std::string png = slurp(shot);
-    ASSERT_GT(png.size(), 1000u);
-    EXPECT_EQ(png.substr(1, 3), "PNG");
+    planecast::testing::expect_screenshot(5000, out / "report.html", "1280,4000",
+                                          out.parent_path() / "screenshot.png",
+                                          out.parent_path() / "chromium-shot.log");
 }
 
 }  // namespace
