@@ -3,34 +3,21 @@
 // montage of a volume file or a DICOM series folder. Flags and exit codes: docs/window.md.
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include <planecast/app/app.hpp>
 #include <planecast/core/output_paths.hpp>
+#include <planecast/core/text_file.hpp>
 #include <planecast/imageio/image.hpp>
 #include <planecast/imageio/render_image.hpp>
 #include <planecast/volume/source.hpp>
 #include <planecast/window/request.hpp>
 
-namespace {
-
 namespace fs = std::filesystem;
 namespace pw = planecast::window;
 using planecast::Errc;
 using planecast::Error;
-
-std::string read_text(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    if (!f) throw Error(Errc::InputMissing, path + ": cannot read");
-    std::ostringstream s;
-    s << f.rdbuf();
-    return s.str();
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
     CLI::App cli{
@@ -67,7 +54,8 @@ int main(int argc, char** argv) {
 
     return planecast::app::run(cli, argc, argv, [&] {
         pw::WindowPresets presets;
-        if (!presets_file.empty()) presets.add_json(read_text(presets_file), presets_file);
+        if (!presets_file.empty())
+            presets.add_json(planecast::core::read_text_file(presets_file), presets_file);
         if (list) {
             std::fputs(pw::presets_listing(presets, json).c_str(), stdout);
             return 0;
@@ -87,11 +75,10 @@ int main(int argc, char** argv) {
         // its slice positions are irregular (then resampled to LPS at the true positions)
         std::error_code ec;
         if (!fs::exists(in, ec)) throw Error(Errc::InputMissing, in + ": no such file or folder");
-        planecast::volume::SourceOptions so;
-        so.threads = threads;
-        so.series = which;
-        so.grid = planecast::volume::SourceGrid::AcquiredUnlessIrregular;
-        const planecast::volume::VolumeSource src = planecast::volume::load_volume_source(in, so);
+        namespace pv = planecast::volume;
+        const pv::VolumeSource src = pv::load_volume_source(
+            in,
+            {.threads = threads, .series = which, .grid = pv::SourceGrid::AcquiredUnlessIrregular});
         for (const auto& note : src.provenance.notes)
             std::fprintf(stderr, "planecast-window: note: %s\n", note.c_str());
         const auto& p = src.provenance;

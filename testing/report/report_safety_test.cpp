@@ -21,6 +21,7 @@
 
 #include <planecast/dicom/write.hpp>
 #include <planecast/phantom/scene.hpp>
+#include <planecast/testing/process.hpp>
 
 extern char** environ;
 
@@ -31,15 +32,8 @@ namespace {
 const fs::path kBin = fs::path(PLANECAST_BINARY_DIR) / "bin";
 const fs::path kScenes = fs::path(PLANECAST_SOURCE_DIR) / "data-synthetic" / "scenes";
 
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-int run(const std::string& cmd, const fs::path& log) {
-    const int rc = std::system((cmd + " > '" + log.string() + "' 2>&1").c_str());
-    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
+using planecast::testing::run;
+constexpr auto& slurp = planecast::testing::bytes_of;
 
 fs::path fresh_dir(const std::string& name) {
     const fs::path d = fs::path(PLANECAST_BINARY_DIR) / "testing-report-safety" / name;
@@ -48,12 +42,15 @@ fs::path fresh_dir(const std::string& name) {
     return d;
 }
 
-// A small head phantom study (60 files) written into `study`
-void write_study(const fs::path& study) {
+// A fresh folder `name` holding a small head phantom study (60 files) in study/; returns the
+// study folder (the fresh one is its parent)
+fs::path fresh_study(const std::string& name) {
+    const fs::path study = fresh_dir(name) / "study";
     const auto scene = planecast::phantom::parse_scene(slurp(kScenes / "head-small.json"),
                                                        "head-small", "head-small");
     fs::create_directories(study);
     planecast::dicom::write_study(scene, study, 0);
+    return study;
 }
 
 const std::string kFast = " --size 32 --bench-size 16 --bench-steps 1 --bench-repeat 1";
@@ -86,9 +83,8 @@ pid_t dead_pid() {
 }  // namespace
 
 TEST(ReportOutputFolder, OutputIsContainsOrInsideAnInputOrTheOtherOutputIsRefused) {
-    const fs::path w = fresh_dir("overlap");
-    const fs::path study = w / "study";
-    write_study(study);
+    const fs::path study = fresh_study("overlap");
+    const fs::path w = study.parent_path();
     std::ofstream(w / "notes.txt") << "my notes\n";
     ASSERT_EQ(count_files(study), 60u);
 
@@ -127,9 +123,8 @@ TEST(ReportOutputFolder, OutputIsContainsOrInsideAnInputOrTheOtherOutputIsRefuse
 }
 
 TEST(ReportOutputFolder, NonEmptyFolderNeedsForceAndItsOtherFilesAreKept) {
-    const fs::path w = fresh_dir("nonempty");
-    const fs::path study = w / "study";
-    write_study(study);
+    const fs::path study = fresh_study("nonempty");
+    const fs::path w = study.parent_path();
     const fs::path other = w / "other";
     fs::create_directories(other / "images");
     std::ofstream(other / "notes.txt") << "keep me\n";
@@ -167,9 +162,8 @@ TEST(ReportOutputFolder, NonEmptyFolderNeedsForceAndItsOtherFilesAreKept) {
 }
 
 TEST(ReportOutputFolder, InterruptedReportLeavesNoTemporaryAndStaleOnesAreSwept) {
-    const fs::path w = fresh_dir("interrupt");
-    const fs::path study = w / "study";
-    write_study(study);
+    const fs::path study = fresh_study("interrupt");
+    const fs::path w = study.parent_path();
     const fs::path out = w / "out";
     // A report big enough to be caught at work, ended by SIGTERM once its temporary exists
     const std::string exe = (kBin / "planecast-report").string();
@@ -221,9 +215,8 @@ TEST(ReportOutputFolder, InterruptedReportLeavesNoTemporaryAndStaleOnesAreSwept)
 }
 
 TEST(ReportFlags, BadFlagsAreRefusedBeforeAnyWorkNamingTheFlagGiven) {
-    const fs::path w = fresh_dir("flags");
-    const fs::path study = w / "study";
-    write_study(study);
+    const fs::path study = fresh_study("flags");
+    const fs::path w = study.parent_path();
     const std::string exe = (kBin / "planecast-report").string() + " '" + study.string() + "'";
     struct Case {
         std::string args, flag;
