@@ -159,17 +159,10 @@ bool expand_mosaic(const Item& it, SeriesInfo& s, Vec3 r, Vec3 c, Vec3& n, doubl
     return true;
 }
 
-// Sort, de-duplicate and check one stack; fills geometry and warnings.
-SeriesInfo build_series(const std::vector<Item>& items) {
+// Series fields from the first item, files counted, text and rescale problems warned
+SeriesInfo start_series(const std::vector<Item>& items) {
     SeriesInfo s;
     const FileHeader& h0 = *items.front().header;
-    const auto& o = *items.front().fh.orientation;
-    const auto& ps = *items.front().fh.pixel_spacing;
-    const Vec3 r = core::normalized({o[0], o[1], o[2]});
-    Vec3 c = core::normalized({o[3], o[4], o[5]});
-    // Cosines stored with few decimals are a few 1e-6 off perpendicular: rounding, not geometry
-    if (std::abs(core::dot(r, c)) < 1e-4) c = core::normalized(c - core::dot(c, r) * r);
-    Vec3 n = core::normalized(core::cross(r, c));
     s.meta = h0.meta;
     s.meta.frame_type = items.front().fh.frame_type;
     s.meta.rescale_slope = items.front().fh.slope;
@@ -197,9 +190,14 @@ SeriesInfo build_series(const std::vector<Item>& items) {
     if (invalid_slope)
         s.warnings.push_back({WarningKind::InvalidRescale,
                               "RescaleSlope 0 or invalid in at least one slice; slope 1 used"});
+    return s;
+}
 
-    // Slices: tiles of a mosaic, or one per item
-    double mosaic_dz = 0.0;
+// Slices: tiles of a mosaic, or one per item. Returns whether the stack is a mosaic (then
+// `n` may flip to the CSA normal and `mosaic_dz` is the tile spacing).
+bool collect_slices(const std::vector<Item>& items, SeriesInfo& s, Vec3 r, Vec3 c, Vec3& n,
+                    double& mosaic_dz) {
+    const FileHeader& h0 = *items.front().header;
     const bool mosaic = h0.mosaic && items.size() == 1;
     if (mosaic) {
         if (!expand_mosaic(items.front(), s, r, c, n, mosaic_dz)) {
@@ -215,13 +213,15 @@ SeriesInfo build_series(const std::vector<Item>& items) {
                                 it.fh.philips_scale_slope});
         }
     }
+    return mosaic;
+}
 
-    // Sort by position on the slice normal (never by InstanceNumber or file name)
+// Sort by position on the slice normal (never by InstanceNumber or file name); duplicate
+// positions: keep the first, report the others
+void sort_and_drop_duplicates(SeriesInfo& s, Vec3 n) {
     std::stable_sort(s.slices.begin(), s.slices.end(), [&](const SliceRef& a, const SliceRef& b) {
         return core::dot(a.position, n) < core::dot(b.position, n);
     });
-
-    // Duplicate positions: keep the first, report the others
     std::vector<SliceRef> unique;
     for (const auto& sl : s.slices) {
         if (!unique.empty() && core::norm(sl.position - unique.back().position) < 1e-3) {
@@ -234,6 +234,115 @@ SeriesInfo build_series(const std::vector<Item>& items) {
         unique.push_back(sl);
     }
     s.slices = std::move(unique);
+}
+
+// Steps along the normal that differ from the median `med` by more than 1 %: a whole multiple
+// is missing slices, anything else irregular spacing. Returns whether any step differs.
+bool warn_uneven_steps(SeriesInfo& s, const std::vector<double>& along, double med) {
+    bool irregular = false;
+    for (std::size_t k = 0; k < along.size(); ++k) {
+        if (std::abs(along[k] - med) <= 0.01 * med) continue;
+        irregular = true;
+        const double ratio = along[k] / med;
+        const auto m = static_cast<std::int64_t>(std::llround(ratio));
+        if (m >= 2 && std::abs(ratio - static_cast<double>(m)) < 0.1) {
+            s.warnings.push_back({WarningKind::MissingSlice,
+                                  std::to_string(m - 1) + " slice(s) missing: gap of " +
+                                      fmt(along[k]) + " mm after " + fmt(s.slices[k].position) +
+                                      " (median step " + fmt(med) + " mm)",
+                                  along[k], m - 1, s.slices[k].position});
+        } else {
+            s.warnings.push_back({WarningKind::IrregularSpacing,
+                                  "irregular spacing: step of " + fmt(along[k]) + " mm after " +
+                                      fmt(s.slices[k].position) + " (median " + fmt(med) + " mm)",
+                                  along[k], 0, s.slices[k].position});
+        }
+    }
+    return irregular;
+}
+
+// Every slice on the line through the first and last (the k axis of the volume): beyond half
+// a pixel (stack_from_positions' rule) the stack cannot be represented
+void check_off_axis(SeriesInfo& s, const std::array<double, 2>& ps) {
+    const Vec3 u = core::normalized(s.slices.back().position - s.slices.front().position);
+    const double tol = 0.5 * std::min(ps[0], ps[1]);
+    for (const auto& sl : s.slices) {
+        const Vec3 d = sl.position - s.slices.front().position;
+        const double off = core::norm(d - u * core::dot(d, u));
+        if (!(off > tol)) continue;
+        const std::string what = sl.file.string() + ": slice at " + fmt(sl.position) + " lies " +
+                                 fmt(off) + " mm (" + fmt(off / std::min(ps[0], ps[1]), 3) +
+                                 " pixels) off the stack's slice axis";
+        s.warnings.push_back({WarningKind::OffAxisSlice, what, off, 1, sl.position});
+        if (s.unsupported.empty())
+            s.unsupported = what + "; the stack cannot be represented as one volume";
+    }
+}
+
+// Slice step of a stack of two or more slices from positions along the normal (SPEC §2), with
+// the irregular/missing/off-axis/tilt checks
+Vec3 stack_step(SeriesInfo& s, Vec3 n, const std::array<double, 2>& ps,
+                const std::optional<double>& gantry_tilt_deg) {
+    const std::size_t count = s.slices.size();
+    std::vector<double> along, length;
+    for (std::size_t k = 0; k + 1 < count; ++k) {
+        const Vec3 d = s.slices[k + 1].position - s.slices[k].position;
+        along.push_back(core::dot(d, n));
+        length.push_back(core::norm(d));
+    }
+    const double med = core::median(along);
+    const bool irregular = warn_uneven_steps(s, along, med);
+    const Vec3 span = s.slices.back().position - s.slices.front().position;
+    Vec3 step = irregular ? core::normalized(span) * core::median(length)
+                          : span / static_cast<double>(count - 1);
+    check_off_axis(s, ps);
+    // Shear from the geometry: the last slice's drift off the first slice's normal. Stored
+    // decimals (DS, ≥ 1 decimal in practice) move each position by ≤ 0.05 mm per axis, so
+    // rounding drifts ≤ √3·0.1 ≈ 0.17 mm over any stack; below min(0.2 mm, half a pixel) it is
+    // no shear (and far below a voxel), and the stack axis is the normal itself
+    // (docs/dicom.md).
+    const double lateral = core::norm(span - core::dot(span, n) * n);
+    if (lateral <= std::min(kShearToleranceMm, 0.5 * std::min(ps[0], ps[1])))
+        step = n * (irregular ? med : core::dot(span, n) / static_cast<double>(count - 1));
+    const double cosang = std::min(1.0, std::abs(core::dot(core::normalized(step), n)));
+    const double tilt = std::acos(cosang) * 180.0 / kPi;
+    if (tilt > 0.01) {
+        std::string msg = "gantry tilt / sheared stack: slice offset is " + fmt(tilt) +
+                          " deg from the slice normal";
+        if (gantry_tilt_deg) msg += " (GantryDetectorTilt " + fmt(*gantry_tilt_deg) + ")";
+        s.warnings.push_back({WarningKind::GantryTilt, msg, tilt, 0, std::nullopt});
+    }
+    return step;
+}
+
+void warn_pixel_padding(SeriesInfo& s, const FileHeader& h0) {
+    if (!h0.pixel_padding) return;
+    s.warnings.push_back(
+        {WarningKind::PixelPadding,
+         "PixelPaddingValue " + std::to_string(*h0.pixel_padding) +
+             (h0.meta.pixel_padding_range_limit
+                  ? " with PixelPaddingRangeLimit " + fmt(*h0.meta.pixel_padding_range_limit, 10) +
+                        " present: the whole stored range is padding, "
+                        "mapped to the padding HU"
+                  : std::string(" present: padded voxels are mapped to "
+                                "the padding HU")),
+         static_cast<double>(*h0.pixel_padding), 0, std::nullopt});
+}
+
+// Sort, de-duplicate and check one stack; fills geometry and warnings.
+SeriesInfo build_series(const std::vector<Item>& items) {
+    const FileHeader& h0 = *items.front().header;
+    const auto& o = *items.front().fh.orientation;
+    const auto& ps = *items.front().fh.pixel_spacing;
+    const Vec3 r = core::normalized({o[0], o[1], o[2]});
+    Vec3 c = core::normalized({o[3], o[4], o[5]});
+    // Cosines stored with few decimals are a few 1e-6 off perpendicular: rounding, not geometry
+    if (std::abs(core::dot(r, c)) < 1e-4) c = core::normalized(c - core::dot(c, r) * r);
+    Vec3 n = core::normalized(core::cross(r, c));
+    SeriesInfo s = start_series(items);
+    double mosaic_dz = 0.0;
+    const bool mosaic = collect_slices(items, s, r, c, n, mosaic_dz);
+    sort_and_drop_duplicates(s, n);
     const std::size_t count = s.slices.size();
 
     // Spacing from positions along the normal (SPEC §2), irregular/missing/tilt checks
@@ -244,80 +353,9 @@ SeriesInfo build_series(const std::vector<Item>& items) {
                                                             fmt(core::norm(step)) +
                                                             " mm from SliceThickness (or 1 mm)"});
     } else if (count >= 2) {
-        std::vector<double> along, length;
-        for (std::size_t k = 0; k + 1 < count; ++k) {
-            const Vec3 d = s.slices[k + 1].position - s.slices[k].position;
-            along.push_back(core::dot(d, n));
-            length.push_back(core::norm(d));
-        }
-        const double med = core::median(along);
-        bool irregular = false;
-        for (std::size_t k = 0; k < along.size(); ++k) {
-            if (std::abs(along[k] - med) <= 0.01 * med) continue;
-            irregular = true;
-            const double ratio = along[k] / med;
-            const auto m = static_cast<std::int64_t>(std::llround(ratio));
-            if (m >= 2 && std::abs(ratio - static_cast<double>(m)) < 0.1) {
-                s.warnings.push_back({WarningKind::MissingSlice,
-                                      std::to_string(m - 1) + " slice(s) missing: gap of " +
-                                          fmt(along[k]) + " mm after " + fmt(s.slices[k].position) +
-                                          " (median step " + fmt(med) + " mm)",
-                                      along[k], m - 1, s.slices[k].position});
-            } else {
-                s.warnings.push_back({WarningKind::IrregularSpacing,
-                                      "irregular spacing: step of " + fmt(along[k]) + " mm after " +
-                                          fmt(s.slices[k].position) + " (median " + fmt(med) +
-                                          " mm)",
-                                      along[k], 0, s.slices[k].position});
-            }
-        }
-        const Vec3 span = s.slices.back().position - s.slices.front().position;
-        step = irregular ? core::normalized(span) * core::median(length)
-                         : span / static_cast<double>(count - 1);
-        // Every slice on the line through the first and last (the k axis of the volume):
-        // beyond half a pixel (stack_from_positions' rule) the stack cannot be represented
-        const Vec3 u = core::normalized(span);
-        const double tol = 0.5 * std::min(ps[0], ps[1]);
-        for (const auto& sl : s.slices) {
-            const Vec3 d = sl.position - s.slices.front().position;
-            const double off = core::norm(d - u * core::dot(d, u));
-            if (!(off > tol)) continue;
-            const std::string what = sl.file.string() + ": slice at " + fmt(sl.position) +
-                                     " lies " + fmt(off) + " mm (" +
-                                     fmt(off / std::min(ps[0], ps[1]), 3) +
-                                     " pixels) off the stack's slice axis";
-            s.warnings.push_back({WarningKind::OffAxisSlice, what, off, 1, sl.position});
-            if (s.unsupported.empty())
-                s.unsupported = what + "; the stack cannot be represented as one volume";
-        }
-        // Shear from the geometry: the last slice's drift off the first slice's normal. Stored
-        // decimals (DS, ≥ 1 decimal in practice) move each position by ≤ 0.05 mm per axis, so
-        // rounding drifts ≤ √3·0.1 ≈ 0.17 mm over any stack; below min(0.2 mm, half a pixel) it is
-        // no shear (and far below a voxel), and the stack axis is the normal itself
-        // (docs/dicom.md).
-        const double lateral = core::norm(span - core::dot(span, n) * n);
-        if (lateral <= std::min(kShearToleranceMm, 0.5 * std::min(ps[0], ps[1])))
-            step = n * (irregular ? med : core::dot(span, n) / static_cast<double>(count - 1));
-        const double cosang = std::min(1.0, std::abs(core::dot(core::normalized(step), n)));
-        const double tilt = std::acos(cosang) * 180.0 / kPi;
-        if (tilt > 0.01) {
-            std::string msg = "gantry tilt / sheared stack: slice offset is " + fmt(tilt) +
-                              " deg from the slice normal";
-            if (h0.gantry_tilt_deg) msg += " (GantryDetectorTilt " + fmt(*h0.gantry_tilt_deg) + ")";
-            s.warnings.push_back({WarningKind::GantryTilt, msg, tilt, 0, std::nullopt});
-        }
+        step = stack_step(s, n, ps, h0.gantry_tilt_deg);
     }
-    if (h0.pixel_padding)
-        s.warnings.push_back({WarningKind::PixelPadding,
-                              "PixelPaddingValue " + std::to_string(*h0.pixel_padding) +
-                                  (h0.meta.pixel_padding_range_limit
-                                       ? " with PixelPaddingRangeLimit " +
-                                             fmt(*h0.meta.pixel_padding_range_limit, 10) +
-                                             " present: the whole stored range is padding, "
-                                             "mapped to the padding HU"
-                                       : std::string(" present: padded voxels are mapped to "
-                                                     "the padding HU")),
-                              static_cast<double>(*h0.pixel_padding), 0, std::nullopt});
+    warn_pixel_padding(s, h0);
 
     // Geometry: i along a row (row cosine), j down a column, k the slice offset
     core::Geometry& g = s.geometry;
