@@ -128,6 +128,157 @@ const char* to_string(TransferSyntax t) noexcept {
     return "?";
 }
 
+namespace {
+
+// The acquisition's effects after the geometry: slice offsets, missing and duplicate slices,
+// file order, noise, thickness, partial volume, padding (`n` slices)
+void read_acquisition(const Node& a, Acquisition& acq, std::int64_t n) {
+    acq.slice_offsets_mm = a.numbers("slice_offsets_mm", 0);
+    if (!acq.slice_offsets_mm.empty()) {
+        if (static_cast<std::int64_t>(acq.slice_offsets_mm.size()) != n ||
+            acq.slice_offsets_mm.front() != 0.0)
+            a.fail("\"acquisition.slice_offsets_mm\" must hold one offset per slice, from 0");
+        for (std::size_t k = 1; k < acq.slice_offsets_mm.size(); ++k)
+            if (!(acq.slice_offsets_mm[k] > acq.slice_offsets_mm[k - 1]))
+                a.fail("\"acquisition.slice_offsets_mm\" must increase strictly");
+    }
+    acq.missing_slices = indices(a, "missing_slices", n);
+    acq.duplicate_slices = indices(a, "duplicate_slices", n);
+    if (static_cast<std::int64_t>(acq.missing_slices.size()) >= n)
+        a.fail("\"acquisition.missing_slices\" leaves no slice");
+    const std::string order = a.string("file_order", "natural");
+    if (order == "natural")
+        acq.order = FileOrder::Natural;
+    else if (order == "reversed")
+        acq.order = FileOrder::Reversed;
+    else if (order == "shuffled")
+        acq.order = FileOrder::Shuffled;
+    else
+        a.fail("\"acquisition.file_order\" must be natural, reversed or shuffled");
+    acq.noise_sd_hu = a.number("noise_sd_hu", 0.0);
+    acq.slice_thickness_mm = a.number("slice_thickness_mm", 0.0);
+    acq.partial_volume_points = static_cast<int>(a.integer("partial_volume_points", 0));
+    if (acq.noise_sd_hu < 0.0 || acq.slice_thickness_mm < 0.0)
+        a.fail("\"acquisition\" noise and thickness must not be negative");
+    if (acq.partial_volume_points < 0 || acq.partial_volume_points > 8)
+        a.fail("\"acquisition.partial_volume_points\" must lie in 0..8");
+    if (a.has("padding")) {
+        const Node p = a.child("padding");
+        p.allow({"fov_mm", "value"});
+        acq.padding_fov_mm = p.number("fov_mm", 0.0);
+        acq.padding_value = p.number("value", acq.padding_value);
+        if (!(acq.padding_fov_mm > 0.0)) p.fail("\"acquisition.padding.fov_mm\" must be > 0");
+    }
+}
+
+// Dates are written as DA (YYYYMMDD, PS3.5 6.2): refuse what dciodvfy would (issue 18)
+void check_date(const Node& node, const char* key, const std::string& v) {
+    if (v.empty()) return;
+    bool ok = v.size() == 8 && v.find_first_not_of("0123456789") == std::string::npos;
+    if (ok) {
+        const int y = std::stoi(v.substr(0, 4)), m = std::stoi(v.substr(4, 2)),
+                  d = std::stoi(v.substr(6, 2));
+        static const int days[] = {31, 29, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+        const bool leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
+        ok = m >= 1 && m <= 12 && d >= 1 && d <= days[m - 1] && (m != 2 || d <= 28 || leap);
+    }
+    if (!ok)
+        node.fail(std::string("\"") + key + "\" \"" + v +
+                  "\" is not a valid date (YYYYMMDD, e.g. 20240131)");
+}
+
+// Identity: patient, study (dates checked), series number and description
+void read_identity(const Node& root, Scene& scene) {
+    const std::string upper = scene.anatomy == Anatomy::Head ? "HEAD" : "HEART";
+    Identity& id = scene.identity;
+    id.patient_name = "PHANTOM^" + upper;
+    id.patient_id = "PC-" + upper;
+    id.series_description = scene.name;
+    if (root.has("patient")) {
+        const Node p = root.child("patient");
+        p.allow({"name", "id", "birth_date", "sex"});
+        id.patient_name = p.string("name", id.patient_name);
+        id.patient_id = p.string("id", id.patient_id);
+        id.birth_date = p.string("birth_date", id.birth_date);
+        id.sex = p.string("sex", id.sex);
+    }
+    if (root.has("study")) {
+        const Node s = root.child("study");
+        s.allow({"date", "time", "accession", "institution", "description", "id"});
+        id.study_date = s.string("date", id.study_date);
+        id.study_time = s.string("time", id.study_time);
+        id.accession = s.string("accession", id.accession);
+        id.institution = s.string("institution", id.institution);
+        id.study_description = s.string("description", id.study_description);
+        id.study_id = s.string("id", id.study_id);
+    }
+    if (root.has("patient")) check_date(root.child("patient"), "patient.birth_date", id.birth_date);
+    if (root.has("study")) check_date(root.child("study"), "study.date", id.study_date);
+    if (root.has("series")) {
+        const Node s = root.child("series");
+        s.allow({"number", "description"});
+        id.series_number = static_cast<int>(s.integer("number", 1));
+        id.series_description = s.string("description", id.series_description);
+        if (id.series_number < 1 || id.series_number > 9000)
+            s.fail("\"series.number\" must lie in 1..9000");
+    }
+}
+
+// Storage: signedness, bits, rescale, transfer syntax, window
+void read_storage(const Node& root, Storage& st, Anatomy anatomy) {
+    if (anatomy == Anatomy::Head) st.window_width = 80.0;
+    if (root.has("storage")) {
+        const Node s = root.child("storage");
+        s.allow({"signed", "bits_stored", "rescale_slope", "rescale_intercept", "transfer_syntax",
+                 "window"});
+        st.is_signed = s.boolean("signed", st.is_signed);
+        st.bits_stored = static_cast<int>(s.integer("bits_stored", st.bits_stored));
+        st.slope = s.number("rescale_slope", st.slope);
+        st.intercept = s.number("rescale_intercept", st.intercept);
+        const std::string ts = s.string("transfer_syntax", to_string(st.syntax));
+        const auto syntax = parse_syntax(ts);
+        if (!syntax) s.fail("\"storage.transfer_syntax\": unknown transfer syntax \"" + ts + "\"");
+        st.syntax = *syntax;
+        if (s.has("window")) {
+            const std::vector<double> w = s.numbers("window", 2);
+            st.window_center = w[0];
+            st.window_width = w[1];
+            if (!(st.window_width >= 1.0)) s.fail("\"storage.window\" width must be >= 1");
+        }
+        if (st.bits_stored != 12 && st.bits_stored != 16)
+            s.fail("\"storage.bits_stored\" must be 12 or 16");
+        if (!(st.slope > 0.0)) s.fail("\"storage.rescale_slope\" must be positive");
+    }
+}
+
+// The padding value must be a stored value of the storage's type
+void check_padding_value(const Node& root, const Acquisition& acq, const Storage& st) {
+    if (!(acq.padding_fov_mm > 0.0)) return;
+    const double lo = st.is_signed ? -std::ldexp(1.0, st.bits_stored - 1) : 0.0;
+    const double hi = st.is_signed ? std::ldexp(1.0, st.bits_stored - 1) - 1.0
+                                   : std::ldexp(1.0, st.bits_stored) - 1.0;
+    if (acq.padding_value != std::floor(acq.padding_value) || acq.padding_value < lo ||
+        acq.padding_value > hi)
+        root.fail("\"acquisition.padding.value\" must be a stored value in [" +
+                  std::to_string(std::int64_t(lo)) + ", " + std::to_string(std::int64_t(hi)) + "]");
+}
+
+// Default first position: the grid is centred on the LPS origin (phantom centre).
+void centre_on_origin(Scene& scene) {
+    const core::Geometry& geo = scene.geometry;
+    const Acquisition& acq = scene.acquisition;
+    const std::int64_t n = geo.extent[2];
+    const double stack_len =
+        acq.slice_offsets_mm.empty() ? geo.spacing[2] * double(n - 1) : acq.slice_offsets_mm.back();
+    const core::Vec3 half =
+        0.5 * (geo.direction.column(0) * (geo.spacing[0] * double(geo.extent[0] - 1)) +
+               geo.direction.column(1) * (geo.spacing[1] * double(geo.extent[1] - 1)) +
+               geo.direction.column(2) * stack_len);
+    scene.geometry.origin = -half;
+}
+
+}  // namespace
+
 Scene parse_scene(std::string_view json_text, const std::string& what, std::string name) {
     json j;
     try {
@@ -166,132 +317,13 @@ Scene parse_scene(std::string_view json_text, const std::string& what, std::stri
     if (!root.has("geometry")) root.fail("missing \"geometry\"");
     read_geometry(root.child("geometry"), scene, acq.tilt_deg);
     const core::Geometry& geo = scene.geometry;
-    const std::int64_t n = geo.extent[2];
-
-    if (acq_node) {
-        const Node& a = *acq_node;
-        acq.slice_offsets_mm = a.numbers("slice_offsets_mm", 0);
-        if (!acq.slice_offsets_mm.empty()) {
-            if (static_cast<std::int64_t>(acq.slice_offsets_mm.size()) != n ||
-                acq.slice_offsets_mm.front() != 0.0)
-                a.fail("\"acquisition.slice_offsets_mm\" must hold one offset per slice, from 0");
-            for (std::size_t k = 1; k < acq.slice_offsets_mm.size(); ++k)
-                if (!(acq.slice_offsets_mm[k] > acq.slice_offsets_mm[k - 1]))
-                    a.fail("\"acquisition.slice_offsets_mm\" must increase strictly");
-        }
-        acq.missing_slices = indices(a, "missing_slices", n);
-        acq.duplicate_slices = indices(a, "duplicate_slices", n);
-        if (static_cast<std::int64_t>(acq.missing_slices.size()) >= n)
-            a.fail("\"acquisition.missing_slices\" leaves no slice");
-        const std::string order = a.string("file_order", "natural");
-        if (order == "natural")
-            acq.order = FileOrder::Natural;
-        else if (order == "reversed")
-            acq.order = FileOrder::Reversed;
-        else if (order == "shuffled")
-            acq.order = FileOrder::Shuffled;
-        else
-            a.fail("\"acquisition.file_order\" must be natural, reversed or shuffled");
-        acq.noise_sd_hu = a.number("noise_sd_hu", 0.0);
-        acq.slice_thickness_mm = a.number("slice_thickness_mm", 0.0);
-        acq.partial_volume_points = static_cast<int>(a.integer("partial_volume_points", 0));
-        if (acq.noise_sd_hu < 0.0 || acq.slice_thickness_mm < 0.0)
-            a.fail("\"acquisition\" noise and thickness must not be negative");
-        if (acq.partial_volume_points < 0 || acq.partial_volume_points > 8)
-            a.fail("\"acquisition.partial_volume_points\" must lie in 0..8");
-        if (a.has("padding")) {
-            const Node p = a.child("padding");
-            p.allow({"fov_mm", "value"});
-            acq.padding_fov_mm = p.number("fov_mm", 0.0);
-            acq.padding_value = p.number("value", acq.padding_value);
-            if (!(acq.padding_fov_mm > 0.0)) p.fail("\"acquisition.padding.fov_mm\" must be > 0");
-        }
-    }
+    if (acq_node) read_acquisition(*acq_node, acq, geo.extent[2]);
     if (acq.slice_thickness_mm == 0.0) acq.slice_thickness_mm = geo.spacing[2];
 
     // Identity, storage, extras
-    const std::string upper = scene.anatomy == Anatomy::Head ? "HEAD" : "HEART";
-    Identity& id = scene.identity;
-    id.patient_name = "PHANTOM^" + upper;
-    id.patient_id = "PC-" + upper;
-    id.series_description = scene.name;
-    if (root.has("patient")) {
-        const Node p = root.child("patient");
-        p.allow({"name", "id", "birth_date", "sex"});
-        id.patient_name = p.string("name", id.patient_name);
-        id.patient_id = p.string("id", id.patient_id);
-        id.birth_date = p.string("birth_date", id.birth_date);
-        id.sex = p.string("sex", id.sex);
-    }
-    if (root.has("study")) {
-        const Node s = root.child("study");
-        s.allow({"date", "time", "accession", "institution", "description", "id"});
-        id.study_date = s.string("date", id.study_date);
-        id.study_time = s.string("time", id.study_time);
-        id.accession = s.string("accession", id.accession);
-        id.institution = s.string("institution", id.institution);
-        id.study_description = s.string("description", id.study_description);
-        id.study_id = s.string("id", id.study_id);
-    }
-    // Dates are written as DA (YYYYMMDD, PS3.5 6.2): refuse what dciodvfy would (issue 18)
-    auto check_date = [&](const Node& node, const char* key, const std::string& v) {
-        if (v.empty()) return;
-        bool ok = v.size() == 8 && v.find_first_not_of("0123456789") == std::string::npos;
-        if (ok) {
-            const int y = std::stoi(v.substr(0, 4)), m = std::stoi(v.substr(4, 2)),
-                      d = std::stoi(v.substr(6, 2));
-            static const int days[] = {31, 29, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
-            const bool leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
-            ok = m >= 1 && m <= 12 && d >= 1 && d <= days[m - 1] && (m != 2 || d <= 28 || leap);
-        }
-        if (!ok)
-            node.fail(std::string("\"") + key + "\" \"" + v +
-                      "\" is not a valid date (YYYYMMDD, e.g. 20240131)");
-    };
-    if (root.has("patient")) check_date(root.child("patient"), "patient.birth_date", id.birth_date);
-    if (root.has("study")) check_date(root.child("study"), "study.date", id.study_date);
-    if (root.has("series")) {
-        const Node s = root.child("series");
-        s.allow({"number", "description"});
-        id.series_number = static_cast<int>(s.integer("number", 1));
-        id.series_description = s.string("description", id.series_description);
-        if (id.series_number < 1 || id.series_number > 9000)
-            s.fail("\"series.number\" must lie in 1..9000");
-    }
-    Storage& st = scene.storage;
-    if (scene.anatomy == Anatomy::Head) st.window_width = 80.0;
-    if (root.has("storage")) {
-        const Node s = root.child("storage");
-        s.allow({"signed", "bits_stored", "rescale_slope", "rescale_intercept", "transfer_syntax",
-                 "window"});
-        st.is_signed = s.boolean("signed", st.is_signed);
-        st.bits_stored = static_cast<int>(s.integer("bits_stored", st.bits_stored));
-        st.slope = s.number("rescale_slope", st.slope);
-        st.intercept = s.number("rescale_intercept", st.intercept);
-        const std::string ts = s.string("transfer_syntax", to_string(st.syntax));
-        const auto syntax = parse_syntax(ts);
-        if (!syntax) s.fail("\"storage.transfer_syntax\": unknown transfer syntax \"" + ts + "\"");
-        st.syntax = *syntax;
-        if (s.has("window")) {
-            const std::vector<double> w = s.numbers("window", 2);
-            st.window_center = w[0];
-            st.window_width = w[1];
-            if (!(st.window_width >= 1.0)) s.fail("\"storage.window\" width must be >= 1");
-        }
-        if (st.bits_stored != 12 && st.bits_stored != 16)
-            s.fail("\"storage.bits_stored\" must be 12 or 16");
-        if (!(st.slope > 0.0)) s.fail("\"storage.rescale_slope\" must be positive");
-    }
-    if (acq.padding_fov_mm > 0.0) {
-        const double lo = st.is_signed ? -std::ldexp(1.0, st.bits_stored - 1) : 0.0;
-        const double hi = st.is_signed ? std::ldexp(1.0, st.bits_stored - 1) - 1.0
-                                       : std::ldexp(1.0, st.bits_stored) - 1.0;
-        if (acq.padding_value != std::floor(acq.padding_value) || acq.padding_value < lo ||
-            acq.padding_value > hi)
-            root.fail("\"acquisition.padding.value\" must be a stored value in [" +
-                      std::to_string(std::int64_t(lo)) + ", " + std::to_string(std::int64_t(hi)) +
-                      "]");
-    }
+    read_identity(root, scene);
+    read_storage(root, scene.storage, scene.anatomy);
+    check_padding_value(root, acq, scene.storage);
     if (root.has("extras")) {
         const Node e = root.child("extras");
         e.allow({"localizer", "second_series", "structured_report"});
@@ -300,16 +332,7 @@ Scene parse_scene(std::string_view json_text, const std::string& what, std::stri
         scene.extras.structured_report = e.boolean("structured_report", false);
     }
 
-    // Default first position: the grid is centred on the LPS origin (phantom centre).
-    if (!root.child("geometry").has("first_position")) {
-        const double stack_len = acq.slice_offsets_mm.empty() ? geo.spacing[2] * double(n - 1)
-                                                              : acq.slice_offsets_mm.back();
-        const core::Vec3 half =
-            0.5 * (geo.direction.column(0) * (geo.spacing[0] * double(geo.extent[0] - 1)) +
-                   geo.direction.column(1) * (geo.spacing[1] * double(geo.extent[1] - 1)) +
-                   geo.direction.column(2) * stack_len);
-        scene.geometry.origin = -half;
-    }
+    if (!root.child("geometry").has("first_position")) centre_on_origin(scene);
     scene.canonical_json = scene.name + "\n" + j.dump();
     return scene;
 }
