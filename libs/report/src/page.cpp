@@ -166,21 +166,22 @@ window.addEventListener('load', function () {
 });
 </script>)";
 
-}  // namespace
+constexpr const char* kNotice =
+    "<p class=\"notice\">Research use only — not for diagnosis. Images are reformatted and "
+    "rendered by research software and must not be used for clinical decisions.</p>";
 
-std::string build_html(const ReportData& d) {
-    std::ostringstream h;
-    const string notice =
-        "<p class=\"notice\">Research use only — not for diagnosis. Images are reformatted and "
-        "rendered by research software and must not be used for clinical decisions.</p>";
+// <head> with the content security policy, the style and the script; the title and the notice
+void page_head(std::ostream& h, const ReportData& d) {
     h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
       << "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; img-src "
          "data:; style-src 'unsafe-inline'; script-src 'unsafe-inline'\">"
       << "<title>planecast study report " << esc(d.key) << "</title><style>" << kStyle << "</style>"
       << kScript << "</head><body>\n";
-    h << "<h1>planecast study report — study " << esc(d.key) << "</h1>" << notice;
+    h << "<h1>planecast study report — study " << esc(d.key) << "</h1>" << kNotice;
+}
 
-    // Study summary under the pseudonymous key
+// Study summary under the pseudonymous key; the PHI paragraph only with --show-phi
+void study_summary(std::ostream& h, const ReportData& d) {
     h << "<h2>Study summary</h2><table>"
       << "<tr><th>pseudonymous study key</th><td>" << esc(d.key)
       << " <span class=\"detail\">(hash of the StudyInstanceUID; no patient attribute)</span>"
@@ -216,8 +217,10 @@ std::string build_html(const ReportData& d) {
     if (!d.failure.empty())
         h << "<div class=\"failure\"><b>No images could be produced.</b> " << esc(d.failure)
           << "</div>";
+}
 
-    // Series table
+// Series table and what the scan left out
+void series_table(std::ostream& h, const ReportData& d) {
     h << "<h2>Series</h2>";
     if (d.series.empty()) {
         h << "<p>No image series found.</p>";
@@ -256,128 +259,142 @@ std::string build_html(const ReportData& d) {
             h << "<li>" << esc(s.file.string()) << ": " << esc(s.reason) << "</li>";
         h << "</ul>";
     }
+}
 
-    // Acquisition geometry and every warning
-    if (d.chosen) {
-        const auto& s = d.series[*d.chosen];
-        h << "<h2>Acquisition geometry and warnings</h2><table>";
-        h << "<tr><th colspan=\"2\">acquired stack (" << esc(s.orientation) << ")</th></tr>"
-          << geometry_rows(d.input_geometry ? *d.input_geometry : s.geometry);
-        if (d.resampled) {
-            const auto& t = d.resample;
-            h << "<tr><th>slice normal (LPS)</th><td>" << vec(t.slice_normal) << "</td></tr>"
-              << "<tr><th>tilt of the stack axis</th><td>" << num(t.tilt_deg, 3)
-              << "°</td></tr><tr><th>median slice spacing</th><td>"
-              << num(t.median_slice_spacing_mm) << " mm" << (t.irregular ? " (irregular)" : "")
-              << "</td></tr><tr><th colspan=\"2\">resampled grid (" << esc(t.engine) << ", "
-              << volume::to_string(t.interpolator) << ", orientation "
-              << volume::to_string(t.orientation) << ", outside " << num(t.pad_hu)
-              << (d.unit.empty() ? string() : " " + d.unit) << ")</th></tr>"
-              << geometry_rows(t.output);
-            if (t.gaps.size() == 1)
-                for (const auto& g : t.gaps)
-                    h << "<tr><th>gap</th><td>between slices " << g.after_slice << " and "
-                      << g.next_slice << ": " << num(g.gap_mm) << " mm (median " << num(g.median_mm)
-                      << " mm)</td></tr>";
-            if (t.gaps.size() > 1) {  // one row for all of them (issue 13)
-                const auto [lo, hi] = std::minmax_element(
-                    t.gaps.begin(), t.gaps.end(),
-                    [](const auto& a, const auto& b) { return a.gap_mm < b.gap_mm; });
-                h << "<tr><th>gaps</th><td>" << t.gaps.size() << " gaps of " << num(lo->gap_mm)
-                  << (hi->gap_mm != lo->gap_mm ? " to " + num(hi->gap_mm) : string())
-                  << " mm between slices " << t.gaps.front().after_slice << " and "
-                  << t.gaps.back().next_slice << " (median " << num(t.gaps.front().median_mm)
-                  << " mm)</td></tr>";
-            }
+// The resampled grid's rows; the gaps as one row (one row for many, issue 13)
+void resampled_rows(std::ostream& h, const volume::ResampleTransform& t, const string& unit) {
+    h << "<tr><th>slice normal (LPS)</th><td>" << vec(t.slice_normal) << "</td></tr>"
+      << "<tr><th>tilt of the stack axis</th><td>" << num(t.tilt_deg, 3)
+      << "°</td></tr><tr><th>median slice spacing</th><td>" << num(t.median_slice_spacing_mm)
+      << " mm" << (t.irregular ? " (irregular)" : "")
+      << "</td></tr><tr><th colspan=\"2\">resampled grid (" << esc(t.engine) << ", "
+      << volume::to_string(t.interpolator) << ", orientation " << volume::to_string(t.orientation)
+      << ", outside " << num(t.pad_hu) << (unit.empty() ? string() : " " + unit) << ")</th></tr>"
+      << geometry_rows(t.output);
+    if (t.gaps.size() == 1)
+        for (const auto& g : t.gaps)
+            h << "<tr><th>gap</th><td>between slices " << g.after_slice << " and " << g.next_slice
+              << ": " << num(g.gap_mm) << " mm (median " << num(g.median_mm) << " mm)</td></tr>";
+    if (t.gaps.size() > 1) {  // one row for all of them (issue 13)
+        const auto [lo, hi] =
+            std::minmax_element(t.gaps.begin(), t.gaps.end(),
+                                [](const auto& a, const auto& b) { return a.gap_mm < b.gap_mm; });
+        h << "<tr><th>gaps</th><td>" << t.gaps.size() << " gaps of " << num(lo->gap_mm)
+          << (hi->gap_mm != lo->gap_mm ? " to " + num(hi->gap_mm) : string())
+          << " mm between slices " << t.gaps.front().after_slice << " and "
+          << t.gaps.back().next_slice << " (median " << num(t.gaps.front().median_mm)
+          << " mm)</td></tr>";
+    }
+}
+
+// Scan, import and resampling warnings: import's not already in the series', grouped by kind
+void warnings_section(std::ostream& h, const dicom::SeriesInfo& s, const ReportData& d) {
+    std::vector<dicom::Warning> all = s.warnings;
+    for (const auto& w : d.import_warnings) {
+        const bool dup = std::any_of(all.begin(), all.end(), [&](const dicom::Warning& x) {
+            return x.kind == w.kind && x.message == w.message;
+        });
+        if (!dup) all.push_back(w);
+    }
+    if (all.empty() && d.resample_warnings.empty()) {
+        h << "<p>No warnings: regular spacing, no tilt, no missing or duplicate slices.</p>";
+    } else {
+        h << "<ul>" << warning_list(all, d);
+        for (const auto& w : volume::warning_lines(d.resample_warnings, d.resample.gaps))
+            h << "<li><b>resampling</b>: " << esc(w) << "</li>";
+        h << "</ul>";
+    }
+}
+
+// Acquisition geometry and every warning of the reported series
+void geometry_section(std::ostream& h, const ReportData& d) {
+    if (!d.chosen) return;
+    const auto& s = d.series[*d.chosen];
+    h << "<h2>Acquisition geometry and warnings</h2><table>";
+    h << "<tr><th colspan=\"2\">acquired stack (" << esc(s.orientation) << ")</th></tr>"
+      << geometry_rows(d.input_geometry ? *d.input_geometry : s.geometry);
+    if (d.resampled) resampled_rows(h, d.resample, d.unit);
+    h << "</table>";
+    warnings_section(h, s, d);
+}
+
+// Window montages, three to a row, after the preset table
+void montage_section(std::ostream& h, const ReportData& d) {
+    if (d.montages.empty()) return;
+    h << "<h2>Window montages</h2><p>Radiological convention (axial seen from the feet, "
+         "patient left on image right). Presets:</p><table><tr><th>preset</th><th>W</th>"
+         "<th>L</th><th>source</th></tr>";
+    for (const auto& w : d.window_rows)
+        h << "<tr><td>" << esc(w.name) << "</td><td>" << num(w.width) << "</td><td>" << num(w.level)
+          << "</td><td>" << esc(w.source) << "</td></tr>";
+    h << "</table>";
+    for (std::size_t i = 0; i < d.montages.size(); i += 3) {
+        h << "<div class=\"row\">";
+        for (std::size_t j = i; j < std::min(i + 3, d.montages.size()); ++j)
+            h << figure(d.montages[j]);
+        h << "</div>";
+    }
+}
+
+// Volume renders and their difference
+void render_section(std::ostream& h, const ReportData& d) {
+    if (d.renders.empty()) return;
+    h << "<h2>Volume renders: trilinear and plane samplers</h2><div class=\"row\">";
+    for (const auto& f : d.renders) h << figure(f);
+    h << "</div><table><tr><th>sampler</th><th>ray-casting time (s)</th></tr>";
+    for (const auto& [name, s] : d.render_seconds)
+        h << "<tr><td>" << esc(name) << "</td><td>" << num(s) << "</td></tr>";
+    h << "</table>";
+    if (d.render_error)
+        h << "<p>Plane against trilinear (same step): RMSE " << num(d.render_error->rmse)
+          << ", PSNR " << num(d.render_error->psnr_db) << " dB, max |Δ| "
+          << num(d.render_error->max_abs) << ", SSIM " << num(d.render_error->ssim_luma) << ".</p>";
+}
+
+// Equal-error speed-up tables of a sweep
+void speedup_tables(std::ostream& h, const bench::SweepResult& b) {
+    for (const auto& t : b.speedup) {
+        if (t.rows.empty()) continue;
+        h << "<p>Equal-error speed-up (RMSE against the " << esc(t.against) << ", "
+          << (t.classification ? render::to_string(*t.classification)
+                               : "best configuration of any classification")
+          << "):</p><table><tr><th>RMSE</th><th>trilinear (s)</th><th>plane (s)</th>"
+             "<th>speed-up</th></tr>";
+        for (std::size_t i = 0; i < t.rows.size(); ++i) {
+            const auto& r = t.rows[i];
+            if (i > 0 && r.trilinear.seconds == t.rows[i - 1].trilinear.seconds &&
+                r.plane.seconds == t.rows[i - 1].plane.seconds)
+                continue;  // same two measured points as the row above
+            h << "<tr><td>" << num(r.error) << "</td><td>" << num(r.trilinear.seconds)
+              << "</td><td>" << num(r.plane.seconds) << "</td><td>" << num(r.speedup, 3)
+              << "×</td></tr>";
         }
         h << "</table>";
-        std::vector<dicom::Warning> all = s.warnings;
-        for (const auto& w : d.import_warnings) {
-            const bool dup = std::any_of(all.begin(), all.end(), [&](const dicom::Warning& x) {
-                return x.kind == w.kind && x.message == w.message;
-            });
-            if (!dup) all.push_back(w);
-        }
-        if (all.empty() && d.resample_warnings.empty()) {
-            h << "<p>No warnings: regular spacing, no tilt, no missing or duplicate slices.</p>";
-        } else {
-            h << "<ul>" << warning_list(all, d);
-            for (const auto& w : volume::warning_lines(d.resample_warnings, d.resample.gaps))
-                h << "<li><b>resampling</b>: " << esc(w) << "</li>";
-            h << "</ul>";
-        }
     }
+}
 
-    // Window montages
-    if (!d.montages.empty()) {
-        h << "<h2>Window montages</h2><p>Radiological convention (axial seen from the feet, "
-             "patient left on image right). Presets:</p><table><tr><th>preset</th><th>W</th>"
-             "<th>L</th><th>source</th></tr>";
-        for (const auto& w : d.window_rows)
-            h << "<tr><td>" << esc(w.name) << "</td><td>" << num(w.width) << "</td><td>"
-              << num(w.level) << "</td><td>" << esc(w.source) << "</td></tr>";
-        h << "</table>";
-        for (std::size_t i = 0; i < d.montages.size(); i += 3) {
-            h << "<div class=\"row\">";
-            for (std::size_t j = i; j < std::min(i + 3, d.montages.size()); ++j)
-                h << figure(d.montages[j]);
-            h << "</div>";
-        }
-    }
+// Accuracy against time (planecast-bench)
+void bench_section(std::ostream& h, const ReportData& d) {
+    if (!d.bench) return;
+    const auto& b = *d.bench;
+    h << "<h2>Accuracy against time</h2><p>planecast-bench sweep on " << b.width << " × "
+      << b.height << " pixels; reference: trilinear at " << num(b.reference.step_mm)
+      << " mm (its check at " << num(b.reference.check_step_mm) << " mm: PSNR "
+      << num(b.reference.check.psnr_db) << " dB). Errors in linear RGB.</p>";
+    if (d.bench_plot) h << "<div class=\"row\">" << figure(*d.bench_plot, true) << "</div>";
+    h << "<table><tr><th>configuration</th><th>step (mm)</th><th>median time (s)</th>"
+         "<th>samples/s</th><th>RMSE</th><th>PSNR (dB)</th><th>max |Δ|</th><th>SSIM</th></tr>";
+    for (const auto& p : b.points)
+        h << "<tr><td>" << esc(p.curve_label()) << "</td><td>" << esc(p.step_label()) << "</td><td>"
+          << num(p.seconds.median) << "</td><td>" << num(p.samples_per_second, 3) << "</td><td>"
+          << num(p.error.rmse) << "</td><td>" << num(p.error.psnr_db) << "</td><td>"
+          << num(p.error.max_abs) << "</td><td>" << num(p.error.ssim_luma) << "</td></tr>";
+    h << "</table>";
+    speedup_tables(h, b);
+}
 
-    // Volume renders and their difference
-    if (!d.renders.empty()) {
-        h << "<h2>Volume renders: trilinear and plane samplers</h2><div class=\"row\">";
-        for (const auto& f : d.renders) h << figure(f);
-        h << "</div><table><tr><th>sampler</th><th>ray-casting time (s)</th></tr>";
-        for (const auto& [name, s] : d.render_seconds)
-            h << "<tr><td>" << esc(name) << "</td><td>" << num(s) << "</td></tr>";
-        h << "</table>";
-        if (d.render_error)
-            h << "<p>Plane against trilinear (same step): RMSE " << num(d.render_error->rmse)
-              << ", PSNR " << num(d.render_error->psnr_db) << " dB, max |Δ| "
-              << num(d.render_error->max_abs) << ", SSIM " << num(d.render_error->ssim_luma)
-              << ".</p>";
-    }
-
-    // Accuracy against time (planecast-bench)
-    if (d.bench) {
-        const auto& b = *d.bench;
-        h << "<h2>Accuracy against time</h2><p>planecast-bench sweep on " << b.width << " × "
-          << b.height << " pixels; reference: trilinear at " << num(b.reference.step_mm)
-          << " mm (its check at " << num(b.reference.check_step_mm) << " mm: PSNR "
-          << num(b.reference.check.psnr_db) << " dB). Errors in linear RGB.</p>";
-        if (d.bench_plot) h << "<div class=\"row\">" << figure(*d.bench_plot, true) << "</div>";
-        h << "<table><tr><th>configuration</th><th>step (mm)</th><th>median time (s)</th>"
-             "<th>samples/s</th><th>RMSE</th><th>PSNR (dB)</th><th>max |Δ|</th><th>SSIM</th></tr>";
-        for (const auto& p : b.points)
-            h << "<tr><td>" << esc(p.curve_label()) << "</td><td>" << esc(p.step_label())
-              << "</td><td>" << num(p.seconds.median) << "</td><td>" << num(p.samples_per_second, 3)
-              << "</td><td>" << num(p.error.rmse) << "</td><td>" << num(p.error.psnr_db)
-              << "</td><td>" << num(p.error.max_abs) << "</td><td>" << num(p.error.ssim_luma)
-              << "</td></tr>";
-        h << "</table>";
-        for (const auto& t : b.speedup) {
-            if (t.rows.empty()) continue;
-            h << "<p>Equal-error speed-up (RMSE against the " << esc(t.against) << ", "
-              << (t.classification ? render::to_string(*t.classification)
-                                   : "best configuration of any classification")
-              << "):</p><table><tr><th>RMSE</th><th>trilinear (s)</th><th>plane (s)</th>"
-                 "<th>speed-up</th></tr>";
-            for (std::size_t i = 0; i < t.rows.size(); ++i) {
-                const auto& r = t.rows[i];
-                if (i > 0 && r.trilinear.seconds == t.rows[i - 1].trilinear.seconds &&
-                    r.plane.seconds == t.rows[i - 1].plane.seconds)
-                    continue;  // same two measured points as the row above
-                h << "<tr><td>" << num(r.error) << "</td><td>" << num(r.trilinear.seconds)
-                  << "</td><td>" << num(r.plane.seconds) << "</td><td>" << num(r.speedup, 3)
-                  << "×</td></tr>";
-            }
-            h << "</table>";
-        }
-    }
-
-    // Timings, versions, scenes
+// Timings, versions, scenes
+void closing_sections(std::ostream& h, const ReportData& d) {
     h << "<h2>Timings</h2><table><tr><th>stage</th><th>seconds</th></tr>";
     for (const auto& [stage, s] : d.timings)
         h << "<tr><td>" << esc(stage) << "</td><td>" << num(s) << "</td></tr>";
@@ -397,7 +414,21 @@ std::string build_html(const ReportData& d) {
         for (const auto& [file, text] : d.scenes)
             h << "<p><b>" << esc(file) << "</b></p><pre>" << esc(text) << "</pre>";
     }
-    h << notice << "</body></html>\n";
+}
+
+}  // namespace
+
+std::string build_html(const ReportData& d) {
+    std::ostringstream h;
+    page_head(h, d);
+    study_summary(h, d);
+    series_table(h, d);
+    geometry_section(h, d);
+    montage_section(h, d);
+    render_section(h, d);
+    bench_section(h, d);
+    closing_sections(h, d);
+    h << kNotice << "</body></html>\n";
     return h.str();
 }
 
