@@ -172,10 +172,8 @@ void parse_effects(const Node& n, Scene& sc) {
     }
 }
 
-}  // namespace
-
-Scene parse_scene(std::string_view text, std::string_view source,
-                  const std::filesystem::path& base_dir) {
+// The scene text as JSON; a syntax error names the line and column
+json parse_json(std::string_view text, std::string_view source) {
     json j;
     try {
         j = json::parse(text.begin(), text.end());
@@ -189,17 +187,11 @@ Scene parse_scene(std::string_view text, std::string_view source,
     } catch (const json::exception& e) {  // e.g. out_of_range.406: a number beyond double
         throw Error(Errc::BadInput, std::string(source) + ": malformed JSON (" + e.what() + ")");
     }
-    const Node n(j, "", std::string(source));
-    n.allow({"volume", "camera", "image", "transfer_function", "classification", "sampler",
-             "plane_interp", "plane_family", "plane_stride", "step", "mode", "effects", "threads"});
-    Scene sc;
-    // Volume: a gridded volume file, relative to the scene's directory
-    if (!n.has("volume")) n.fail("missing key \"volume\"");
-    const std::string vol = n.string("volume", "");
-    if (vol.empty()) n.fail("\"volume\" must not be empty");
-    sc.volume =
-        std::filesystem::path(vol).is_absolute() ? std::filesystem::path(vol) : base_dir / vol;
-    // Transfer function: a preset name or an inline TF (docs/transfer-functions.md)
+    return j;
+}
+
+// Transfer function: a preset name or an inline TF (docs/transfer-functions.md)
+window::TransferFunction read_transfer_function(const Node& n, std::string_view source) {
     if (!n.has("transfer_function")) n.fail("missing key \"transfer_function\"");
     const json& tfj = n.raw("transfer_function");
     if (tfj.is_string()) {
@@ -211,38 +203,39 @@ Scene parse_scene(std::string_view text, std::string_view source,
             n.fail("\"transfer_function\" has unknown preset \"" + tfj.get<std::string>() +
                    "\" (presets: " + names + ")");
         }
-        sc.tf = *tf;
-    } else if (tfj.is_object()) {
-        sc.tf = window::parse_tf_json(tfj.dump(), std::string(source) + ": transfer_function");
-    } else {
-        n.fail("\"transfer_function\" must be a preset name or an object");
+        return *tf;
     }
-    if (n.has("camera")) sc.camera = parse_camera(n.child("camera"));
-    render::RenderSettings& s = sc.settings;
-    if (n.has("image")) {
-        const Node im = n.child("image");
-        im.allow({"width", "height", "background"});
-        const std::int64_t w = im.integer("width", 512), h = im.integer("height", 512);
-        if (w < 1 || h < 1) n.fail("\"image\" width and height must be positive");
-        if (w > render::kMaxImageSide || h > render::kMaxImageSide ||
-            w * h > render::kMaxImagePixels)
-            throw Error(Errc::LimitExceeded,
-                        std::string(source) + ": image " + std::to_string(w) + "x" +
-                            std::to_string(h) + " exceeds the limit (16384 per side, 2^28 pixels)");
-        s.width = static_cast<int>(w);
-        s.height = static_cast<int>(h);
-        if (im.has("background")) {
-            const json& b = im.raw("background");
-            if (!b.is_array() || (b.size() != 3 && b.size() != 4))
-                n.fail("\"image.background\" must be [r, g, b] or [r, g, b, a] in [0, 1]");
-            for (std::size_t i = 0; i < b.size(); ++i) {
-                if (!b[i].is_number() || !(b[i].get<double>() >= 0.0 && b[i].get<double>() <= 1.0))
-                    n.fail("\"image.background\" values must be numbers in [0, 1]");
-                s.background[i] = b[i].get<double>();
-            }
-            if (b.size() == 3) s.background[3] = 1.0;
+    if (!tfj.is_object()) n.fail("\"transfer_function\" must be a preset name or an object");
+    return window::parse_tf_json(tfj.dump(), std::string(source) + ": transfer_function");
+}
+
+// Image size (within the renderer's limits) and background colour
+void read_image(const Node& n, render::RenderSettings& s, std::string_view source) {
+    const Node im = n.child("image");
+    im.allow({"width", "height", "background"});
+    const std::int64_t w = im.integer("width", 512), h = im.integer("height", 512);
+    if (w < 1 || h < 1) n.fail("\"image\" width and height must be positive");
+    if (w > render::kMaxImageSide || h > render::kMaxImageSide || w * h > render::kMaxImagePixels)
+        throw Error(Errc::LimitExceeded, std::string(source) + ": image " + std::to_string(w) +
+                                             "x" + std::to_string(h) +
+                                             " exceeds the limit (16384 per side, 2^28 pixels)");
+    s.width = static_cast<int>(w);
+    s.height = static_cast<int>(h);
+    if (im.has("background")) {
+        const json& b = im.raw("background");
+        if (!b.is_array() || (b.size() != 3 && b.size() != 4))
+            n.fail("\"image.background\" must be [r, g, b] or [r, g, b, a] in [0, 1]");
+        for (std::size_t i = 0; i < b.size(); ++i) {
+            if (!b[i].is_number() || !(b[i].get<double>() >= 0.0 && b[i].get<double>() <= 1.0))
+                n.fail("\"image.background\" values must be numbers in [0, 1]");
+            s.background[i] = b[i].get<double>();
         }
+        if (b.size() == 3) s.background[3] = 1.0;
     }
+}
+
+// Classification, sampler and its plane options, mode, step and threads
+void read_sampling(const Node& n, render::RenderSettings& s) {
     s.classification = n.choice("classification", render::Classification::Post,
                                 render::parse_classification, "post, pre, preintegrated");
     s.sampler = n.choice("sampler", render::SamplerKind::Trilinear, render::parse_sampler,
@@ -273,6 +266,28 @@ Scene parse_scene(std::string_view text, std::string_view source,
     const std::int64_t threads = n.integer("threads", 0);
     if (threads < 0 || threads > 1024) n.fail("\"threads\" must be in [0, 1024]");
     s.threads = static_cast<int>(threads);
+}
+
+}  // namespace
+
+Scene parse_scene(std::string_view text, std::string_view source,
+                  const std::filesystem::path& base_dir) {
+    const json j = parse_json(text, source);
+    const Node n(j, "", std::string(source));
+    n.allow({"volume", "camera", "image", "transfer_function", "classification", "sampler",
+             "plane_interp", "plane_family", "plane_stride", "step", "mode", "effects", "threads"});
+    Scene sc;
+    // Volume: a gridded volume file, relative to the scene's directory
+    if (!n.has("volume")) n.fail("missing key \"volume\"");
+    const std::string vol = n.string("volume", "");
+    if (vol.empty()) n.fail("\"volume\" must not be empty");
+    sc.volume =
+        std::filesystem::path(vol).is_absolute() ? std::filesystem::path(vol) : base_dir / vol;
+    sc.tf = read_transfer_function(n, source);
+    if (n.has("camera")) sc.camera = parse_camera(n.child("camera"));
+    render::RenderSettings& s = sc.settings;
+    if (n.has("image")) read_image(n, s, source);
+    read_sampling(n, s);
     if (n.has("effects")) parse_effects(n.child("effects"), sc);
     if (s.step_crossings && s.sampler != render::SamplerKind::Plane)
         n.fail("\"step\": \"crossings\" needs \"sampler\": \"plane\"");
