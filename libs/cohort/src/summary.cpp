@@ -178,55 +178,50 @@ std::string css() {
            ".notice{background:#fff3cd;border:1px solid #e0c060;padding:6px}";
 }
 
-}  // namespace
-
-SummaryResult write_summary(const fs::path& out) {
-    const Plan plan = read_plan(out);
-    std::vector<Row> rows;
-    for (const auto& t : plan.tasks) rows.push_back(make_row(out, t));
-    SummaryResult res;
-    res.studies = static_cast<int>(rows.size());
-    std::map<std::string, int> kinds;  // studies with at least one warning of a kind
-    std::vector<std::pair<double, double>> time_vs_slices;
-    std::vector<double> rmses;
-    for (const auto& r : rows) {
-        res.ok += r.status == "ok";
-        res.failed += r.status == "failed";
-        res.pending += r.status == "pending" || r.status == "changed";
-        for (const auto& [k, n] : r.warning_kinds) kinds[k] += n > 0;
-        if (r.status == "ok" && r.seconds && r.slices > 0)
-            time_vs_slices.emplace_back(static_cast<double>(r.slices), *r.seconds);
-        if (r.rmse) rmses.push_back(*r.rmse);
+// "kind=n;kind=n" (CSV) or "kind ×n, kind" (HTML) from a row's warning counts
+std::string kind_list(const Row& r, bool html) {
+    std::string list;
+    for (const auto& [k, n] : r.warning_kinds) {
+        list.append(list.empty() ? "" : (html ? ", " : ";")).append(k);
+        if (!html)
+            list.append("=").append(std::to_string(n));
+        else if (n > 1)
+            list.append(" ×" + std::to_string(n));
     }
+    return list;
+}
 
-    // cohort.csv and cohort.json: the same rows
+// cohort.csv: one line per study
+std::string csv_text(const std::vector<Row>& rows) {
     std::ostringstream csv;
     csv << "key,status,exit_code,error,series_found,region,modality,orientation,slices,tilt_deg,"
            "gaps,irregular,warnings,warning_kinds,rmse_plane_vs_trilinear,psnr_db,ssim,seconds,"
            "files,folders,report\n";
+    for (const auto& r : rows) {
+        csv << r.key << ',' << r.status << ',' << r.exit_code << ',' << detail::csv_field(r.error)
+            << ',' << r.series_found << ',' << r.region << ',' << r.modality << ',' << r.orientation
+            << ',' << r.slices << ',' << fmt(r.tilt_deg, 4) << ',' << r.gaps << ','
+            << (r.irregular ? "yes" : "no") << ',' << r.warnings << ','
+            << detail::csv_field(kind_list(r, false)) << ',' << fmt(r.rmse, 6) << ','
+            << fmt(r.psnr, 5) << ',' << fmt(r.ssim, 5) << ',' << fmt(r.seconds, 4) << ',' << r.files
+            << ',' << r.folders << ',' << r.link << '\n';
+    }
+    return csv.str();
+}
+
+// cohort.json: the totals and the same rows as the CSV
+ordered_json summary_json(const std::vector<Row>& rows, const SummaryResult& res,
+                          std::size_t ignored) {
     ordered_json j;
     j["format"] = "planecast-cohort-summary/1";
     j["studies"] = res.studies;
     j["ok"] = res.ok;
     j["failed"] = res.failed;
     j["pending"] = res.pending;
-    j["ignored_files"] = plan.ignored.size();
+    j["ignored_files"] = ignored;
     j["rows"] = ordered_json::array();
     auto num = [](std::optional<double> v) { return v ? ordered_json(*v) : ordered_json(); };
     for (const auto& r : rows) {
-        std::string kind_list;
-        for (const auto& [k, n] : r.warning_kinds)
-            kind_list.append(kind_list.empty() ? "" : ";")
-                .append(k)
-                .append("=")
-                .append(std::to_string(n));
-        csv << r.key << ',' << r.status << ',' << r.exit_code << ',' << detail::csv_field(r.error)
-            << ',' << r.series_found << ',' << r.region << ',' << r.modality << ',' << r.orientation
-            << ',' << r.slices << ',' << fmt(r.tilt_deg, 4) << ',' << r.gaps << ','
-            << (r.irregular ? "yes" : "no") << ',' << r.warnings << ','
-            << detail::csv_field(kind_list) << ',' << fmt(r.rmse, 6) << ',' << fmt(r.psnr, 5) << ','
-            << fmt(r.ssim, 5) << ',' << fmt(r.seconds, 4) << ',' << r.files << ',' << r.folders
-            << ',' << r.link << '\n';
         j["rows"].push_back({{"key", r.key},
                              {"status", r.status},
                              {"exit_code", r.exit_code},
@@ -249,9 +244,66 @@ SummaryResult write_summary(const fs::path& out) {
                              {"folders", r.folders},
                              {"report", r.link}});
     }
+    return j;
+}
 
-    // cohort.html: totals, plots, one row per study with a link to its report
+// Error distribution: RMSE of the plane render against the trilinear one, 8 bins
+std::vector<std::pair<std::string, double>> rmse_histogram(const std::vector<double>& rmses) {
+    std::vector<std::pair<std::string, double>> hist;
+    if (rmses.empty()) return hist;
+    const double lo = *std::min_element(rmses.begin(), rmses.end());
+    const double hi = *std::max_element(rmses.begin(), rmses.end());
+    const int bins = 8;
+    const double w = hi > lo ? (hi - lo) / bins : 1.0;
+    std::vector<int> n(bins, 0);
+    for (const double v : rmses)
+        ++n[static_cast<std::size_t>(std::min(bins - 1, static_cast<int>((v - lo) / w)))];
+    for (int b = 0; b < bins; ++b) hist.emplace_back(tick(lo + w * (b + 0.5)), n[b]);
+    return hist;
+}
+
+// The aggregate plots: time against slices, warning kinds, the RMSE histogram
+std::string aggregate_plots(const std::vector<Row>& rows) {
+    std::map<std::string, int> kinds;  // studies with at least one warning of a kind
+    std::vector<std::pair<double, double>> time_vs_slices;
+    std::vector<double> rmses;
+    for (const auto& r : rows) {
+        for (const auto& [k, n] : r.warning_kinds) kinds[k] += n > 0;
+        if (r.status == "ok" && r.seconds && r.slices > 0)
+            time_vs_slices.emplace_back(static_cast<double>(r.slices), *r.seconds);
+        if (r.rmse) rmses.push_back(*r.rmse);
+    }
+    const std::vector<std::pair<std::string, double>> kind_bars(kinds.begin(), kinds.end());
+    return "<h2>Aggregate</h2>" +
+           scatter(time_vs_slices, "Time per study against slices (studies that succeeded)",
+                   "slices in the reported series", "seconds (planecast-report)") +
+           bars(kind_bars, "Warning counts (studies with each kind)", "warning kind", "studies") +
+           bars(rmse_histogram(rmses), "Error distribution: plane vs trilinear render at 0.5 mm",
+                "RMSE (bin centre)", "studies");
+}
+
+// One study's row of the HTML table, its key linked to its report
+std::string html_row(const Row& r) {
     using report::escape_html;
+    const std::string kinds = kind_list(r, true);
+    std::ostringstream h;
+    h << "<tr><td>"
+      << (r.link.empty() ? escape_html(r.key)
+                         : "<a href=\"" + r.link + "\">" + escape_html(r.key) + "</a>")
+      << "</td><td class=\"" << r.status << "\">" << r.status << "</td><td>" << r.exit_code
+      << "</td><td>" << r.series_found << "</td><td>" << escape_html(r.region) << "</td><td>"
+      << escape_html(r.modality) << (r.orientation.empty() ? "" : " ") << escape_html(r.orientation)
+      << "</td><td>" << r.slices << "</td><td>" << fmt(r.tilt_deg) << "</td><td>" << r.gaps
+      << (r.irregular ? " (irregular)" : "") << "</td><td>" << r.warnings
+      << (kinds.empty() ? "" : ": ") << escape_html(kinds) << "</td><td>" << fmt(r.rmse)
+      << "</td><td>" << fmt(r.psnr) << "</td><td>" << fmt(r.ssim) << "</td><td>" << fmt(r.seconds)
+      << "</td><td>" << r.files << " / " << r.folders << "</td><td>" << escape_html(r.error)
+      << "</td></tr>";
+    return h.str();
+}
+
+// cohort.html: totals, plots, one row per study with a link to its report
+std::string html_page(const std::vector<Row>& rows, const SummaryResult& res, std::size_t ignored) {
     std::ostringstream h;
     h << "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\">"
          "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; "
@@ -261,55 +313,35 @@ SummaryResult write_summary(const fs::path& out) {
          "diagnosis. Studies are named by pseudonymous keys; no patient attribute, UID "
          "or input path appears in this page.</p><h1>Cohort summary</h1><p>"
       << res.studies << " studies: " << res.ok << " ok, " << res.failed << " failed, "
-      << res.pending << " not run yet (or changed since); " << plan.ignored.size()
+      << res.pending << " not run yet (or changed since); " << ignored
       << " files were not DICOM or named no study (listed in plan.json).</p>";
-    std::vector<std::pair<std::string, double>> kind_bars(kinds.begin(), kinds.end());
-    // Error distribution: RMSE of the plane render against the trilinear one, 8 bins
-    std::vector<std::pair<std::string, double>> hist;
-    if (!rmses.empty()) {
-        const double lo = *std::min_element(rmses.begin(), rmses.end());
-        const double hi = *std::max_element(rmses.begin(), rmses.end());
-        const int bins = 8;
-        const double w = hi > lo ? (hi - lo) / bins : 1.0;
-        std::vector<int> n(bins, 0);
-        for (const double v : rmses)
-            ++n[static_cast<std::size_t>(std::min(bins - 1, static_cast<int>((v - lo) / w)))];
-        for (int b = 0; b < bins; ++b) hist.emplace_back(tick(lo + w * (b + 0.5)), n[b]);
-    }
-    h << "<h2>Aggregate</h2>"
-      << scatter(time_vs_slices, "Time per study against slices (studies that succeeded)",
-                 "slices in the reported series", "seconds (planecast-report)")
-      << bars(kind_bars, "Warning counts (studies with each kind)", "warning kind", "studies")
-      << bars(hist, "Error distribution: plane vs trilinear render at 0.5 mm", "RMSE (bin centre)",
-              "studies");
+    h << aggregate_plots(rows);
     h << "<h2>Studies</h2><table><tr><th>study</th><th>status</th><th>exit</th><th>series</th>"
          "<th>region</th><th>series reported</th><th>slices</th><th>tilt °</th><th>gaps</th>"
          "<th>warnings</th><th>RMSE plane/tri</th><th>PSNR dB</th><th>SSIM</th><th>s</th>"
          "<th>files / folders</th><th>error</th></tr>";
-    for (const auto& r : rows) {
-        std::string kind_list;
-        for (const auto& [k, n] : r.warning_kinds)
-            kind_list.append(kind_list.empty() ? "" : ", ")
-                .append(k)
-                .append(n > 1 ? " ×" + std::to_string(n) : std::string());
-        h << "<tr><td>"
-          << (r.link.empty() ? escape_html(r.key)
-                             : "<a href=\"" + r.link + "\">" + escape_html(r.key) + "</a>")
-          << "</td><td class=\"" << r.status << "\">" << r.status << "</td><td>" << r.exit_code
-          << "</td><td>" << r.series_found << "</td><td>" << escape_html(r.region) << "</td><td>"
-          << escape_html(r.modality) << (r.orientation.empty() ? "" : " ")
-          << escape_html(r.orientation) << "</td><td>" << r.slices << "</td><td>" << fmt(r.tilt_deg)
-          << "</td><td>" << r.gaps << (r.irregular ? " (irregular)" : "") << "</td><td>"
-          << r.warnings << (kind_list.empty() ? "" : ": ") << escape_html(kind_list) << "</td><td>"
-          << fmt(r.rmse) << "</td><td>" << fmt(r.psnr) << "</td><td>" << fmt(r.ssim) << "</td><td>"
-          << fmt(r.seconds) << "</td><td>" << r.files << " / " << r.folders << "</td><td>"
-          << escape_html(r.error) << "</td></tr>";
-    }
+    for (const auto& r : rows) h << html_row(r);
     h << "</table><p class=\"notice\">Research use only — not for diagnosis.</p></body></html>\n";
+    return h.str();
+}
 
-    detail::write_atomic(out / "cohort.csv", csv.str());
-    detail::write_atomic(out / "cohort.json", j.dump(2) + "\n");
-    detail::write_atomic(out / "cohort.html", h.str());
+}  // namespace
+
+SummaryResult write_summary(const fs::path& out) {
+    const Plan plan = read_plan(out);
+    std::vector<Row> rows;
+    for (const auto& t : plan.tasks) rows.push_back(make_row(out, t));
+    SummaryResult res;
+    res.studies = static_cast<int>(rows.size());
+    for (const auto& r : rows) {
+        res.ok += r.status == "ok";
+        res.failed += r.status == "failed";
+        res.pending += r.status == "pending" || r.status == "changed";
+    }
+    detail::write_atomic(out / "cohort.csv", csv_text(rows));
+    detail::write_atomic(out / "cohort.json",
+                         summary_json(rows, res, plan.ignored.size()).dump(2) + "\n");
+    detail::write_atomic(out / "cohort.html", html_page(rows, res, plan.ignored.size()));
     res.outputs = {"cohort.html", "cohort.csv", "cohort.json"};
     return res;
 }
