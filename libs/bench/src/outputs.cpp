@@ -301,102 +301,106 @@ std::string results_json(const SweepConfig& c, const SweepResult& r) {
 
 bool gnuplot_available() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
 
-std::vector<fs::path> write_plots(const SweepConfig& c, const SweepResult& r,
-                                  const std::vector<HeatMap>& heat_maps) {
+namespace {
+
+// The files written under plots/, in order; each gnuplot script renders a PNG and an SVG
+// when gnuplot is on the PATH
+struct PlotFiles {
+    fs::path dir;
+    bool have_gnuplot = false;
     std::vector<fs::path> written;
-    const fs::path dir = c.out / "plots";
-    fs::create_directories(dir);
-    const bool have = gnuplot_available();
-    auto record = [&](const std::string& stem, bool ok) {
-        written.push_back(fs::path("plots") / (stem + ".gp"));
+
+    void add(const std::string& name) { written.push_back(fs::path("plots") / name); }
+    void plot(const std::string& stem, int w, int h, const std::string& script) {
+        write_text(dir / (stem + ".gp"), terminals(stem, w, h, script));
+        const bool ok =
+            have_gnuplot && run_gnuplot(dir, stem + ".gp", {stem + ".png", stem + ".svg"});
+        add(stem + ".gp");
         if (ok) {
-            written.push_back(fs::path("plots") / (stem + ".png"));
-            written.push_back(fs::path("plots") / (stem + ".svg"));
-        }
-    };
-    std::vector<int> threads;
-    for (const int t : c.threads)
-        if (std::find(threads.begin(), threads.end(), t) == threads.end()) threads.push_back(t);
-
-    for (const int t : threads) {
-        // Data: one block per curve (gnuplot "index"), coarse step first
-        std::vector<std::string> labels;
-        std::map<std::string, std::vector<const Point*>> curves;
-        for (const Point& p : r.points) {
-            if (p.threads != t) continue;
-            if (!curves.count(p.curve_label())) labels.push_back(p.curve_label());
-            curves[p.curve_label()].push_back(&p);
-        }
-        if (labels.empty()) continue;
-        const std::string tag = threads_tag(t);
-        const std::string dat = "curves-" + tag + ".dat";
-        std::ostringstream d;
-        d << "# seconds rmse max_abs step_label step_mm psnr_db\n";
-        for (const std::string& l : labels) {
-            d << "# " << l << "\n";
-            for (const Point* p : curves[l])
-                d << num(p->seconds.median) << ' ' << num(p->error.rmse) << ' '
-                  << num(p->error.max_abs) << ' ' << '"' << p->step_label() << '"' << ' '
-                  << (p->step_mm ? num(*p->step_mm) : "NaN") << ' ' << num(p->error.psnr_db)
-                  << "\n";
-            d << "\n\n";
-        }
-        write_text(dir / dat, d.str());
-        written.push_back(fs::path("plots") / dat);
-        const std::string title = r.scene_name + ", " + std::to_string(r.width) + "x" +
-                                  std::to_string(r.height) + ", " + threads_text(t);
-
-        // Error against time (RMSE, and max error with the 8-bit visibility line)
-        for (const bool max_err : {false, true}) {
-            const std::string stem = (max_err ? "maxerr_vs_time-" : "error_vs_time-") + tag;
-            std::ostringstream p;
-            p << "set title '" << (max_err ? "max error" : "RMSE")
-              << " against render time: " << title
-              << "'\nset logscale xy\nset grid\nset key outside right top\n"
-              << "set xlabel 'median render time (s)'\nset ylabel '"
-              << (max_err ? "max |error| (linear RGB)" : "RMSE (linear RGB)")
-              << " vs reference'\nplot ";
-            const int col = max_err ? 3 : 2;
-            for (std::size_t i = 0; i < labels.size(); ++i)
-                p << "'" << dat << "' index " << i << " using 1:" << col << " with linespoints "
-                  << style(labels[i]) << " title '" << labels[i] << "', '' index " << i
-                  << " using 1:" << col
-                  << ":4 with labels offset char 0.6,0.6 font ',7' tc 'black' notitle, ";
-            if (max_err)
-                p << kEightBitMaxError << " with lines dt 2 lc 'black' title '8-bit: 0.5/255'";
-            std::string plot = p.str();
-            if (!max_err) plot.resize(plot.size() - 2);
-            plot += "\n";
-            write_text(dir / (stem + ".gp"), terminals(stem, 1000, 650, plot));
-            record(stem, have && run_gnuplot(dir, stem + ".gp", {stem + ".png", stem + ".svg"}));
-        }
-
-        // Time against step (regular-step configurations only)
-        {
-            const std::string stem = "time_vs_step-" + tag;
-            std::ostringstream p;
-            p << "set title 'render time against step: " << title
-              << "'\nset logscale xy\nset grid\nset key outside right top\n"
-              << "set xlabel 'step (mm)'\nset ylabel 'median render time (s)'\nplot ";
-            bool any = false;
-            for (std::size_t i = 0; i < labels.size(); ++i) {
-                if (!curves[labels[i]].front()->step_mm) continue;
-                p << (any ? ", " : "") << "'" << dat << "' index " << i
-                  << " using 5:1 with linespoints " << style(labels[i]) << " title '" << labels[i]
-                  << "'";
-                any = true;
-            }
-            p << "\n";
-            if (any) {
-                write_text(dir / (stem + ".gp"), terminals(stem, 1000, 650, p.str()));
-                record(stem,
-                       have && run_gnuplot(dir, stem + ".gp", {stem + ".png", stem + ".svg"}));
-            }
+            add(stem + ".png");
+            add(stem + ".svg");
         }
     }
+};
 
-    // Difference heat maps on one common colour scale: the largest 99.9th percentile of the
-    // maps (a few edge pixels would otherwise make every map black); larger errors saturate
+// The points of one thread count by curve, curves in first-seen order
+struct Curves {
+    std::vector<std::string> labels;
+    std::map<std::string, std::vector<const Point*>> points;
+};
+
+Curves curves_of(const SweepResult& r, int threads) {
+    Curves out;
+    for (const Point& p : r.points) {
+        if (p.threads != threads) continue;
+        if (!out.points.count(p.curve_label())) out.labels.push_back(p.curve_label());
+        out.points[p.curve_label()].push_back(&p);
+    }
+    return out;
+}
+
+// Data: one block per curve (gnuplot "index"), coarse step first
+std::string curve_data(const Curves& cv) {
+    std::ostringstream d;
+    d << "# seconds rmse max_abs step_label step_mm psnr_db\n";
+    for (const std::string& l : cv.labels) {
+        d << "# " << l << "\n";
+        for (const Point* p : cv.points.at(l))
+            d << num(p->seconds.median) << ' ' << num(p->error.rmse) << ' ' << num(p->error.max_abs)
+              << ' ' << '"' << p->step_label() << '"' << ' '
+              << (p->step_mm ? num(*p->step_mm) : "NaN") << ' ' << num(p->error.psnr_db) << "\n";
+        d << "\n\n";
+    }
+    return d.str();
+}
+
+// Error against time (RMSE, or max error with the 8-bit visibility line)
+void error_vs_time_plot(PlotFiles& files, const Curves& cv, const std::string& dat,
+                        const std::string& tag, const std::string& title, bool max_err) {
+    const auto& labels = cv.labels;
+    const std::string stem = (max_err ? "maxerr_vs_time-" : "error_vs_time-") + tag;
+    std::ostringstream p;
+    p << "set title '" << (max_err ? "max error" : "RMSE") << " against render time: " << title
+      << "'\nset logscale xy\nset grid\nset key outside right top\n"
+      << "set xlabel 'median render time (s)'\nset ylabel '"
+      << (max_err ? "max |error| (linear RGB)" : "RMSE (linear RGB)") << " vs reference'\nplot ";
+    const int col = max_err ? 3 : 2;
+    for (std::size_t i = 0; i < labels.size(); ++i)
+        p << "'" << dat << "' index " << i << " using 1:" << col << " with linespoints "
+          << style(labels[i]) << " title '" << labels[i] << "', '' index " << i
+          << " using 1:" << col
+          << ":4 with labels offset char 0.6,0.6 font ',7' tc 'black' notitle, ";
+    if (max_err) p << kEightBitMaxError << " with lines dt 2 lc 'black' title '8-bit: 0.5/255'";
+    std::string plot = p.str();
+    if (!max_err) plot.resize(plot.size() - 2);
+    plot += "\n";
+    files.plot(stem, 1000, 650, plot);
+}
+
+// Time against step (regular-step configurations only)
+void time_vs_step_plot(PlotFiles& files, const Curves& cv, const std::string& dat,
+                       const std::string& tag, const std::string& title) {
+    const auto& labels = cv.labels;
+    const std::string stem = "time_vs_step-" + tag;
+    std::ostringstream p;
+    p << "set title 'render time against step: " << title
+      << "'\nset logscale xy\nset grid\nset key outside right top\n"
+      << "set xlabel 'step (mm)'\nset ylabel 'median render time (s)'\nplot ";
+    bool any = false;
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+        if (!cv.points.at(labels[i]).front()->step_mm) continue;
+        p << (any ? ", " : "") << "'" << dat << "' index " << i << " using 5:1 with linespoints "
+          << style(labels[i]) << " title '" << labels[i] << "'";
+        any = true;
+    }
+    p << "\n";
+    if (any) files.plot(stem, 1000, 650, p.str());
+}
+
+// Difference heat maps on one common colour scale: the largest 99.9th percentile of the
+// maps (a few edge pixels would otherwise make every map black); larger errors saturate
+std::pair<double, std::vector<std::pair<const HeatMap*, FloatImage>>> heat_map_scale(
+    const std::vector<HeatMap>& heat_maps) {
     double vmax = 0.0;
     std::vector<std::pair<const HeatMap*, FloatImage>> maps;
     for (const HeatMap& h : heat_maps)
@@ -409,28 +413,61 @@ std::vector<fs::path> write_plots(const SweepConfig& c, const SweepResult& r,
             maps.emplace_back(&h, std::move(*im));
         }
     if (!(vmax > 0.0)) vmax = 1e-6;
-    for (const auto& [h, im] : maps) {
-        const std::string stem = h->file_stem;
-        const std::string raw = stem + ".f32";
-        write_text(dir / raw, std::string_view(reinterpret_cast<const char*>(im.data.data()),
-                                               im.data.size() * sizeof(float)));
-        written.push_back(fs::path("plots") / raw);
-        std::ostringstream p;
-        p << "set title \"" << r.scene_name << ": |" << h->label
-          << " - reference|\\nmax over RGB; the scale saturates at the largest 99.9th "
-             "percentile of all maps\"\nunset key\nset size ratio -1\nset xrange [-0.5:"
-          << im.width - 0.5 << "]\nset yrange [-0.5:" << im.height - 0.5
-          << "]\nunset xtics\nunset ytics\n"
-          << "set palette defined (0 '#000004', 1 '#3b0f70', 2 '#8c2981', 3 '#de4968', "
-             "4 '#fe9f6d', 5 '#fcfdbf')\nset cbrange [0:"
-          << num(vmax) << "]\nset cblabel 'absolute error (linear RGB)'\n"
-          << "plot '" << raw << "' binary array=(" << im.width << "," << im.height
-          << ") format='%float' flipy with image\n";
-        const int w = std::max(760, im.width + 260), hh = std::max(620, im.height + 140);
-        write_text(dir / (stem + ".gp"), terminals(stem, w, hh, p.str()));
-        record(stem, have && run_gnuplot(dir, stem + ".gp", {stem + ".png", stem + ".svg"}));
+    return {vmax, std::move(maps)};
+}
+
+// One heat map: the raw float data and the gnuplot script that draws it on the scale vmax
+void heat_map_plot(PlotFiles& files, const std::string& scene_name, const HeatMap& heat,
+                   const FloatImage& im, double vmax) {
+    const fs::path& dir = files.dir;
+    const std::string stem = heat.file_stem;
+    const std::string raw = stem + ".f32";
+    write_text(dir / raw, std::string_view(reinterpret_cast<const char*>(im.data.data()),
+                                           im.data.size() * sizeof(float)));
+    files.add(raw);
+    std::ostringstream p;
+    p << "set title \"" << scene_name << ": |" << heat.label
+      << " - reference|\\nmax over RGB; the scale saturates at the largest 99.9th "
+         "percentile of all maps\"\nunset key\nset size ratio -1\nset xrange [-0.5:"
+      << im.width - 0.5 << "]\nset yrange [-0.5:" << im.height - 0.5
+      << "]\nunset xtics\nunset ytics\n"
+      << "set palette defined (0 '#000004', 1 '#3b0f70', 2 '#8c2981', 3 '#de4968', "
+         "4 '#fe9f6d', 5 '#fcfdbf')\nset cbrange [0:"
+      << num(vmax) << "]\nset cblabel 'absolute error (linear RGB)'\n"
+      << "plot '" << raw << "' binary array=(" << im.width << "," << im.height
+      << ") format='%float' flipy with image\n";
+    const int w = std::max(760, im.width + 260), hh = std::max(620, im.height + 140);
+    files.plot(stem, w, hh, p.str());
+}
+
+}  // namespace
+
+std::vector<fs::path> write_plots(const SweepConfig& c, const SweepResult& r,
+                                  const std::vector<HeatMap>& heat_maps) {
+    PlotFiles files{c.out / "plots", false, {}};
+    fs::create_directories(files.dir);
+    files.have_gnuplot = gnuplot_available();
+    std::vector<int> threads;
+    for (const int t : c.threads)
+        if (std::find(threads.begin(), threads.end(), t) == threads.end()) threads.push_back(t);
+
+    for (const int t : threads) {
+        const Curves cv = curves_of(r, t);
+        if (cv.labels.empty()) continue;
+        const std::string tag = threads_tag(t);
+        const std::string dat = "curves-" + tag + ".dat";
+        write_text(files.dir / dat, curve_data(cv));
+        files.add(dat);
+        const std::string title = r.scene_name + ", " + std::to_string(r.width) + "x" +
+                                  std::to_string(r.height) + ", " + threads_text(t);
+        for (const bool max_err : {false, true})
+            error_vs_time_plot(files, cv, dat, tag, title, max_err);
+        time_vs_step_plot(files, cv, dat, tag, title);
     }
-    return written;
+
+    const auto [vmax, maps] = heat_map_scale(heat_maps);
+    for (const auto& [h, im] : maps) heat_map_plot(files, r.scene_name, *h, im, vmax);
+    return files.written;
 }
 
 }  // namespace planecast::bench::detail
