@@ -268,14 +268,120 @@ U store(double v) noexcept {
     }
 }
 
+// The input's in-plane grid: extent, last index and voxels per slice
+struct SliceGrid {
+    std::int64_t ex, ey;
+    double max_u, max_v;
+    std::size_t slice_size;
+};
+
+// The sorted slices s0 < s1 around a height h and the weight f of s1; -1 for none. Within
+// half an end gap beyond the first or last slice that slice alone is used (with weight
+// 1 − beyond); further out `outside` is set.
+struct Bracket {
+    std::int64_t s0 = -1, s1 = -1;
+    double f = 0.0;
+    bool outside = false;
+};
+
+// Bracket h between sorted slices s and s+1 (walk from the previous voxel's slot `hint`)
+inline Bracket bracket(const StackModel& m, double h, std::int64_t& hint, double end_gap_lo,
+                       double end_gap_hi) {
+    const std::int64_t ns = static_cast<std::int64_t>(m.slices.size());
+    Bracket b;
+    if (h < m.slices[0].h_mm) {
+        const double beyond = (m.slices[0].h_mm - h) / end_gap_lo;
+        if (beyond > 0.5) {
+            b.outside = true;
+            return b;
+        }
+        b.s1 = 0, b.f = 1.0 - beyond;
+    } else if (h > m.slices[ns - 1].h_mm) {
+        const double beyond = (h - m.slices[ns - 1].h_mm) / end_gap_hi;
+        if (beyond > 0.5) {
+            b.outside = true;
+            return b;
+        }
+        b.s0 = ns - 1, b.f = beyond;
+    } else if (ns == 1) {
+        b.s0 = 0;
+    } else {
+        while (hint > 0 && m.slices[hint].h_mm > h) --hint;
+        while (hint < ns - 2 && m.slices[hint + 1].h_mm <= h) ++hint;
+        b.s0 = hint, b.s1 = hint + 1;
+        b.f = (h - m.slices[b.s0].h_mm) / (m.slices[b.s1].h_mm - m.slices[b.s0].h_mm);
+        if (b.f >= 1.0) b.s0 = b.s1, b.s1 = -1, b.f = 0.0;
+    }
+    return b;
+}
+
+// Nearest slice (ties to the lower one), nearest pixel in it
+template <class T, class U>
+inline U nearest_value(const StackModel& m, std::span<const T> in, const SliceGrid& sg,
+                       const Bracket& b, const Vec3& r, U pad_out,
+                       const std::optional<double>& padding) {
+    const std::int64_t s = (b.s1 < 0 || (b.s0 >= 0 && b.f <= 0.5)) ? b.s0 : b.s1;
+    const Slice& sl = m.slices[static_cast<std::size_t>(s)];
+    const double u = r.x - sl.offset_mm * m.shear.x, v = r.y - sl.offset_mm * m.shear.y;
+    if (!(u >= -0.5 && u < sg.max_u + 0.5 && v >= -0.5 && v < sg.max_v + 0.5)) return pad_out;
+    const auto iu = static_cast<std::int64_t>(u + 0.5), iv = static_cast<std::int64_t>(v + 0.5);
+    const T val = in[static_cast<std::size_t>(sl.k) * sg.slice_size +
+                     static_cast<std::size_t>(iv * sg.ex + iu)];
+    return excluded(val, padding) ? pad_out : store<U>(static_cast<double>(val));
+}
+
+// Bilinear in slice s at its own position, weighted wz, into acc and wsum; excluded and
+// out-of-slice taps drop out (the caller renormalises)
+template <class T>
+inline void add_bilinear(const StackModel& m, std::span<const T> in, const SliceGrid& sg,
+                         std::int64_t s, double wz, const Vec3& r,
+                         const std::optional<double>& padding, double& acc, double& wsum) {
+    if (s < 0 || wz <= 0.0) return;
+    const std::int64_t ex = sg.ex, ey = sg.ey;
+    const Slice& sl = m.slices[static_cast<std::size_t>(s)];
+    const double u = r.x - sl.offset_mm * m.shear.x, v = r.y - sl.offset_mm * m.shear.y;
+    if (!(u > -1.0 && u < sg.max_u + 1.0 && v > -1.0 && v < sg.max_v + 1.0)) return;
+    // floor() without a libm call: u, v > −1, so truncating u + 1 is floor(u) + 1
+    const auto i0 = static_cast<std::int64_t>(u + 1.0) - 1;
+    const auto j0 = static_cast<std::int64_t>(v + 1.0) - 1;
+    const double fu = u - static_cast<double>(i0), fv = v - static_cast<double>(j0);
+    const T* base = in.data() + static_cast<std::size_t>(sl.k) * sg.slice_size;
+    // Fast path: all four taps inside the slice and none excluded
+    if (i0 >= 0 && j0 >= 0 && i0 + 1 < ex && j0 + 1 < ey) {
+        const T* p = base + j0 * ex + i0;
+        const T t00 = p[0], t10 = p[1], t01 = p[ex], t11 = p[ex + 1];
+        if (!excluded(t00, padding) && !excluded(t10, padding) && !excluded(t01, padding) &&
+            !excluded(t11, padding)) {
+            acc += wz * ((1.0 - fv) * ((1.0 - fu) * double(t00) + fu * double(t10)) +
+                         fv * ((1.0 - fu) * double(t01) + fu * double(t11)));
+            wsum += wz;
+            return;
+        }
+    }
+    const double wu[2] = {1.0 - fu, fu}, wv[2] = {1.0 - fv, fv};
+    for (int dj = 0; dj < 2; ++dj) {
+        const std::int64_t jj = j0 + dj;
+        if (wv[dj] == 0.0 || jj < 0 || jj >= ey) continue;
+        for (int di = 0; di < 2; ++di) {
+            const std::int64_t ii = i0 + di;
+            if (wu[di] == 0.0 || ii < 0 || ii >= ex) continue;
+            const T val = base[jj * ex + ii];
+            if (excluded(val, padding)) continue;
+            const double w = wz * wu[di] * wv[dj];
+            acc += w * static_cast<double>(val);
+            wsum += w;
+        }
+    }
+}
+
 // Resamples `m` onto geometry `out` (any direction; also used to regularise before ITK).
 template <class T, class U>
 void run_exact(const StackModel& m, std::span<const T> in, std::span<U> dst, const Geometry& out,
                bool nearest, double pad, const std::optional<double>& padding, int threads) {
     const Geometry& g = m.volume->geometry();
     const std::int64_t ex = g.extent[0], ey = g.extent[1];
-    const double max_u = static_cast<double>(ex - 1), max_v = static_cast<double>(ey - 1);
-    const std::size_t slice_size = static_cast<std::size_t>(ex * ey);
+    const SliceGrid sg{ex, ey, static_cast<double>(ex - 1), static_cast<double>(ey - 1),
+                       static_cast<std::size_t>(ex * ey)};
     const std::int64_t ns = static_cast<std::int64_t>(m.slices.size());
     // Output index → r = (u₀, v₀, h): one affine, evaluated per voxel from its index (exact)
     const core::Affine to_patient = out.index_to_patient();
@@ -300,91 +406,20 @@ void run_exact(const StackModel& m, std::span<const T> in, std::span<U> dst, con
             const Vec3 r = a_lin * Vec3{static_cast<double>(i), static_cast<double>(j),
                                         static_cast<double>(k)} +
                            a_t;
-            // Bracket h between sorted slices s and s+1 (walk from the previous voxel's slot)
-            const double h = r.z;
-            std::int64_t s0 = -1, s1 = -1;
-            double f = 0.0;
-            if (h < m.slices[0].h_mm) {
-                const double beyond = (m.slices[0].h_mm - h) / end_gap_lo;
-                if (beyond > 0.5) {
-                    o[i] = pad_out;
-                    continue;
-                }
-                s1 = 0, f = 1.0 - beyond;
-            } else if (h > m.slices[ns - 1].h_mm) {
-                const double beyond = (h - m.slices[ns - 1].h_mm) / end_gap_hi;
-                if (beyond > 0.5) {
-                    o[i] = pad_out;
-                    continue;
-                }
-                s0 = ns - 1, f = beyond;
-            } else if (ns == 1) {
-                s0 = 0;
-            } else {
-                while (hint > 0 && m.slices[hint].h_mm > h) --hint;
-                while (hint < ns - 2 && m.slices[hint + 1].h_mm <= h) ++hint;
-                s0 = hint, s1 = hint + 1;
-                f = (h - m.slices[s0].h_mm) / (m.slices[s1].h_mm - m.slices[s0].h_mm);
-                if (f >= 1.0) s0 = s1, s1 = -1, f = 0.0;
+            const Bracket b = bracket(m, r.z, hint, end_gap_lo, end_gap_hi);
+            if (b.outside) {
+                o[i] = pad_out;
+                continue;
             }
             if (nearest) {
-                // Nearest slice (ties to the lower one), nearest pixel in it
-                const std::int64_t s = (s1 < 0 || (s0 >= 0 && f <= 0.5)) ? s0 : s1;
-                const Slice& sl = m.slices[static_cast<std::size_t>(s)];
-                const double u = r.x - sl.offset_mm * m.shear.x, v = r.y - sl.offset_mm * m.shear.y;
-                if (!(u >= -0.5 && u < max_u + 0.5 && v >= -0.5 && v < max_v + 0.5)) {
-                    o[i] = pad_out;
-                    continue;
-                }
-                const auto iu = static_cast<std::int64_t>(u + 0.5),
-                           iv = static_cast<std::int64_t>(v + 0.5);
-                const T val = in[static_cast<std::size_t>(sl.k) * slice_size +
-                                 static_cast<std::size_t>(iv * ex + iu)];
-                o[i] = excluded(val, padding) ? pad_out : store<U>(static_cast<double>(val));
+                o[i] = nearest_value<T, U>(m, in, sg, b, r, pad_out, padding);
                 continue;
             }
             // Linear: bilinear in each bracketing slice at its own position, linear between;
             // excluded and out-of-slice taps drop out and the rest are renormalised
             double acc = 0.0, wsum = 0.0;
-            auto add = [&](std::int64_t s, double wz) {
-                if (s < 0 || wz <= 0.0) return;
-                const Slice& sl = m.slices[static_cast<std::size_t>(s)];
-                const double u = r.x - sl.offset_mm * m.shear.x, v = r.y - sl.offset_mm * m.shear.y;
-                if (!(u > -1.0 && u < max_u + 1.0 && v > -1.0 && v < max_v + 1.0)) return;
-                // floor() without a libm call: u, v > −1, so truncating u + 1 is floor(u) + 1
-                const auto i0 = static_cast<std::int64_t>(u + 1.0) - 1;
-                const auto j0 = static_cast<std::int64_t>(v + 1.0) - 1;
-                const double fu = u - static_cast<double>(i0), fv = v - static_cast<double>(j0);
-                const T* base = in.data() + static_cast<std::size_t>(sl.k) * slice_size;
-                // Fast path: all four taps inside the slice and none excluded
-                if (i0 >= 0 && j0 >= 0 && i0 + 1 < ex && j0 + 1 < ey) {
-                    const T* p = base + j0 * ex + i0;
-                    const T t00 = p[0], t10 = p[1], t01 = p[ex], t11 = p[ex + 1];
-                    if (!excluded(t00, padding) && !excluded(t10, padding) &&
-                        !excluded(t01, padding) && !excluded(t11, padding)) {
-                        acc += wz * ((1.0 - fv) * ((1.0 - fu) * double(t00) + fu * double(t10)) +
-                                     fv * ((1.0 - fu) * double(t01) + fu * double(t11)));
-                        wsum += wz;
-                        return;
-                    }
-                }
-                const double wu[2] = {1.0 - fu, fu}, wv[2] = {1.0 - fv, fv};
-                for (int dj = 0; dj < 2; ++dj) {
-                    const std::int64_t jj = j0 + dj;
-                    if (wv[dj] == 0.0 || jj < 0 || jj >= ey) continue;
-                    for (int di = 0; di < 2; ++di) {
-                        const std::int64_t ii = i0 + di;
-                        if (wu[di] == 0.0 || ii < 0 || ii >= ex) continue;
-                        const T val = base[jj * ex + ii];
-                        if (excluded(val, padding)) continue;
-                        const double w = wz * wu[di] * wv[dj];
-                        acc += w * static_cast<double>(val);
-                        wsum += w;
-                    }
-                }
-            };
-            add(s0, 1.0 - f);
-            add(s1, f);
+            add_bilinear<T>(m, in, sg, b.s0, 1.0 - b.f, r, padding, acc, wsum);
+            add_bilinear<T>(m, in, sg, b.s1, b.f, r, padding, acc, wsum);
             // Half of the interpolation weight must come from acquired, unpadded voxels
             o[i] = wsum >= 0.5 ? store<U>(wsum == 1.0 ? acc : acc / wsum) : pad_out;
         }
@@ -433,14 +468,16 @@ Volume apply_identity(Volume v, const ResampleOptions& opt) {
     return v;
 }
 
-ResampleResult resample_impl(const Volume& vol, const std::vector<double>& offsets, Volume* movable,
-                             const ResampleOptions& opt) {
-    if (!std::isfinite(opt.pad_hu)) throw Error(Errc::Usage, "pad value must be finite");
-    if (opt.threads < 0) throw Error(Errc::Usage, "threads must be >= 0");
-    const int threads = opt.threads > 0 ? opt.threads : core::default_thread_count();
-    Plan plan = make_plan(vol, offsets, opt);
-    const StackModel& m = plan.model;
+// The output became float32 because the pad is no int16 value: recorded and warned
+void note_promotion(ResampleResult& r, double pad_hu) {
+    r.transform.float_output = true;
+    r.warnings.push_back("pad " + fmt(pad_hu) +
+                         " HU is not an int16 value: output promoted to float32");
+}
 
+// The transform of a plan (grids, slice model, gaps) and the gap warnings, before any voxel
+ResampleResult describe(const Volume& vol, const Plan& plan, const ResampleOptions& opt) {
+    const StackModel& m = plan.model;
     ResampleResult r;
     ResampleTransform& t = r.transform;
     t.input = vol.geometry();
@@ -465,46 +502,29 @@ ResampleResult resample_impl(const Volume& vol, const std::vector<double>& offse
             " and " + std::to_string(gap.next_slice) + " (at " + fmt(gap.from_mm) + " and " +
             fmt(gap.to_mm) + " mm on the slice normal), " + fmt(gap.gap_mm / gap.median_mm, 2) +
             "x the median " + fmt(gap.median_mm) + " mm: filled by interpolation");
+    return r;
+}
 
-    // A pad an int16 output cannot hold (40000, 0.5) promotes the output to float32, so the
-    // value recorded in the transform is the value written (issue 18)
-    const bool promote_pad =
-        vol.type() == core::VoxelType::Int16 &&
-        !(opt.pad_hu == std::round(opt.pad_hu) && opt.pad_hu >= -32768.0 && opt.pad_hu <= 32767.0);
-    auto note_promotion = [&] {
-        t.float_output = true;
-        r.warnings.push_back("pad " + fmt(opt.pad_hu) +
-                             " HU is not an int16 value: output promoted to float32");
-    };
-
-    // Identity: no interpolation at all, so the output is bit-identical
-    if (plan.identity) {
-        t.engine = "copy";
-        if (promote_pad && opt.padding_value) {
-            Volume f = Volume::make_float(vol.geometry());
-            std::transform(vol.int16().begin(), vol.int16().end(), f.float32().begin(),
-                           [](std::int16_t x) { return float(x); });
-            note_promotion();
-            r.volume = apply_identity(std::move(f), opt);
-            return r;
-        }
-        r.volume = apply_identity(movable ? std::move(*movable) : vol, opt);
-        return r;
+// Identity: no interpolation at all, so the output is bit-identical (a pad an int16 cannot
+// hold with a padding value makes it float32 first)
+void copy_identity(ResampleResult& r, const Volume& vol, Volume* movable, bool promote_pad,
+                   const ResampleOptions& opt) {
+    r.transform.engine = "copy";
+    if (promote_pad && opt.padding_value) {
+        Volume f = Volume::make_float(vol.geometry());
+        std::transform(vol.int16().begin(), vol.int16().end(), f.float32().begin(),
+                       [](std::int16_t x) { return float(x); });
+        note_promotion(r, opt.pad_hu);
+        r.volume = apply_identity(std::move(f), opt);
+        return;
     }
-    if (m.tilt_deg > 1e-3)
-        r.warnings.push_back("de-sheared a gantry tilt of " + fmt(m.tilt_deg, 2) + " degrees");
+    r.volume = apply_identity(movable ? std::move(*movable) : vol, opt);
+}
 
-    if (opt.interpolator == Interpolator::Nearest || opt.interpolator == Interpolator::Linear) {
-        const bool nearest = opt.interpolator == Interpolator::Nearest;
-        t.engine = nearest ? "planecast-nearest" : "planecast-linear";
-        if (promote_pad) note_promotion();
-        r.volume = resample_exact(m, plan.output, nearest, promote_pad, opt.pad_hu,
-                                  opt.padding_value, threads);
-        return r;
-    }
-
-    // B-spline / sinc through ITK on a regular float grid. An irregular stack is first made
-    // regular along its own (sheared) slice axis at the smallest gap, with the exact linear path.
+// B-spline / sinc through ITK on a regular float grid. An irregular stack is first made
+// regular along its own (sheared) slice axis at the smallest gap, with the exact linear path.
+Volume regular_float_input(ResampleResult& r, const Volume& vol, const StackModel& m,
+                           const ResampleOptions& opt, int threads) {
     const Geometry& g = vol.geometry();
     Volume regular;
     if (m.irregular || !m.regular_offsets) {
@@ -516,7 +536,7 @@ ResampleResult resample_impl(const Volume& vol, const std::vector<double>& offse
         reg.extent[2] = static_cast<std::int64_t>(std::ceil((o_hi - o_lo) / step - 1e-6)) + 1;
         core::validate(reg, "regularised input");
         regular = resample_exact(m, reg, false, true, opt.pad_hu, opt.padding_value, threads);
-        t.regularised_before_itk = true;
+        r.transform.regularised_before_itk = true;
         r.warnings.push_back("irregular slices regularised with linear interpolation at " +
                              fmt(m.min_gap) + " mm before " + to_string(opt.interpolator));
     } else {
@@ -529,6 +549,41 @@ ResampleResult resample_impl(const Volume& vol, const std::vector<double>& offse
         for (auto& x : regular.float32())
             if (excluded(x, opt.padding_value)) x = static_cast<float>(opt.pad_hu);
     }
+    return regular;
+}
+
+ResampleResult resample_impl(const Volume& vol, const std::vector<double>& offsets, Volume* movable,
+                             const ResampleOptions& opt) {
+    if (!std::isfinite(opt.pad_hu)) throw Error(Errc::Usage, "pad value must be finite");
+    if (opt.threads < 0) throw Error(Errc::Usage, "threads must be >= 0");
+    const int threads = opt.threads > 0 ? opt.threads : core::default_thread_count();
+    Plan plan = make_plan(vol, offsets, opt);
+    const StackModel& m = plan.model;
+    ResampleResult r = describe(vol, plan, opt);
+    ResampleTransform& t = r.transform;
+
+    // A pad an int16 output cannot hold (40000, 0.5) promotes the output to float32, so the
+    // value recorded in the transform is the value written (issue 18)
+    const bool promote_pad =
+        vol.type() == core::VoxelType::Int16 &&
+        !(opt.pad_hu == std::round(opt.pad_hu) && opt.pad_hu >= -32768.0 && opt.pad_hu <= 32767.0);
+
+    if (plan.identity) {
+        copy_identity(r, vol, movable, promote_pad, opt);
+        return r;
+    }
+    if (m.tilt_deg > 1e-3)
+        r.warnings.push_back("de-sheared a gantry tilt of " + fmt(m.tilt_deg, 2) + " degrees");
+
+    if (opt.interpolator == Interpolator::Nearest || opt.interpolator == Interpolator::Linear) {
+        const bool nearest = opt.interpolator == Interpolator::Nearest;
+        t.engine = nearest ? "planecast-nearest" : "planecast-linear";
+        if (promote_pad) note_promotion(r, opt.pad_hu);
+        r.volume = resample_exact(m, plan.output, nearest, promote_pad, opt.pad_hu,
+                                  opt.padding_value, threads);
+        return r;
+    }
+    const Volume regular = regular_float_input(r, vol, m, opt, threads);
     t.engine = opt.interpolator == Interpolator::BSpline ? "itk-bspline3" : "itk-windowed-sinc";
     t.float_output = vol.type() == core::VoxelType::Int16;
     if (t.float_output)
