@@ -233,65 +233,91 @@ int Listener::open() {
     return m.port;
 }
 
+namespace {
+
+bool is_stopped(const Listener::Impl& m, const std::atomic<bool>* stop_flag) {
+    return m.stopping.load() || (stop_flag && stop_flag->load());
+}
+
+// --on-study: one worker drains a bounded queue (the monitor fills it)
+void run_on_study_jobs(Listener::Impl& m, const std::atomic<bool>* stop_flag) {
+    const auto stopped = [&] { return is_stopped(m, stop_flag); };
+    for (;;) {
+        std::unique_lock lock(m.job_mutex);
+        m.job_cv.wait_for(lock, std::chrono::milliseconds(200),
+                          [&] { return !m.jobs.empty() || stopped(); });
+        if (m.jobs.empty()) {
+            if (stopped()) return;
+            continue;
+        }
+        const std::string dir = m.jobs.front();
+        m.jobs.pop_front();
+        lock.unlock();
+        std::string cmd = m.o.on_study;
+        for (std::size_t p; (p = cmd.find("{study_dir}")) != std::string::npos;)
+            cmd.replace(p, 11, shell_quote(dir));
+        const int rc = run_command(cmd);
+        std::lock_guard slock(m.mutex);
+        ++m.st.on_study_runs;
+        if (rc != 0) {
+            ++m.st.on_study_failures;
+            std::fprintf(stderr, "planecast-listen: --on-study exited %d for %s\n", rc,
+                         fs::path(dir).filename().c_str());
+        }
+    }
+}
+
+// The monitor: studies idle for --idle seconds join the --on-study queue (bounded)
+void queue_idle_studies(Listener::Impl& m, const std::atomic<bool>* stop_flag) {
+    const auto stopped = [&] { return is_stopped(m, stop_flag); };
+    while (!stopped()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        if (m.o.on_study.empty()) continue;
+        const auto now = Clock::now();
+        const auto idle = std::chrono::duration<double>(m.o.idle_s);
+        std::vector<std::string> ready;
+        {
+            std::lock_guard lock(m.mutex);
+            for (auto& [uid, s] : m.studies)
+                if (s.pending && now - s.last >= idle) {
+                    s.pending = false;
+                    ready.push_back((m.o.out / uid).string());
+                }
+        }
+        std::lock_guard lock(m.job_mutex);
+        for (auto& dir : ready) {
+            if (m.jobs.size() >= Listener::Impl::kMaxJobs) {
+                std::fprintf(stderr, "planecast-listen: --on-study queue full, skipped %s\n",
+                             fs::path(dir).filename().c_str());
+                continue;
+            }
+            m.jobs.push_back(std::move(dir));
+        }
+        m.job_cv.notify_one();
+    }
+}
+
+// More associations than --max-associations at once: refused as transient, counted
+void refuse_busy(Listener::Impl& m, T_ASC_Association* assoc) {
+    T_ASC_RejectParameters rej{ASC_RESULT_REJECTEDTRANSIENT,
+                               ASC_SOURCE_SERVICEPROVIDER_PRESENTATION_RELATED,
+                               ASC_REASON_SP_PRES_LOCALLIMITEXCEEDED};
+    ASC_rejectAssociation(assoc, &rej);
+    ASC_dropAssociation(assoc);
+    ASC_destroyAssociation(&assoc);
+    std::lock_guard lock(m.mutex);
+    ++m.st.refused;
+}
+
+}  // namespace
+
 void Listener::serve(const std::atomic<bool>* stop_flag) {
     auto& m = *m_impl;
     if (!m.net) open();
     const DcmSharedSCPConfig shared(m.cfg);
-    const auto stopped = [&] { return m.stopping.load() || (stop_flag && stop_flag->load()); };
-
-    // --on-study: one worker drains a bounded queue; the monitor enqueues idle studies.
-    std::thread worker([&] {
-        for (;;) {
-            std::unique_lock lock(m.job_mutex);
-            m.job_cv.wait_for(lock, std::chrono::milliseconds(200),
-                              [&] { return !m.jobs.empty() || stopped(); });
-            if (m.jobs.empty()) {
-                if (stopped()) return;
-                continue;
-            }
-            const std::string dir = m.jobs.front();
-            m.jobs.pop_front();
-            lock.unlock();
-            std::string cmd = m.o.on_study;
-            for (std::size_t p; (p = cmd.find("{study_dir}")) != std::string::npos;)
-                cmd.replace(p, 11, shell_quote(dir));
-            const int rc = run_command(cmd);
-            std::lock_guard slock(m.mutex);
-            ++m.st.on_study_runs;
-            if (rc != 0) {
-                ++m.st.on_study_failures;
-                std::fprintf(stderr, "planecast-listen: --on-study exited %d for %s\n", rc,
-                             fs::path(dir).filename().c_str());
-            }
-        }
-    });
-    std::thread monitor([&] {
-        while (!stopped()) {
-            std::this_thread::sleep_for(std::chrono::milliseconds(100));
-            if (m.o.on_study.empty()) continue;
-            const auto now = Clock::now();
-            const auto idle = std::chrono::duration<double>(m.o.idle_s);
-            std::vector<std::string> ready;
-            {
-                std::lock_guard lock(m.mutex);
-                for (auto& [uid, s] : m.studies)
-                    if (s.pending && now - s.last >= idle) {
-                        s.pending = false;
-                        ready.push_back((m.o.out / uid).string());
-                    }
-            }
-            std::lock_guard lock(m.job_mutex);
-            for (auto& dir : ready) {
-                if (m.jobs.size() >= Impl::kMaxJobs) {
-                    std::fprintf(stderr, "planecast-listen: --on-study queue full, skipped %s\n",
-                                 fs::path(dir).filename().c_str());
-                    continue;
-                }
-                m.jobs.push_back(std::move(dir));
-            }
-            m.job_cv.notify_one();
-        }
-    });
+    const auto stopped = [&] { return is_stopped(m, stop_flag); };
+    std::thread worker([&] { run_on_study_jobs(m, stop_flag); });
+    std::thread monitor([&] { queue_idle_studies(m, stop_flag); });
 
     struct Running {
         std::thread thread;
@@ -319,14 +345,7 @@ void Listener::serve(const std::atomic<bool>* stop_flag) {
             continue;
         }
         if (running.size() >= static_cast<std::size_t>(m.o.max_associations)) {
-            T_ASC_RejectParameters rej{ASC_RESULT_REJECTEDTRANSIENT,
-                                       ASC_SOURCE_SERVICEPROVIDER_PRESENTATION_RELATED,
-                                       ASC_REASON_SP_PRES_LOCALLIMITEXCEEDED};
-            ASC_rejectAssociation(assoc, &rej);
-            ASC_dropAssociation(assoc);
-            ASC_destroyAssociation(&assoc);
-            std::lock_guard lock(m.mutex);
-            ++m.st.refused;
+            refuse_busy(m, assoc);
             continue;
         }
         {
