@@ -115,11 +115,8 @@ std::string quote(const fs::path& p) {
     return q + "'";
 }
 
-RunResult run_slurm(const fs::path& out, const Plan& plan, const std::vector<int>& todo,
-                    const RunOptions& o) {
-    RunResult r;
-    const auto t0 = Clock::now();
-    // A numbered folder per submission: the task list, the two job scripts, the logs
+// A numbered folder per submission: the task list, the two job scripts, the logs
+fs::path submission_dir(const fs::path& out) {
     fs::path dir;
     for (int n = 1;; ++n) {
         char name[32];
@@ -129,26 +126,31 @@ RunResult run_slurm(const fs::path& out, const Plan& plan, const std::vector<int
         if (fs::create_directories(dir, ec)) break;
         if (ec) throw Error(Errc::WriteFailed, dir.string() + ": " + ec.message());
     }
-    // Arrays of at most MaxArraySize tasks (the cluster's limit, default 1001): line
-    // SLURM_ARRAY_TASK_ID+1 of the array's task list is the plan index it runs
-    const std::size_t shard = std::max<std::size_t>(1, max_array_size());
-    const fs::path abs_out = fs::absolute(out);
+    return dir;
+}
+
+// The array task (line SLURM_ARRAY_TASK_ID+1 of its task list is the plan index) and the
+// group step, both calling this executable
+void write_job_scripts(const fs::path& dir, const fs::path& self_exe, const fs::path& abs_out) {
     detail::write_atomic(dir / "task.sh",
                          "#!/bin/sh\n"
                          "# planecast-cohort array task: line SLURM_ARRAY_TASK_ID+1 of the task "
                          "list \"$1\" is its plan index\nset -eu\n"
                          "i=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" \"$1\")\nexec " +
-                             quote(o.self_exe) + " task " + quote(abs_out) +
+                             quote(self_exe) + " task " + quote(abs_out) +
                              " \"$i\" --engine slurm\n");
     detail::write_atomic(dir / "summary.sh", "#!/bin/sh\n# planecast-cohort group step\nexec " +
-                                                 quote(o.self_exe) + " summary " + quote(abs_out) +
+                                                 quote(self_exe) + " summary " + quote(abs_out) +
                                                  "\n");
+}
 
-    // The arrays, at most K tasks at once each, then the group job after them, whatever their
-    // outcome
+// The arrays of at most `shard` tasks (the cluster's MaxArraySize), at most K tasks at once
+// each; returns their job ids
+std::vector<std::string> submit_arrays(const fs::path& dir, const fs::path& abs_out,
+                                       const std::vector<int>& todo, std::size_t shard,
+                                       const RunOptions& o) {
     const int k = std::max(1, o.jobs > 0 ? o.jobs : 64);
     std::vector<std::string> arrays;
-    std::string dependency = "afterany";
     for (std::size_t first = 0, n = 0; first < todo.size(); first += shard, ++n) {
         const std::size_t count = std::min(shard, todo.size() - first);
         char name[32];
@@ -173,9 +175,15 @@ RunResult run_slurm(const fs::path& out, const Plan& plan, const std::vector<int
         array.push_back((dir / "task.sh").string());
         array.push_back((dir / name).string());
         arrays.push_back(submit(array));
-        dependency += ":" + arrays.back();
     }
-    r.array_job = arrays.front();
+    return arrays;
+}
+
+// The group job after every array, whatever their outcome
+std::string submit_group(const fs::path& dir, const fs::path& abs_out,
+                         const std::vector<std::string>& arrays, const RunOptions& o) {
+    std::string dependency = "afterany";
+    for (const auto& a : arrays) dependency += ":" + a;
     std::vector<std::string> group{"sbatch",
                                    "--parsable",
                                    "--job-name=planecast-cohort-summary",
@@ -184,17 +192,12 @@ RunResult run_slurm(const fs::path& out, const Plan& plan, const std::vector<int
                                    "--chdir=" + abs_out.string()};
     if (!o.partition.empty()) group.push_back("--partition=" + o.partition);
     group.push_back((dir / "summary.sh").string());
-    r.group_job = submit(group);
-    detail::write_atomic(dir / "jobs.json", nlohmann::ordered_json{{"array_job", r.array_job},
-                                                                   {"array_jobs", arrays},
-                                                                   {"group_job", r.group_job},
-                                                                   {"tasks", todo}}
-                                                    .dump(2) +
-                                                "\n");
-    r.ran = static_cast<int>(todo.size());
-    if (!o.wait) return r;
+    return submit(group);
+}
 
-    // Wait: squeue lists the jobs until they leave the queue
+// Wait: squeue lists the jobs until they leave the queue
+void wait_for_jobs(const RunResult& r, const std::vector<std::string>& arrays, const RunOptions& o,
+                   Clock::time_point t0) {
     std::string jobs = r.group_job;
     for (const auto& a : arrays) jobs += "," + a;
     for (;;) {
@@ -211,6 +214,30 @@ RunResult run_slurm(const fs::path& out, const Plan& plan, const std::vector<int
         std::this_thread::sleep_for(std::chrono::duration<double>(o.poll_seconds));
         progress(r, 0, since(t0));
     }
+}
+
+RunResult run_slurm(const fs::path& out, const Plan& plan, const std::vector<int>& todo,
+                    const RunOptions& o) {
+    RunResult r;
+    const auto t0 = Clock::now();
+    const fs::path dir = submission_dir(out);
+    // Arrays of at most MaxArraySize tasks (the cluster's limit, default 1001): line
+    // SLURM_ARRAY_TASK_ID+1 of the array's task list is the plan index it runs
+    const std::size_t shard = std::max<std::size_t>(1, max_array_size());
+    const fs::path abs_out = fs::absolute(out);
+    write_job_scripts(dir, o.self_exe, abs_out);
+    const std::vector<std::string> arrays = submit_arrays(dir, abs_out, todo, shard, o);
+    r.array_job = arrays.front();
+    r.group_job = submit_group(dir, abs_out, arrays, o);
+    detail::write_atomic(dir / "jobs.json", nlohmann::ordered_json{{"array_job", r.array_job},
+                                                                   {"array_jobs", arrays},
+                                                                   {"group_job", r.group_job},
+                                                                   {"tasks", todo}}
+                                                    .dump(2) +
+                                                "\n");
+    r.ran = static_cast<int>(todo.size());
+    if (!o.wait) return r;
+    wait_for_jobs(r, arrays, o, t0);
     for (const int i : todo) {
         count(r, out, plan.tasks[static_cast<std::size_t>(i)]);
         r.ran_keys.push_back(plan.tasks[static_cast<std::size_t>(i)].key);
