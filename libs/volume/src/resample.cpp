@@ -284,9 +284,10 @@ struct Bracket {
     bool outside = false;
 };
 
-// Bracket h between sorted slices s and s+1 (walk from the previous voxel's slot `hint`)
-inline Bracket bracket(const StackModel& m, double h, std::int64_t& hint, double end_gap_lo,
-                       double end_gap_hi) {
+// Bracket h between sorted slices s and s+1 (walk from the previous voxel's slot `hint`).
+// This and the two taps below run per output voxel: always inlined into run_exact's loop.
+[[gnu::always_inline]] inline Bracket bracket(const StackModel& m, double h, std::int64_t& hint,
+                                              double end_gap_lo, double end_gap_hi) {
     const std::int64_t ns = static_cast<std::int64_t>(m.slices.size());
     Bracket b;
     if (h < m.slices[0].h_mm) {
@@ -317,9 +318,9 @@ inline Bracket bracket(const StackModel& m, double h, std::int64_t& hint, double
 
 // Nearest slice (ties to the lower one), nearest pixel in it
 template <class T, class U>
-inline U nearest_value(const StackModel& m, std::span<const T> in, const SliceGrid& sg,
-                       const Bracket& b, const Vec3& r, U pad_out,
-                       const std::optional<double>& padding) {
+[[gnu::always_inline]] inline U nearest_value(const StackModel& m, std::span<const T> in,
+                                              const SliceGrid& sg, const Bracket& b, const Vec3& r,
+                                              U pad_out, const std::optional<double>& padding) {
     const std::int64_t s = (b.s1 < 0 || (b.s0 >= 0 && b.f <= 0.5)) ? b.s0 : b.s1;
     const Slice& sl = m.slices[static_cast<std::size_t>(s)];
     const double u = r.x - sl.offset_mm * m.shear.x, v = r.y - sl.offset_mm * m.shear.y;
@@ -333,9 +334,10 @@ inline U nearest_value(const StackModel& m, std::span<const T> in, const SliceGr
 // Bilinear in slice s at its own position, weighted wz, into acc and wsum; excluded and
 // out-of-slice taps drop out (the caller renormalises)
 template <class T>
-inline void add_bilinear(const StackModel& m, std::span<const T> in, const SliceGrid& sg,
-                         std::int64_t s, double wz, const Vec3& r,
-                         const std::optional<double>& padding, double& acc, double& wsum) {
+[[gnu::always_inline]] inline void add_bilinear(const StackModel& m, std::span<const T> in,
+                                                const SliceGrid& sg, std::int64_t s, double wz,
+                                                const Vec3& r, const std::optional<double>& padding,
+                                                double& acc, double& wsum) {
     if (s < 0 || wz <= 0.0) return;
     const std::int64_t ex = sg.ex, ey = sg.ey;
     const Slice& sl = m.slices[static_cast<std::size_t>(s)];
