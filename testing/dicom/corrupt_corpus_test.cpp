@@ -467,14 +467,10 @@ void add_tiny_files(const fs::path& dir) {
 
 // Checks one run; returns a finding ("" when the run is acceptable).
 // Findings not fixed yet (docs/reliability.md, "open findings"): counted and printed, not failed.
-std::string known_open(const Case& c, const std::string& finding) {
-    auto ends = [&](const std::string& suffix) {
-        return c.name.size() >= suffix.size() &&
-               c.name.compare(c.name.size() - suffix.size(), suffix.size(), suffix) == 0;
-    };
-    if (ends("_trunc_in_pixel_element_header") && finding.rfind("success without", 0) == 0)
-        return "a file cut inside the PixelData element header reads as a valid object without "
-               "PixelData; planecast-import does not mention the non-image objects it skips";
+std::string known_open([[maybe_unused]] const Case& c,
+                       [[maybe_unused]] const std::string& finding) {
+    // None at present: a file cut inside the PixelData element header is now a bad slice of its
+    // series (CorruptCorpusFindings.ImportRefusesASliceCutInsideItsPixelDataHeaderNamingIt).
     return {};
 }
 

@@ -117,3 +117,58 @@ TEST(CorruptCorpusFindings, ImportRefusesAGridTooLargeForMemoryNamingTheFile) {
     EXPECT_NE(r.err.find("cannot be allocated"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(out.path() / "v.nrrd"));
 }
+
+namespace {
+
+// The offset of the last PixelData tag (7FE0,0010), little endian, in a file; npos if none.
+std::size_t pixel_data_tag(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    const std::string b(std::istreambuf_iterator<char>(in), {});
+    return b.rfind(std::string("\xe0\x7f\x10\x00", 4));
+}
+
+// Finding (corrupt corpus, "known open" until now): a slice cut inside its PixelData element
+// header (implicit VR: at the element's start) read as a valid object without PixelData, was
+// skipped as a "non-image" and the rest imported with exit 0, naming nothing. Now it is a bad slice
+// of its series: the import is refused naming the file (issue 18's rule for every bad slice).
+TEST(CorruptCorpusFindings, ImportRefusesASliceCutInsideItsPixelDataHeaderNamingIt) {
+    TempDir in, out;
+    write_stack(in.path(), 4);
+    const fs::path victim = in.path() / "s2.dcm";
+    const std::size_t tag = pixel_data_tag(victim);
+    ASSERT_NE(tag, std::string::npos);
+    // Cut where the element starts: 8 bytes before the value of an implicit-VR PixelData, the
+    // corpus' "_trunc_in_pixel_element_header" case (tag + 4 already fails as a short stream)
+    truncate_file(victim, tag);
+    const Outcome r =
+        run(cat(PLANECAST_IMPORT_EXE, " ", q(in.path()), " --out ", q(out.path() / "v.nrrd")),
+            out.path() / "err.txt");
+    EXPECT_EQ(r.code, 4) << r.err;  // BadDicom
+    EXPECT_NE(r.err.find("s2.dcm: image without PixelData"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out.path() / "v.nrrd"));
+}
+
+// The import result (its sidecar and its warnings) names every unreadable file it skipped,
+// grouped in one line per kind on stderr (dicom::warning_lines), not only the app's stderr.
+TEST(CorruptCorpusFindings, ImportResultCarriesTheUnreadableFilesItSkipped) {
+    TempDir in, out;
+    write_stack(in.path(), 3);
+    for (int k = 0; k < 2; ++k)
+        std::ofstream(in.path() / cat("junk", std::to_string(k), ".dcm")) << "not dicom " << k;
+    const Outcome r =
+        run(cat(PLANECAST_IMPORT_EXE, " ", q(in.path()), " --out ", q(out.path() / "v.nrrd")),
+            out.path() / "err.txt");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("planecast-import: warning: unreadable_file_skipped: 2 times"),
+              std::string::npos)
+        << r.err;
+    std::ifstream f(out.path() / "v.json");
+    const std::string sidecar(std::istreambuf_iterator<char>(f), {});
+    for (const char* name : {"junk0.dcm", "junk1.dcm"}) {
+        const std::size_t at = sidecar.find(name);
+        ASSERT_NE(at, std::string::npos) << sidecar;
+        EXPECT_NE(sidecar.rfind("unreadable_file_skipped", at), std::string::npos) << sidecar;
+    }
+}
+
+}  // namespace

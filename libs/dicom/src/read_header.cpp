@@ -262,9 +262,15 @@ void read_metadata(DcmDataset& ds, FileHeader& h) {
     m.transfer_syntaxes = {h.transfer_syntax_uid};
 }
 
+[[noreturn]] void fail(const FileHeader& h, Errc code, const std::string& msg) {
+    throw HeaderError(code, msg, h.series_uid);
+}
+
 // Encapsulated documents are listed as a series of their own; other non-images skipped.
-// True when the file is one of them (h.skip says which).
-bool classify_non_image(FileHeader& h, bool has_pixels) {
+// True when the file is one of them (h.skip says which). An image (Rows and Columns set, no
+// non-image SOP class) without PixelData is a file cut before or inside its PixelData element
+// header: a bad slice of its series, never a silently skipped "non-image" (corrupt corpus).
+bool classify_non_image(FileHeader& h, bool has_pixels, bool has_image_size) {
     if (starts_with(h.sop_class_uid, kEncapsulatedDocument)) {
         h.skip = SkipKind::Document;
         h.skip_reason = short_class_name(h.sop_class_name) + " document, not an image volume";
@@ -275,16 +281,16 @@ bool classify_non_image(FileHeader& h, bool has_pixels) {
         h.skip_reason = "non-image object: " + *what;
         return true;
     }
+    if (!has_pixels && has_image_size)
+        fail(h, Errc::BadDicom,
+             h.file.string() +
+                 ": image without PixelData (Rows and Columns set): truncated before its pixels?");
     if (!has_pixels) {
         h.skip = SkipKind::NonImage;
         h.skip_reason = "no PixelData (not an image)";
         return true;
     }
     return false;
-}
-
-[[noreturn]] void fail(const FileHeader& h, Errc code, const std::string& msg) {
-    throw HeaderError(code, msg, h.series_uid);
 }
 
 // Pixel layout, refusing absurd sizes before anything allocates (SPEC §10). True when the
@@ -457,7 +463,8 @@ FileHeader read_file_header(const fs::path& file) {
     if (h.sop_class_uid.empty() && !has_pixels && !ds.tagExists(DCM_Rows))
         throw Error(Errc::BadDicom, name + ": not DICOM (no SOPClassUID, no image tags)");
     read_metadata(ds, h);
-    if (classify_non_image(h, has_pixels)) return h;
+    if (classify_non_image(h, has_pixels, ds.tagExists(DCM_Rows) && ds.tagExists(DCM_Columns)))
+        return h;
     if (read_pixel_layout(ds, h, name)) return h;
     read_acquisition(ds, h);
     read_mosaic(ds, h);

@@ -445,6 +445,8 @@ const char* to_string(WarningKind k) noexcept {
             return "off_axis_slice";
         case WarningKind::TextNotConverted:
             return "text_not_converted";
+        case WarningKind::UnreadableFileSkipped:
+            return "unreadable_file_skipped";
     }
     return "unknown";
 }
@@ -736,13 +738,19 @@ std::vector<SeriesInfo> scan(const fs::path& dir, ScanReport& report, const Scan
     }
     auto series = detail::assemble_series(std::move(ok), report);
 
-    // A series with a bad slice still lists the others and names the bad one
+    // A series with a bad slice still lists the others and names the bad one; an unreadable
+    // file naming no series might have been a slice of any: every image stack names it, so
+    // that an import carries it in its warnings (the corrupt corpus' silent skip)
     for (const auto& sk : report.skipped) {
-        if (sk.series_uid.empty()) continue;
-        for (auto& s : series)
-            if (s.kind == SeriesKind::ImageStack &&
-                s.series_uid.compare(0, sk.series_uid.size(), sk.series_uid) == 0)
+        const bool unreadable = sk.series_uid.empty() && sk.code == Errc::BadDicom;
+        if (sk.series_uid.empty() && !unreadable) continue;
+        for (auto& s : series) {
+            if (s.kind != SeriesKind::ImageStack) continue;
+            if (unreadable)
+                s.warnings.push_back({WarningKind::UnreadableFileSkipped, sk.reason});
+            else if (s.series_uid.compare(0, sk.series_uid.size(), sk.series_uid) == 0)
                 s.warnings.push_back({WarningKind::BadSlice, sk.reason});
+        }
     }
     return series;
 }

@@ -34,6 +34,7 @@ enum class WarningKind {
     JunkHighBits,       ///< bits set outside BitsStored were masked off; count = samples
     OffAxisSlice,       ///< a slice > 0.1 pixel off the stack's line; value = mm; not importable
     TextNotConverted,   ///< text not convertible to UTF-8 per SpecificCharacterSet: U+FFFD shown
+    UnreadableFileSkipped,  ///< a file of the folder naming no series was unreadable; names it
 };
 const char* to_string(WarningKind k) noexcept;
 
