@@ -100,6 +100,93 @@ std::string number_name(const char* prefix, int n) {
     return buf;
 }
 
+// Secondary Capture Image (A.8.1) of one render, instance `number` of the series
+void write_secondary_capture(const SourceStudy& src, const DerivedOptions& o, const RgbImage& im,
+                             int number, const std::string& series_uid, const std::string& sop_uid,
+                             const fs::path& file) {
+    const bool describe = !o.deidentify;  // SeriesDescription, ImageComments: X in PS3.15
+    DcmFileFormat ff;
+    DcmDataset& ds = *ff.getDataset();
+    put_common(ds, src, o, UID_SecondaryCaptureImageStorage, sop_uid, file);
+    // General Series (C.7.3.1): OT, the modality of a workstation-made image
+    put(ds, DCM_Modality, "OT", file);
+    put(ds, DCM_SeriesInstanceUID, series_uid, file);
+    put(ds, DCM_SeriesNumber, std::to_string(o.series_number), file);
+    if (describe) put(ds, DCM_SeriesDescription, o.series_description, file);
+    // Laterality is type 2C for paired parts; BodyPartExamined (not PHI) says which part
+    if (src.body_part.empty() || o.deidentify)
+        put(ds, DCM_Laterality, "", file);
+    else
+        put(ds, DCM_BodyPartExamined, src.body_part, file);
+    // General Image (C.7.6.1): no patient orientation for a 3-D render (type 2C, empty)
+    put(ds, DCM_InstanceNumber, std::to_string(number), file);
+    put(ds, DCM_PatientOrientation, "", file);
+    put(ds, DCM_ImageType, "DERIVED\\SECONDARY", file);
+    put(ds, DCM_BurnedInAnnotation, "NO", file);
+    if (describe && !im.comment.empty()) put(ds, DCM_ImageComments, im.comment, file);
+    // Image Pixel (C.7.6.3): 8-bit RGB, colour-by-pixel
+    put_u16(ds, DCM_SamplesPerPixel, 3, file);
+    put(ds, DCM_PhotometricInterpretation, "RGB", file);
+    put_u16(ds, DCM_PlanarConfiguration, 0, file);
+    put_u16(ds, DCM_Rows, static_cast<Uint16>(im.height), file);
+    put_u16(ds, DCM_Columns, static_cast<Uint16>(im.width), file);
+    put_u16(ds, DCM_BitsAllocated, 8, file);
+    put_u16(ds, DCM_BitsStored, 8, file);
+    put_u16(ds, DCM_HighBit, 7, file);
+    put_u16(ds, DCM_PixelRepresentation, 0, file);
+    const OFCondition c = ds.putAndInsertUint8Array(DCM_PixelData, im.rgb.data(),
+                                                    static_cast<unsigned long>(im.rgb.size()));
+    if (c.bad()) throw Error(Errc::WriteFailed, file.string() + ": PixelData: " + c.text());
+    save(ff, file);
+}
+
+// The PDF's bytes (never empty)
+std::string read_pdf(const fs::path& pdf) {
+    std::ifstream in(pdf, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (!in && !in.eof()) throw Error(Errc::InputMissing, pdf.string() + ": cannot read");
+    if (bytes.empty()) throw Error(Errc::WriteFailed, pdf.string() + ": the PDF is empty");
+    return bytes;
+}
+
+// Encapsulated PDF (A.45.1): its own series, modality DOC
+void write_encapsulated_pdf(const SourceStudy& src, const DerivedOptions& o,
+                            const std::string& bytes, const std::string& series_uid,
+                            const std::string& sop_uid, const fs::path& file) {
+    const bool describe = !o.deidentify;  // SeriesDescription: X in PS3.15
+    DcmFileFormat ff;
+    DcmDataset& ds = *ff.getDataset();
+    put_common(ds, src, o, UID_EncapsulatedPDFStorage, sop_uid, file);
+    // Encapsulated Document Series (C.24.1)
+    put(ds, DCM_Modality, "DOC", file);
+    put(ds, DCM_SeriesInstanceUID, series_uid, file);
+    put(ds, DCM_SeriesNumber, std::to_string(o.series_number + 1), file);
+    if (describe) put(ds, DCM_SeriesDescription, o.series_description, file);
+    // Encapsulated Document (C.24.2)
+    put(ds, DCM_InstanceNumber, "1", file);
+    put(ds, DCM_ContentDate, "", file);
+    put(ds, DCM_ContentTime, "", file);
+    put(ds, DCM_AcquisitionDateTime, "", file);
+    put(ds, DCM_BurnedInAnnotation, "NO", file);
+    put(ds, DCM_DocumentTitle, o.document_title, file);
+    {
+        const OFCondition c = ds.insertEmptyElement(DCM_ConceptNameCodeSequence);
+        if (c.bad()) throw Error(Errc::WriteFailed, file.string() + ": " + c.text());
+    }
+    put(ds, DCM_MIMETypeOfEncapsulatedDocument, "application/pdf", file);
+    const OFCondition c1 =
+        ds.putAndInsertUint32(DCM_EncapsulatedDocumentLength, static_cast<Uint32>(bytes.size()));
+    if (c1.bad()) throw Error(Errc::WriteFailed, file.string() + ": " + c1.text());
+    // OB of even length: a trailing NUL pads an odd-length PDF (PS3.3 C.24.2.1)
+    std::string padded = bytes;
+    if (padded.size() % 2 != 0) padded.push_back('\0');
+    const OFCondition c2 = ds.putAndInsertUint8Array(DCM_EncapsulatedDocument,
+                                                     reinterpret_cast<const Uint8*>(padded.data()),
+                                                     static_cast<unsigned long>(padded.size()));
+    if (c2.bad()) throw Error(Errc::WriteFailed, file.string() + ": " + c2.text());
+    save(ff, file);
+}
+
 }  // namespace
 
 DerivedSummary write_derived_series(const SourceStudy& src, std::span<const RgbImage> images,
@@ -112,7 +199,6 @@ DerivedSummary write_derived_series(const SourceStudy& src, std::span<const RgbI
     const std::string base = study_uid(src, o) + "\n" +
                              (o.deidentify ? std::string() : src.series_description) + "\n" +
                              o.series_description + "\n";
-    const bool describe = !o.deidentify;  // SeriesDescription, ImageComments: X in PS3.15
     out.sc_series_uid = uid_from_hash(base + "sc-series");
 
     // Secondary Capture Image (A.8.1): one file per render
@@ -126,84 +212,19 @@ DerivedSummary write_derived_series(const SourceStudy& src, std::span<const RgbI
         std::string content(im.rgb.begin(), im.rgb.end());
         const std::string sop_uid =
             uid_from_hash(base + "sc " + std::to_string(i) + "\n" + im.comment + "\n" + content);
-        DcmFileFormat ff;
-        DcmDataset& ds = *ff.getDataset();
-        put_common(ds, src, o, UID_SecondaryCaptureImageStorage, sop_uid, file);
-        // General Series (C.7.3.1): OT, the modality of a workstation-made image
-        put(ds, DCM_Modality, "OT", file);
-        put(ds, DCM_SeriesInstanceUID, out.sc_series_uid, file);
-        put(ds, DCM_SeriesNumber, std::to_string(o.series_number), file);
-        if (describe) put(ds, DCM_SeriesDescription, o.series_description, file);
-        // Laterality is type 2C for paired parts; BodyPartExamined (not PHI) says which part
-        if (src.body_part.empty() || o.deidentify)
-            put(ds, DCM_Laterality, "", file);
-        else
-            put(ds, DCM_BodyPartExamined, src.body_part, file);
-        // General Image (C.7.6.1): no patient orientation for a 3-D render (type 2C, empty)
-        put(ds, DCM_InstanceNumber, std::to_string(i + 1), file);
-        put(ds, DCM_PatientOrientation, "", file);
-        put(ds, DCM_ImageType, "DERIVED\\SECONDARY", file);
-        put(ds, DCM_BurnedInAnnotation, "NO", file);
-        if (describe && !im.comment.empty()) put(ds, DCM_ImageComments, im.comment, file);
-        // Image Pixel (C.7.6.3): 8-bit RGB, colour-by-pixel
-        put_u16(ds, DCM_SamplesPerPixel, 3, file);
-        put(ds, DCM_PhotometricInterpretation, "RGB", file);
-        put_u16(ds, DCM_PlanarConfiguration, 0, file);
-        put_u16(ds, DCM_Rows, static_cast<Uint16>(im.height), file);
-        put_u16(ds, DCM_Columns, static_cast<Uint16>(im.width), file);
-        put_u16(ds, DCM_BitsAllocated, 8, file);
-        put_u16(ds, DCM_BitsStored, 8, file);
-        put_u16(ds, DCM_HighBit, 7, file);
-        put_u16(ds, DCM_PixelRepresentation, 0, file);
-        const OFCondition c = ds.putAndInsertUint8Array(DCM_PixelData, im.rgb.data(),
-                                                        static_cast<unsigned long>(im.rgb.size()));
-        if (c.bad()) throw Error(Errc::WriteFailed, file.string() + ": PixelData: " + c.text());
-        save(ff, file);
+        write_secondary_capture(src, o, im, static_cast<int>(i + 1), out.sc_series_uid, sop_uid,
+                                file);
         out.files.push_back(name);
     }
 
     // Encapsulated PDF (A.45.1): its own series, modality DOC
     if (!pdf.empty()) {
-        std::ifstream in(pdf, std::ios::binary);
-        const std::string bytes((std::istreambuf_iterator<char>(in)),
-                                std::istreambuf_iterator<char>());
-        if (!in && !in.eof()) throw Error(Errc::InputMissing, pdf.string() + ": cannot read");
-        if (bytes.empty()) throw Error(Errc::WriteFailed, pdf.string() + ": the PDF is empty");
+        const std::string bytes = read_pdf(pdf);
         const std::string name = number_name("DOC", 1);
         const fs::path file = dir / name;
         out.pdf_series_uid = uid_from_hash(base + "pdf-series");
-        DcmFileFormat ff;
-        DcmDataset& ds = *ff.getDataset();
-        put_common(ds, src, o, UID_EncapsulatedPDFStorage, uid_from_hash(base + "pdf\n" + bytes),
-                   file);
-        // Encapsulated Document Series (C.24.1)
-        put(ds, DCM_Modality, "DOC", file);
-        put(ds, DCM_SeriesInstanceUID, out.pdf_series_uid, file);
-        put(ds, DCM_SeriesNumber, std::to_string(o.series_number + 1), file);
-        if (describe) put(ds, DCM_SeriesDescription, o.series_description, file);
-        // Encapsulated Document (C.24.2)
-        put(ds, DCM_InstanceNumber, "1", file);
-        put(ds, DCM_ContentDate, "", file);
-        put(ds, DCM_ContentTime, "", file);
-        put(ds, DCM_AcquisitionDateTime, "", file);
-        put(ds, DCM_BurnedInAnnotation, "NO", file);
-        put(ds, DCM_DocumentTitle, o.document_title, file);
-        {
-            const OFCondition c = ds.insertEmptyElement(DCM_ConceptNameCodeSequence);
-            if (c.bad()) throw Error(Errc::WriteFailed, file.string() + ": " + c.text());
-        }
-        put(ds, DCM_MIMETypeOfEncapsulatedDocument, "application/pdf", file);
-        const OFCondition c1 = ds.putAndInsertUint32(DCM_EncapsulatedDocumentLength,
-                                                     static_cast<Uint32>(bytes.size()));
-        if (c1.bad()) throw Error(Errc::WriteFailed, file.string() + ": " + c1.text());
-        // OB of even length: a trailing NUL pads an odd-length PDF (PS3.3 C.24.2.1)
-        std::string padded = bytes;
-        if (padded.size() % 2 != 0) padded.push_back('\0');
-        const OFCondition c2 = ds.putAndInsertUint8Array(
-            DCM_EncapsulatedDocument, reinterpret_cast<const Uint8*>(padded.data()),
-            static_cast<unsigned long>(padded.size()));
-        if (c2.bad()) throw Error(Errc::WriteFailed, file.string() + ": " + c2.text());
-        save(ff, file);
+        write_encapsulated_pdf(src, o, bytes, out.pdf_series_uid,
+                               uid_from_hash(base + "pdf\n" + bytes), file);
         out.files.push_back(name);
     }
     return out;
