@@ -153,122 +153,173 @@ SliceSelect parse_slice(std::string_view text) {
 
 // ---- Mpr ------------------------------------------------------------------------------------
 
-Mpr::Mpr(const core::Volume& volume, const View& view, const std::string& what)
-    : m_volume(&volume), m_what(what) {
-    const core::Geometry& g = volume.geometry();
-    core::validate(g, what);
-    // A sheared stack (gantry tilt) is still a stack of acquired slices (see below)
-    const bool sheared = !g.is_orthonormal(1e-4);
+namespace {
 
-    // In-plane axes: those of the view, or of the closest patient-axis view for oblique
-    Frame f = frame_of(view.kind);
+// The plane's unit LPS axes and, on the grid, which index axis each view axis is
+struct PlaneAxes {
+    Vec3 normal, u, v;  // normal, image right, image down
+    bool on_grid = false;
+    int axis_u = 0, axis_v = 1, axis_n = 2;
+    bool flip_u = false, flip_v = false;
+};
+
+// In-plane axes: those of the view, or of the closest patient-axis view for oblique (`f`
+// becomes that view's frame)
+PlaneAxes view_axes(const View& view, Frame& f) {
+    PlaneAxes axes;
     if (view.kind == ViewKind::Oblique) {
         const Vec3 n = core::normalized(view.normal);
         const double ax = std::abs(n.x), ay = std::abs(n.y), az = std::abs(n.z);
         f = az >= ay && az >= ax ? kAxial : (ay >= ax ? kCoronal : kSagittal);
-        m_u = core::normalized(f.u - core::dot(f.u, n) * n);
-        const Vec3 v = f.v - core::dot(f.v, n) * n - core::dot(f.v, m_u) * m_u;
-        m_v = core::normalized(v);
-        m_normal = n;
+        axes.u = core::normalized(f.u - core::dot(f.u, n) * n);
+        const Vec3 v = f.v - core::dot(f.v, n) * n - core::dot(f.v, axes.u) * axes.u;
+        axes.v = core::normalized(v);
+        axes.normal = n;
     } else {
-        m_normal = f.n;
-        m_u = f.u;
-        m_v = f.v;
+        axes.normal = f.n;
+        axes.u = f.u;
+        axes.v = f.v;
     }
+    return axes;
+}
 
-    // A sheared stack whose slices (index axes 0, 1: orthonormal) face this view most: the view
-    // shows stored slice k in its own acquired plane, image right/down along the in-plane index
-    // axis closest to the view's right/down patient axis (docs/window.md)
-    if (view.kind != ViewKind::Oblique && sheared) {
-        const Vec3 c0 = core::normalized(g.direction.column(0));
-        const Vec3 c1 = core::normalized(g.direction.column(1));
-        Vec3 s = core::normalized(core::cross(c0, c1));
-        const int pn = patient_axis(f.n);
-        const double sn = std::abs(s[pn]);
-        if (std::abs(core::dot(c0, c1)) < 1e-4 && sn >= std::abs(s[(pn + 1) % 3]) &&
-            sn >= std::abs(s[(pn + 2) % 3])) {
-            const int pu = patient_axis(f.u), pv = patient_axis(f.v);
-            const bool swap = std::abs(c1[pu]) > std::abs(c0[pu]);
-            m_axis_u = swap ? 1 : 0;
-            m_axis_v = swap ? 0 : 1;
-            m_axis_n = 2;
-            const Vec3 cu = swap ? c1 : c0, cv = swap ? c0 : c1;
-            m_flip_u = cu[pu] * f.u[pu] < 0;
-            m_flip_v = cv[pv] * f.v[pv] < 0;
-            m_u = m_flip_u ? -cu : cu;
-            m_v = m_flip_v ? -cv : cv;
-            m_normal = s[pn] * f.n[pn] < 0 ? -s : s;
-            m_on_grid = true;
-        }
-    }
+// A sheared stack whose slices (index axes 0, 1: orthonormal) face this view most: the view
+// shows stored slice k in its own acquired plane, image right/down along the in-plane index
+// axis closest to the view's right/down patient axis (docs/window.md)
+void sheared_slice_axes(const core::Geometry& g, const Frame& f, PlaneAxes& axes) {
+    const Vec3 c0 = core::normalized(g.direction.column(0));
+    const Vec3 c1 = core::normalized(g.direction.column(1));
+    Vec3 s = core::normalized(core::cross(c0, c1));
+    const int pn = patient_axis(f.n);
+    const double sn = std::abs(s[pn]);
+    if (!(std::abs(core::dot(c0, c1)) < 1e-4 && sn >= std::abs(s[(pn + 1) % 3]) &&
+          sn >= std::abs(s[(pn + 2) % 3])))
+        return;
+    const int pu = patient_axis(f.u), pv = patient_axis(f.v);
+    const bool swap = std::abs(c1[pu]) > std::abs(c0[pu]);
+    axes.axis_u = swap ? 1 : 0;
+    axes.axis_v = swap ? 0 : 1;
+    axes.axis_n = 2;
+    const Vec3 cu = swap ? c1 : c0, cv = swap ? c0 : c1;
+    axes.flip_u = cu[pu] * f.u[pu] < 0;
+    axes.flip_v = cv[pv] * f.v[pv] < 0;
+    axes.u = axes.flip_u ? -cu : cu;
+    axes.v = axes.flip_v ? -cv : cv;
+    axes.normal = s[pn] * f.n[pn] < 0 ? -s : s;
+    axes.on_grid = true;
+}
 
-    // On the grid when each view axis is one index axis (a signed permutation direction)
-    if (view.kind != ViewKind::Oblique && !sheared) {
-        std::array<int, 3> axis_of{-1, -1, -1};  // patient axis → index axis
-        std::array<double, 3> sign_of{0, 0, 0};
-        for (int a = 0; a < 3; ++a) {
-            const Vec3 col = g.direction.column(a);
-            for (int p = 0; p < 3; ++p)
-                if (std::abs(std::abs(col[p]) - 1.0) < kEps) {
-                    axis_of[static_cast<std::size_t>(p)] = a;
-                    sign_of[static_cast<std::size_t>(p)] = col[p] > 0 ? 1.0 : -1.0;
-                }
-        }
-        m_on_grid = axis_of[0] >= 0 && axis_of[1] >= 0 && axis_of[2] >= 0;
-        if (m_on_grid) {
-            const auto pu = static_cast<std::size_t>(patient_axis(f.u));
-            const auto pv = static_cast<std::size_t>(patient_axis(f.v));
-            const auto pn = static_cast<std::size_t>(patient_axis(f.n));
-            m_axis_u = axis_of[pu];
-            m_axis_v = axis_of[pv];
-            m_axis_n = axis_of[pn];
-            m_flip_u = sign_of[pu] * f.u[static_cast<int>(pu)] < 0;
-            m_flip_v = sign_of[pv] * f.v[static_cast<int>(pv)] < 0;
-        }
-    }
-    if (m_on_grid) {
-        const double su = g.spacing[m_axis_u], sv = g.spacing[m_axis_v];
-        m_pixel_mm = std::min(su, sv);
-        const auto span = [&](int axis, double s) {
-            const double len = static_cast<double>(g.extent[static_cast<std::size_t>(axis)] - 1);
-            return s == m_pixel_mm ? len : std::floor(len * s / m_pixel_mm + kEps);
-        };
-        m_width_d = span(m_axis_u, su) + 1;
-        m_height_d = span(m_axis_v, sv) + 1;
-        m_count = g.extent[static_cast<std::size_t>(m_axis_n)];
-        // n·p of plane k = n·origin + k·spacing·(n·direction column)
-        m_step_n = g.spacing[m_axis_n] * core::dot(m_normal, g.direction.column(m_axis_n));
-        m_n0 = core::dot(m_normal, g.origin);
-    }
-
-    // Otherwise planes spaced by the finest spacing, centred on the volume
-    if (!m_on_grid) {
-        m_pixel_mm = std::min({g.spacing.x, g.spacing.y, g.spacing.z});
-        const core::Affine to_p = g.index_to_patient();
-        double lo[3] = {std::numeric_limits<double>::infinity(),
-                        std::numeric_limits<double>::infinity(),
-                        std::numeric_limits<double>::infinity()};
-        double hi[3] = {-lo[0], -lo[1], -lo[2]};
-        for (int c = 0; c < 8; ++c) {
-            const Vec3 idx{(c & 1) ? static_cast<double>(g.extent[0] - 1) : 0.0,
-                           (c & 2) ? static_cast<double>(g.extent[1] - 1) : 0.0,
-                           (c & 4) ? static_cast<double>(g.extent[2] - 1) : 0.0};
-            const Vec3 p = to_p.apply(idx);
-            const double d[3] = {core::dot(p, m_normal), core::dot(p, m_u), core::dot(p, m_v)};
-            for (int a = 0; a < 3; ++a) {
-                lo[a] = std::min(lo[a], d[a]);
-                hi[a] = std::max(hi[a], d[a]);
+// On the grid when each view axis is one index axis (a signed permutation direction)
+void permutation_axes(const core::Geometry& g, const Frame& f, PlaneAxes& axes) {
+    std::array<int, 3> axis_of{-1, -1, -1};  // patient axis → index axis
+    std::array<double, 3> sign_of{0, 0, 0};
+    for (int a = 0; a < 3; ++a) {
+        const Vec3 col = g.direction.column(a);
+        for (int p = 0; p < 3; ++p)
+            if (std::abs(std::abs(col[p]) - 1.0) < kEps) {
+                axis_of[static_cast<std::size_t>(p)] = a;
+                sign_of[static_cast<std::size_t>(p)] = col[p] > 0 ? 1.0 : -1.0;
             }
-        }
-        const auto count = [&](int a) { return std::floor((hi[a] - lo[a]) / m_pixel_mm + kEps); };
-        m_count = static_cast<std::int64_t>(count(0)) + 1;
-        m_width_d = count(1) + 1;
-        m_height_d = count(2) + 1;
-        m_step_n = m_pixel_mm;
-        m_n0 = (lo[0] + hi[0]) / 2 - static_cast<double>(m_count - 1) / 2 * m_pixel_mm;
-        m_u0 = (lo[1] + hi[1]) / 2 - (m_width_d - 1) / 2 * m_pixel_mm;
-        m_v0 = (lo[2] + hi[2]) / 2 - (m_height_d - 1) / 2 * m_pixel_mm;
     }
+    axes.on_grid = axis_of[0] >= 0 && axis_of[1] >= 0 && axis_of[2] >= 0;
+    if (axes.on_grid) {
+        const auto pu = static_cast<std::size_t>(patient_axis(f.u));
+        const auto pv = static_cast<std::size_t>(patient_axis(f.v));
+        const auto pn = static_cast<std::size_t>(patient_axis(f.n));
+        axes.axis_u = axis_of[pu];
+        axes.axis_v = axis_of[pv];
+        axes.axis_n = axis_of[pn];
+        axes.flip_u = sign_of[pu] * f.u[static_cast<int>(pu)] < 0;
+        axes.flip_v = sign_of[pv] * f.v[static_cast<int>(pv)] < 0;
+    }
+}
+
+// The planes and pixels of a view: plane count and spacing, pixel size, image size, origins
+struct PlaneLayout {
+    double pixel_mm = 1.0, width_d = 1.0, height_d = 1.0;
+    std::int64_t count = 1;
+    double step_n = 1.0, n0 = 0.0, u0 = 0.0, v0 = 0.0;
+};
+
+// On the grid: the grid's own planes, pixels of the finer in-plane spacing
+PlaneLayout grid_layout(const core::Geometry& g, const PlaneAxes& axes) {
+    PlaneLayout l;
+    const double su = g.spacing[axes.axis_u], sv = g.spacing[axes.axis_v];
+    l.pixel_mm = std::min(su, sv);
+    const auto span = [&](int axis, double s) {
+        const double len = static_cast<double>(g.extent[static_cast<std::size_t>(axis)] - 1);
+        return s == l.pixel_mm ? len : std::floor(len * s / l.pixel_mm + kEps);
+    };
+    l.width_d = span(axes.axis_u, su) + 1;
+    l.height_d = span(axes.axis_v, sv) + 1;
+    l.count = g.extent[static_cast<std::size_t>(axes.axis_n)];
+    // n·p of plane k = n·origin + k·spacing·(n·direction column)
+    l.step_n = g.spacing[axes.axis_n] * core::dot(axes.normal, g.direction.column(axes.axis_n));
+    l.n0 = core::dot(axes.normal, g.origin);
+    return l;
+}
+
+// Otherwise planes spaced by the finest spacing, centred on the volume
+PlaneLayout bounding_layout(const core::Geometry& g, const PlaneAxes& axes) {
+    PlaneLayout l;
+    l.pixel_mm = std::min({g.spacing.x, g.spacing.y, g.spacing.z});
+    const core::Affine to_p = g.index_to_patient();
+    double lo[3] = {std::numeric_limits<double>::infinity(),
+                    std::numeric_limits<double>::infinity(),
+                    std::numeric_limits<double>::infinity()};
+    double hi[3] = {-lo[0], -lo[1], -lo[2]};
+    for (int c = 0; c < 8; ++c) {
+        const Vec3 idx{(c & 1) ? static_cast<double>(g.extent[0] - 1) : 0.0,
+                       (c & 2) ? static_cast<double>(g.extent[1] - 1) : 0.0,
+                       (c & 4) ? static_cast<double>(g.extent[2] - 1) : 0.0};
+        const Vec3 p = to_p.apply(idx);
+        const double d[3] = {core::dot(p, axes.normal), core::dot(p, axes.u), core::dot(p, axes.v)};
+        for (int a = 0; a < 3; ++a) {
+            lo[a] = std::min(lo[a], d[a]);
+            hi[a] = std::max(hi[a], d[a]);
+        }
+    }
+    const auto count = [&](int a) { return std::floor((hi[a] - lo[a]) / l.pixel_mm + kEps); };
+    l.count = static_cast<std::int64_t>(count(0)) + 1;
+    l.width_d = count(1) + 1;
+    l.height_d = count(2) + 1;
+    l.step_n = l.pixel_mm;
+    l.n0 = (lo[0] + hi[0]) / 2 - static_cast<double>(l.count - 1) / 2 * l.pixel_mm;
+    l.u0 = (lo[1] + hi[1]) / 2 - (l.width_d - 1) / 2 * l.pixel_mm;
+    l.v0 = (lo[2] + hi[2]) / 2 - (l.height_d - 1) / 2 * l.pixel_mm;
+    return l;
+}
+
+}  // namespace
+
+Mpr::Mpr(const core::Volume& volume, const View& view, const std::string& what)
+    : m_volume(&volume), m_what(what) {
+    const core::Geometry& g = volume.geometry();
+    core::validate(g, what);
+    // A sheared stack (gantry tilt) is still a stack of acquired slices (see sheared_slice_axes)
+    const bool sheared = !g.is_orthonormal(1e-4);
+    Frame f = frame_of(view.kind);
+    PlaneAxes a = view_axes(view, f);
+    if (view.kind != ViewKind::Oblique && sheared) sheared_slice_axes(g, f, a);
+    if (view.kind != ViewKind::Oblique && !sheared) permutation_axes(g, f, a);
+    const PlaneLayout l = a.on_grid ? grid_layout(g, a) : bounding_layout(g, a);
+    m_normal = a.normal;
+    m_u = a.u;
+    m_v = a.v;
+    m_on_grid = a.on_grid;
+    m_axis_u = a.axis_u;
+    m_axis_v = a.axis_v;
+    m_axis_n = a.axis_n;
+    m_flip_u = a.flip_u;
+    m_flip_v = a.flip_v;
+    m_pixel_mm = l.pixel_mm;
+    m_width_d = l.width_d;
+    m_height_d = l.height_d;
+    m_count = l.count;
+    m_step_n = l.step_n;
+    m_n0 = l.n0;
+    m_u0 = l.u0;
+    m_v0 = l.v0;
     if (m_width_d * m_height_d > static_cast<double>(kMaxPixels))
         throw Error(Errc::LimitExceeded, what + ": a " + to_string(view) + " plane would be " +
                                              std::to_string(m_width_d) + " x " +
