@@ -124,6 +124,74 @@ void register_read_codecs() {
     });
 }
 
+namespace {
+
+// JPEG 2000: OpenJPEG on the concatenated fragments of each frame
+void decode_j2k_frames(DcmElement* el, const PixelFormat& format,
+                       const std::vector<std::int32_t>& frames, const FrameSink& sink,
+                       const std::string& name) {
+    auto* pd = dynamic_cast<DcmPixelData*>(el);
+    DcmPixelSequence* seq = nullptr;
+    const DcmRepresentationParameter* rp = nullptr;
+    if (pd) {
+        E_TransferSyntax orig = EXS_Unknown;
+        pd->getOriginalRepresentationKey(orig, rp);
+        if (pd->getEncapsulatedRepresentation(orig, rp, seq).bad()) seq = nullptr;
+    }
+    if (!seq) throw Error(Errc::BadDicom, name + ": JPEG 2000 PixelData is not encapsulated");
+    const auto parts = split_frames(*seq, format.frames, name);
+    for (const auto f : frames) {
+        if (static_cast<std::size_t>(f) >= parts.size())
+            throw Error(Errc::BadDicom,
+                        name + ": JPEG 2000 frame " + std::to_string(f) + " missing");
+        const auto& bytes = parts[static_cast<std::size_t>(f)];
+        std::vector<std::int32_t> v =
+            decode_j2k(bytes.data(), bytes.size(), format.rows, format.columns, name);
+        sink(f, v.data(), format.rows, format.columns);
+    }
+}
+
+// Everything else DCMTK can decode in place to explicit little endian; returns the decoded
+// PixelData
+DcmElement* decode_in_place(DcmDataset& ds, E_TransferSyntax xfer, const DcmXfer& xf,
+                            const std::string& name) {
+    DcmElement* el = nullptr;
+    const OFCondition c = ds.chooseRepresentation(EXS_LittleEndianExplicit, nullptr);
+    // A codec we register that fails means corrupt data; anything else is unsupported
+    const bool have_codec = xfer == EXS_RLELossless || xfer == EXS_JPEGLSLossless ||
+                            xfer == EXS_JPEGLSLossy ||
+                            (xfer >= EXS_JPEGProcess1 && xfer <= EXS_JPEGProcess14SV1);
+    if (c.bad() || !ds.canWriteXfer(EXS_LittleEndianExplicit))
+        throw Error(have_codec ? Errc::BadDicom : Errc::Unsupported,
+                    name + ": transfer syntax " + xf.getXferName() + " (" + xf.getXferID() +
+                        ") cannot be decoded" + (c.bad() ? std::string(": ") + c.text() : ""));
+    if (ds.findAndGetElement(DCM_PixelData, el).bad() || !el)
+        throw Error(Errc::BadDicom, name + ": no PixelData after decoding");
+    return el;
+}
+
+// Native samples (8 or 16 bits) of each requested frame, masked and sign-extended; returns
+// the count of samples with junk high bits
+template <class Word>
+std::int64_t unpack_frames(const Word* p, const PixelFormat& format,
+                           const std::vector<std::int32_t>& frames, const FrameSink& sink) {
+    const std::size_t frame_px = static_cast<std::size_t>(format.rows * format.columns);
+    const Unpack unpack(format);
+    std::vector<std::int32_t> values(frame_px);
+    std::int64_t junk = 0;
+    for (const auto f : frames) {
+        const Word* src = p + static_cast<std::size_t>(f) * frame_px;
+        for (std::size_t i = 0; i < frame_px; ++i) {
+            values[i] = unpack(src[i]);
+            junk += unpack.junk(src[i]);
+        }
+        sink(f, values.data(), format.rows, format.columns);
+    }
+    return junk;
+}
+
+}  // namespace
+
 std::int64_t decode_frames(const fs::path& file, const std::vector<std::int32_t>& frames,
                            const FrameSink& sink) {
     register_read_codecs();
@@ -145,79 +213,26 @@ std::int64_t decode_frames(const fs::path& file, const std::vector<std::int32_t>
     DcmElement* el = nullptr;
     if (ds.findAndGetElement(DCM_PixelData, el).bad() || !el)
         throw Error(Errc::BadDicom, name + ": no PixelData");
-
-    // JPEG 2000: OpenJPEG on the concatenated fragments of each frame
     if (is_j2k(xfer)) {
-        auto* pd = dynamic_cast<DcmPixelData*>(el);
-        DcmPixelSequence* seq = nullptr;
-        const DcmRepresentationParameter* rp = nullptr;
-        if (pd) {
-            E_TransferSyntax orig = EXS_Unknown;
-            pd->getOriginalRepresentationKey(orig, rp);
-            if (pd->getEncapsulatedRepresentation(orig, rp, seq).bad()) seq = nullptr;
-        }
-        if (!seq) throw Error(Errc::BadDicom, name + ": JPEG 2000 PixelData is not encapsulated");
-        const auto parts = split_frames(*seq, format.frames, name);
-        for (const auto f : frames) {
-            if (static_cast<std::size_t>(f) >= parts.size())
-                throw Error(Errc::BadDicom,
-                            name + ": JPEG 2000 frame " + std::to_string(f) + " missing");
-            const auto& bytes = parts[static_cast<std::size_t>(f)];
-            std::vector<std::int32_t> v =
-                decode_j2k(bytes.data(), bytes.size(), format.rows, format.columns, name);
-            sink(f, v.data(), format.rows, format.columns);
-        }
+        decode_j2k_frames(el, format, frames, sink, name);
         return 0;
     }
-
-    // Everything else DCMTK can decode in place to explicit little endian
-    if (xf.isEncapsulated()) {
-        const OFCondition c = ds.chooseRepresentation(EXS_LittleEndianExplicit, nullptr);
-        // A codec we register that fails means corrupt data; anything else is unsupported
-        const bool have_codec = xfer == EXS_RLELossless || xfer == EXS_JPEGLSLossless ||
-                                xfer == EXS_JPEGLSLossy ||
-                                (xfer >= EXS_JPEGProcess1 && xfer <= EXS_JPEGProcess14SV1);
-        if (c.bad() || !ds.canWriteXfer(EXS_LittleEndianExplicit))
-            throw Error(have_codec ? Errc::BadDicom : Errc::Unsupported,
-                        name + ": transfer syntax " + xf.getXferName() + " (" + xf.getXferID() +
-                            ") cannot be decoded" + (c.bad() ? std::string(": ") + c.text() : ""));
-        if (ds.findAndGetElement(DCM_PixelData, el).bad() || !el)
-            throw Error(Errc::BadDicom, name + ": no PixelData after decoding");
-    }
+    if (xf.isEncapsulated()) el = decode_in_place(ds, xfer, xf, name);
     const std::size_t need = frame_px * static_cast<std::size_t>(format.frames);
-    const Unpack unpack(format);
-    std::vector<std::int32_t> values(frame_px);
-    std::int64_t junk = 0;
     if (format.bits_allocated == 16) {
         Uint16* p = nullptr;
         if (el->getUint16Array(p).bad() || !p)
             throw Error(Errc::BadDicom, name + ": PixelData could not be read");
         if (el->getLength() / 2 < need)
             throw Error(Errc::BadDicom, name + ": PixelData shorter than Rows x Columns x frames");
-        for (const auto f : frames) {
-            const Uint16* src = p + static_cast<std::size_t>(f) * frame_px;
-            for (std::size_t i = 0; i < frame_px; ++i) {
-                values[i] = unpack(src[i]);
-                junk += unpack.junk(src[i]);
-            }
-            sink(f, values.data(), format.rows, format.columns);
-        }
-    } else {
-        Uint8* p = nullptr;
-        if (el->getUint8Array(p).bad() || !p)
-            throw Error(Errc::BadDicom, name + ": PixelData could not be read");
-        if (el->getLength() < need)
-            throw Error(Errc::BadDicom, name + ": PixelData shorter than Rows x Columns x frames");
-        for (const auto f : frames) {
-            const Uint8* src = p + static_cast<std::size_t>(f) * frame_px;
-            for (std::size_t i = 0; i < frame_px; ++i) {
-                values[i] = unpack(src[i]);
-                junk += unpack.junk(src[i]);
-            }
-            sink(f, values.data(), format.rows, format.columns);
-        }
+        return unpack_frames<Uint16>(p, format, frames, sink);
     }
-    return junk;
+    Uint8* p = nullptr;
+    if (el->getUint8Array(p).bad() || !p)
+        throw Error(Errc::BadDicom, name + ": PixelData could not be read");
+    if (el->getLength() < need)
+        throw Error(Errc::BadDicom, name + ": PixelData shorter than Rows x Columns x frames");
+    return unpack_frames<Uint8>(p, format, frames, sink);
 }
 
 }  // namespace planecast::dicom::detail
