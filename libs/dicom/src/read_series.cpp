@@ -127,23 +127,22 @@ bool philips(const SeriesInfo& s) {
            s.meta.manufacturer.find("PHILIPS") != std::string::npos;
 }
 
-}  // namespace
+// Philips MR with --philips-scaling float: each slice's rescale folded with its private
+// MRScaleSlope (dcm2niix's float values)
+SeriesInfo philips_float(const SeriesInfo& in) {
+    SeriesInfo floated = in;
+    for (auto& sl : floated.slices)
+        if (sl.philips_scale_slope && sl.slope != 0.0) {
+            const double ss = *sl.philips_scale_slope;
+            sl.intercept = sl.intercept / (sl.slope * ss);
+            sl.slope = 1.0 / ss;
+        }
+    return floated;
+}
 
-ImportedSeries import_series(const SeriesInfo& in, const ImportOptions& opt) {
-    const bool has_scale =
-        philips(in) && std::any_of(in.slices.begin(), in.slices.end(),
-                                   [](const SliceRef& sl) { return sl.philips_scale_slope; });
-    SeriesInfo floated;
-    if (has_scale && opt.philips_scaling == PhilipsScaling::Float) {
-        floated = in;
-        for (auto& sl : floated.slices)
-            if (sl.philips_scale_slope && sl.slope != 0.0) {
-                const double ss = *sl.philips_scale_slope;
-                sl.intercept = sl.intercept / (sl.slope * ss);
-                sl.slope = 1.0 / ss;
-            }
-    }
-    const SeriesInfo& s = floated.slices.empty() ? in : floated;
+// Refusals before anything is decoded: not an image stack, no slices, a known reason, a bad
+// slice (one rule for all, issue 18), an invalid grid
+void check_importable(const SeriesInfo& s) {
     if (s.kind != SeriesKind::ImageStack) {
         const std::string what =
             s.instance_files.empty() ? s.series_uid : s.instance_files.front().string();
@@ -164,6 +163,36 @@ ImportedSeries import_series(const SeriesInfo& in, const ImportOptions& opt) {
         if (e.code() == Errc::LimitExceeded) throw;
         throw Error(Errc::BadDicom, e.what());
     }
+}
+
+// The grid is within kMaxVoxels (validated) but may still not fit in memory, e.g. a corrupt
+// encapsulated header declaring 40000 x 40000 frames over a few compressed bytes: refuse it
+// naming the file instead of dying with a bare "out of memory"
+core::Volume allocate_grid(const SeriesInfo& s, bool int16, const std::string& first) {
+    try {
+        return int16 ? core::Volume::make_int16(s.geometry) : core::Volume::make_float(s.geometry);
+    } catch (const std::bad_alloc&) {
+        const auto& e = s.geometry.extent;
+        throw Error(Errc::LimitExceeded,
+                    first + ": the series' " + std::to_string(e[0]) + "x" + std::to_string(e[1]) +
+                        "x" + std::to_string(e[2]) + " grid (" +
+                        std::to_string(s.geometry.voxel_count() * (int16 ? 2 : 4) >> 20) +
+                        " MB) cannot be allocated on this machine; nothing imported");
+    }
+}
+
+}  // namespace
+
+ImportedSeries import_series(const SeriesInfo& in, const ImportOptions& opt) {
+    const bool has_scale =
+        philips(in) && std::any_of(in.slices.begin(), in.slices.end(),
+                                   [](const SliceRef& sl) { return sl.philips_scale_slope; });
+    const SeriesInfo floated = has_scale && opt.philips_scaling == PhilipsScaling::Float
+                                   ? philips_float(in)
+                                   : SeriesInfo{};
+    const SeriesInfo& s = floated.slices.empty() ? in : floated;
+    check_importable(s);
+    const std::string first = s.slices.front().file.string();
 
     // int16 when every rescale is integral (values are checked while decoding), else float32
     // (bounded so that slope · stored + intercept cannot overflow int64)
@@ -171,22 +200,7 @@ ImportedSeries import_series(const SeriesInfo& in, const ImportOptions& opt) {
     for (const auto& sl : s.slices)
         integral = integral && is_integer(sl.slope) && is_integer(sl.intercept) &&
                    std::abs(sl.slope) <= 65536.0 && std::abs(sl.intercept) <= 1e9;
-    // The grid is within kMaxVoxels (validated above) but may still not fit in memory, e.g. a
-    // corrupt encapsulated header declaring 40000 x 40000 frames over a few compressed bytes:
-    // refuse it naming the file instead of dying with a bare "out of memory"
-    auto allocate = [&](bool int16) {
-        try {
-            return int16 ? core::Volume::make_int16(s.geometry)
-                         : core::Volume::make_float(s.geometry);
-        } catch (const std::bad_alloc&) {
-            const auto& e = s.geometry.extent;
-            throw Error(Errc::LimitExceeded,
-                        first + ": the series' " + std::to_string(e[0]) + "x" +
-                            std::to_string(e[1]) + "x" + std::to_string(e[2]) + " grid (" +
-                            std::to_string(s.geometry.voxel_count() * (int16 ? 2 : 4) >> 20) +
-                            " MB) cannot be allocated on this machine; nothing imported");
-        }
-    };
+    auto allocate = [&](bool int16) { return allocate_grid(s, int16, first); };
     ImportedSeries out;
     out.volume = allocate(integral);
     std::int64_t junk = 0;
