@@ -69,20 +69,10 @@ int main(int argc, char** argv) {
             planecast::volume::write_volume(t, imported.volume, offsets);
         });
         planecast::core::AtomicOutput::commit_all({&vol_out, &side_out});
+        // Grouped: unreadable files of no known series (maybe slices of this one) are among
+        // them as unreadable_file_skipped; the sidecar lists every instance
         for (const auto& line : dicom::warning_lines(imported.warnings))
             std::fprintf(stderr, "planecast-import: warning: %s\n", line.c_str());
-        // Unreadable files of no known series might have been slices of this one: name them
-        // (the first three; planecast-scan lists every one)
-        int unreadable = 0;
-        for (const auto& sk : report.skipped)
-            if (sk.code == Errc::BadDicom && sk.series_uid.empty() && ++unreadable <= 3)
-                std::fprintf(stderr, "planecast-import: warning: unreadable file skipped: %s\n",
-                             sk.reason.c_str());
-        if (unreadable > 3)
-            std::fprintf(stderr,
-                         "planecast-import: warning: %d more unreadable files skipped in %s "
-                         "(planecast-scan lists them)\n",
-                         unreadable - 3, dir.c_str());
         const bool nifti = out.size() > 4 && (out.compare(out.size() - 4, 4, ".nii") == 0 ||
                                               out.compare(out.size() - 3, 3, ".gz") == 0);
         if (nifti && !imported.volume.geometry().is_orthonormal(1e-6))

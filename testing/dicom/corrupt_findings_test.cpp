@@ -61,12 +61,13 @@ TEST(CorruptCorpusFindings, ImportNamesAnUnreadableFileItSkipped) {
         run(cat(PLANECAST_IMPORT_EXE, " ", q(in.path()), " --out ", q(out.path() / "v.nrrd")),
             out.path() / "err.txt");
     ASSERT_EQ(r.code, 0) << r.err;
-    EXPECT_NE(r.err.find("planecast-import: warning: unreadable file skipped: "), std::string::npos)
+    EXPECT_NE(r.err.find("planecast-import: warning: unreadable_file_skipped: "), std::string::npos)
         << r.err;
     EXPECT_NE(r.err.find("s3.dcm"), std::string::npos) << r.err;
 }
 
-// The same with many unreadable files: three named, the rest counted in one line.
+// The same with many unreadable files: one grouped line with the count naming the first; the
+// sidecar lists every one.
 TEST(CorruptCorpusFindings, ImportGroupsManyUnreadableFilesInOneLine) {
     TempDir in, out;
     write_stack(in.path(), 3);
@@ -76,12 +77,17 @@ TEST(CorruptCorpusFindings, ImportGroupsManyUnreadableFilesInOneLine) {
         run(cat(PLANECAST_IMPORT_EXE, " ", q(in.path()), " --out ", q(out.path() / "v.nrrd")),
             out.path() / "err.txt");
     ASSERT_EQ(r.code, 0) << r.err;
-    std::size_t named = 0;
-    for (std::size_t at = 0;
-         (at = r.err.find("unreadable file skipped: ", at)) != std::string::npos; ++at)
-        ++named;
-    EXPECT_EQ(named, 3u) << r.err;
-    EXPECT_NE(r.err.find("4 more unreadable files skipped"), std::string::npos) << r.err;
+    std::size_t lines = 0;
+    for (std::size_t at = 0; (at = r.err.find("unreadable_file_skipped", at)) != std::string::npos;
+         ++at)
+        ++lines;
+    EXPECT_EQ(lines, 1u) << r.err;
+    EXPECT_NE(r.err.find("unreadable_file_skipped: 7 times"), std::string::npos) << r.err;
+    std::ifstream side(out.path() / "v.json");
+    const std::string sidecar(std::istreambuf_iterator<char>(side), {});
+    for (int k = 0; k < 7; ++k)
+        EXPECT_NE(sidecar.find(cat("junk", std::to_string(k), ".dcm")), std::string::npos)
+            << sidecar;
 }
 
 }  // namespace
