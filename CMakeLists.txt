@@ -41,6 +41,12 @@ if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the planecast module")
 endif()
 set(PYBIND11_FINDPYTHON ON)
+# pybind11_add_module links with -flto unless CMAKE_INTERPROCEDURAL_OPTIMIZATION is defined: a
+# serial LTO link that ccache cannot cache, over the module's glue only (the libraries it wraps
+# are not LTO objects). Off unless asked for (-DCMAKE_INTERPROCEDURAL_OPTIMIZATION=ON: everywhere).
+if(NOT DEFINED CMAKE_INTERPROCEDURAL_OPTIMIZATION)
+  set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
+endif()
 find_package(pybind11 2.6 CONFIG QUIET)
 set(_pc_python_default OFF)
 if(pybind11_FOUND AND Python_FOUND)

@@ -45,9 +45,21 @@ endfunction()
 
 # planecast_add_test(target LABEL fast|slow SOURCES ... DEPS ...): one gtest binary whose
 # TEST()s are discovered one by one into ctest.
+# With PLANECAST_BUILD_SLOW_TESTS=OFF (the sanitizer tree of scripts/test.sh, which runs only
+# label fast) a slow binary is still declared, so add_dependencies() and the like on it work,
+# but it is left out of `all` and registers no test.
+option(PLANECAST_BUILD_SLOW_TESTS "Build and register the tests labelled slow" ON)
 function(planecast_add_test target)
   cmake_parse_arguments(T "" "LABEL" "SOURCES;DEPS" ${ARGN})
-  add_executable(${target} ${T_SOURCES})
+  set(_pc_skip OFF)
+  if(T_LABEL STREQUAL "slow" AND NOT PLANECAST_BUILD_SLOW_TESTS)
+    set(_pc_skip ON)
+  endif()
+  if(_pc_skip)
+    add_executable(${target} EXCLUDE_FROM_ALL ${T_SOURCES})
+  else()
+    add_executable(${target} ${T_SOURCES})
+  endif()
   target_link_libraries(${target} PRIVATE ${T_DEPS} GTest::gtest_main planecast_warnings
                                           planecast_options)
   # PLANECAST_SOURCE_DIR / _SHARED_DIR / _BINARY_DIR come from one generated file per build tree
@@ -60,6 +72,9 @@ function(planecast_add_test target)
                            -include ${PROJECT_SOURCE_DIR}/cmake/planecast_test_paths.hpp)
   endif()
   target_link_libraries(${target} PRIVATE planecast_test_paths)
+  if(_pc_skip)
+    return()
+  endif()
   gtest_discover_tests(${target} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endfunction()

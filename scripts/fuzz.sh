@@ -5,6 +5,7 @@
 # Usage: scripts/fuzz.sh [HOURS]      a long campaign: HOURS per target (e.g. 0.5)
 #        FUZZ_SECONDS=N scripts/fuzz.sh   N seconds per target (CI: 30)
 # Without HOURS the presets target (small grammar, saturates fast) runs at most 20 s.
+# FUZZ_JOBS=N runs N targets at a time (default: nproc), each for its full time.
 # Prints one line per target: executions, executions/s, corpus size, coverage (edges, features).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -29,37 +30,54 @@ targets=(dicom scene tf presets)
 cmake --build "$build" --parallel "$(nproc)" --target "${targets[@]/#/planecast_fuzz_}"
 
 mkdir -p "$build/artifacts"
-status=0
-for t in "${targets[@]}"; do
-  corpus="$build/corpus/$t"   # grows across runs; the seeds below are read-only
+# Runs target $1 for its time; leaves its log in fuzz-$1.log and ok/FAILED in fuzz-$1.result.
+run_target() {
+  local t=$1 corpus="$build/corpus/$1"   # the corpus grows across runs; the seeds are read-only
   mkdir -p "$corpus"
-  seeds=()
+  local seeds=() dict=()
   [ -d "$root/testing/fuzz/corpus/$t" ] && seeds+=("$root/testing/fuzz/corpus/$t")
-  dict=()
   case $t in
     dicom) [ -d "$shared" ] && seeds+=("$shared"); dict=(-dict="$root/testing/fuzz/dicom.dict") ;;
     scene | tf) dict=(-dict="$root/testing/fuzz/json.dict") ;;
     presets) dict=(-dict="$root/testing/fuzz/xml.dict") ;;
   esac
-  run_seconds=$seconds
-  if [ $# -eq 0 ] && [ "$t" = presets ] && [ "$seconds" -gt 20 ]; then run_seconds=20; fi
-  log="$build/fuzz-$t.log"
+  local result=FAILED
   if ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
     "$build/bin/planecast_fuzz_$t" "$corpus" "${seeds[@]}" "${dict[@]}" \
-    -max_total_time="$run_seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
-    -artifact_prefix="$build/artifacts/$t-" >"$log" 2>&1; then
+    -max_total_time="$(run_seconds "$t")" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+    -artifact_prefix="$build/artifacts/$t-" >"$build/fuzz-$t.log" 2>&1; then
     result=ok
-  else
-    result=FAILED
-    status=1
   fi
+  echo "$result" >"$build/fuzz-$t.result"
+}
+run_seconds() {
+  if [ "$hours_given" = 0 ] && [ "$1" = presets ] && [ "$seconds" -gt 20 ]; then echo 20
+  else echo "$seconds"; fi
+}
+# One line per target once it is done
+report() {
+  local t=$1 log="$build/fuzz-$1.log" result
+  result=$(cat "$build/fuzz-$t.result" 2>/dev/null || echo FAILED)
+  local runs rate cov files
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
   cov=$(grep -Eo 'cov: [0-9]+ ft: [0-9]+' "$log" | tail -1)
-  files=$(find "$corpus" -type f | wc -l)
-  echo "fuzz $t: $result, ${runs:-?} inputs in ${run_seconds} s (${rate:-?}/s), corpus $files files, ${cov:-cov ?}"
-  if [ "$result" = FAILED ]; then
+  files=$(find "$build/corpus/$t" -type f | wc -l)
+  echo "fuzz $t: $result, ${runs:-?} inputs in $(run_seconds "$t") s (${rate:-?}/s), corpus $files files, ${cov:-cov ?}"
+  if [ "$result" != ok ]; then
     grep -E 'ERROR|SUMMARY|Test unit written' "$log" | head -5 >&2
+    return 1
   fi
+}
+# FUZZ_JOBS targets at a time (default: the number of cores), each for its full time: libFuzzer
+# runs one process per target, so two cores run two targets in the wall time of one.
+hours_given=$(($# >= 1 ? 1 : 0))
+jobs=${FUZZ_JOBS:-$(nproc)}
+status=0
+for ((i = 0; i < ${#targets[@]}; i += jobs)); do
+  batch=("${targets[@]:i:jobs}")
+  for t in "${batch[@]}"; do rm -f "$build/fuzz-$t.result"; run_target "$t" & done
+  wait
+  for t in "${batch[@]}"; do report "$t" || status=1; done
 done
 exit $status
