@@ -32,26 +32,35 @@ PreintTable table_of(const window::TransferFunction& tf) {
                                       static_cast<float>(lut.inv_step), 1.0 / tf.unit_distance_mm);
 }
 
-/// Front-to-back composite of the linear segment sf → sb (d mm) in `steps` midpoint steps,
-/// straight from the TF's nodes: premultiplied {r, g, b} and opacity. Extinction as the table
-/// defines it: τ = −ln(1 − α) per unit distance, opacity 1 = PreintTable::kTauMax.
-std::array<double, 4> quadrature(const window::TransferFunction& tf, double sf, double sb, double d,
-                                 int steps = 100000) {
-    double acc = 0, col[3] = {0, 0, 0};
-    const double dt = d / steps;
+/// Front-to-back composites of the linear segment sf → sb for each of the L lengths (mm), each in
+/// `steps` midpoint steps, straight from the TF's nodes: premultiplied {r, g, b} and opacity.
+/// Extinction as the table defines it: τ = −ln(1 − α) per unit distance, opacity 1 =
+/// PreintTable::kTauMax. The steps' values do not depend on the length, so the TF is evaluated
+/// once per step for all lengths (each length's arithmetic is that of a composite on its own).
+template <std::size_t L>
+std::array<std::array<double, 4>, L> quadrature(const window::TransferFunction& tf, double sf,
+                                                double sb, const double (&lengths)[L],
+                                                int steps = 100000) {
+    std::array<std::array<double, 4>, L> q{};  // {r, g, b, opacity} per length
+    double dt[L];
+    for (std::size_t j = 0; j < L; ++j) dt[j] = lengths[j] / steps;
     for (int i = 0; i < steps; ++i) {
         const double s = sf + (sb - sf) * (i + 0.5) / steps;
         const double a = std::clamp(tf.opacity_at(s), 0.0, 1.0);
         const double tau =
             (a >= 1.0 ? PreintTable::kTauMax : std::min(-std::log1p(-a), PreintTable::kTauMax)) /
             tf.unit_distance_mm;
-        const double as = -std::expm1(-tau * dt);
         const auto c = tf.color_at(s);
-        const double w = (1.0 - acc) * as;
-        for (int k = 0; k < 3; ++k) col[k] += w * std::clamp(c[k], 0.0, 1.0);
-        acc += w;
+        const double cc[3] = {std::clamp(c[0], 0.0, 1.0), std::clamp(c[1], 0.0, 1.0),
+                              std::clamp(c[2], 0.0, 1.0)};
+        for (std::size_t j = 0; j < L; ++j) {
+            const double as = -std::expm1(-tau * dt[j]);
+            const double w = (1.0 - q[j][3]) * as;
+            for (int k = 0; k < 3; ++k) q[j][k] += w * cc[k];
+            q[j][3] += w;
+        }
     }
-    return {col[0], col[1], col[2], acc};
+    return q;
 }
 
 /// Table segment, premultiplied like the quadrature.
@@ -99,11 +108,13 @@ TEST(Preintegration, SegmentEqualsFineQuadratureForEveryBuiltInTf) {
         }
         pairs.push_back({lo - 500.0, hi + 500.0});
         double tf_alpha = 0, tf_col[2] = {0, 0};
-        for (const auto& [sf0, sb0] : pairs)
-            for (double d : lengths) {
-                // The renderer's values are floats: so are the segment's ends here
-                const double sf = static_cast<float>(sf0), sb = static_cast<float>(sb0);
-                const auto q = quadrature(tf, sf, sb, d);
+        for (const auto& [sf0, sb0] : pairs) {
+            // The renderer's values are floats: so are the segment's ends here
+            const double sf = static_cast<float>(sf0), sb = static_cast<float>(sb0);
+            const auto qs = quadrature(tf, sf, sb, lengths);
+            for (std::size_t j = 0; j < std::size(lengths); ++j) {
+                const double d = lengths[j];
+                const auto& q = qs[j];
                 int bin = 0;
                 while (q[3] > bins[bin]) ++bin;
                 for (int split = 0; split < 2; ++split) {
@@ -125,6 +136,7 @@ TEST(Preintegration, SegmentEqualsFineQuadratureForEveryBuiltInTf) {
                     }
                 }
             }
+        }
         worst_alpha = std::max(worst_alpha, tf_alpha);
         std::printf(
             "[%s] table %zu entries (%zu bytes): max |d alpha| %.2e, max |d rgb| 1-D %.2e, "
