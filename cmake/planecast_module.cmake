@@ -86,3 +86,13 @@ function(planecast_add_app name)
   target_link_libraries(${name} PRIVATE ${A_DEPS} planecast::app planecast_warnings
                                         planecast_options)
 endfunction()
+
+# planecast_test_app(target MACRO app): MACRO is the path of the app `app` (built first), as a
+# std::string made at run time from PLANECAST_BINARY_DIR: an absolute path in the compile flags
+# would make the test's objects a compiler-cache miss in every fresh clone (see
+# cmake/planecast_test_paths.hpp). Apps are in BUILD/bin (CMAKE_RUNTIME_OUTPUT_DIRECTORY).
+function(planecast_test_app target macro app)
+  target_compile_definitions(${target} PRIVATE
+    "${macro}=(std::string(PLANECAST_BINARY_DIR).append(\"/bin/${app}\"))")
+  add_dependencies(${target} ${app})
+endfunction()

@@ -5,10 +5,8 @@ if(PLANECAST_BUILD_TESTS AND TARGET planecast-import AND TARGET planecast-scan)
                      DEPS planecast::dicom planecast::imageio planecast::testing DCMTK::dcmdata
                           nlohmann_json::nlohmann_json)
   target_include_directories(planecast_dicom_app_tests PRIVATE ${PROJECT_SOURCE_DIR}/libs/dicom/test)
-  target_compile_definitions(planecast_dicom_app_tests PRIVATE
-    PLANECAST_IMPORT_EXE="$<TARGET_FILE:planecast-import>"
-    PLANECAST_SCAN_EXE="$<TARGET_FILE:planecast-scan>")
-  add_dependencies(planecast_dicom_app_tests planecast-import planecast-scan)
+  planecast_test_app(planecast_dicom_app_tests PLANECAST_IMPORT_EXE planecast-import)
+  planecast_test_app(planecast_dicom_app_tests PLANECAST_SCAN_EXE planecast-scan)
   if(TARGET planecast-window)
     add_dependencies(planecast_dicom_app_tests planecast-window)
   endif()
@@ -27,9 +25,7 @@ if(PLANECAST_BUILD_TESTS AND TARGET planecast-import AND TARGET planecast-scan)
                      DEPS planecast::dicom DCMTK::dcmdata)
   target_include_directories(planecast_corrupt_findings_tests PRIVATE
                              ${PROJECT_SOURCE_DIR}/libs/dicom/test)
-  target_compile_definitions(planecast_corrupt_findings_tests PRIVATE
-    PLANECAST_IMPORT_EXE="$<TARGET_FILE:planecast-import>")
-  add_dependencies(planecast_corrupt_findings_tests planecast-import)
+  planecast_test_app(planecast_corrupt_findings_tests PLANECAST_IMPORT_EXE planecast-import)
 endif()
 
 # Repeated warnings grouped into one line (issue 13): a real series with six gaps, through
@@ -38,15 +34,10 @@ if(PLANECAST_BUILD_TESTS AND TARGET planecast-import AND TARGET planecast-scan
    AND TARGET planecast-resample)
   planecast_add_test(planecast_warning_groups_tests LABEL slow SOURCES warning_groups_test.cpp
                      DEPS planecast::testing nlohmann_json::nlohmann_json)
-  target_compile_definitions(planecast_warning_groups_tests PRIVATE
-    PLANECAST_IMPORT_EXE="$<TARGET_FILE:planecast-import>"
-    PLANECAST_SCAN_EXE="$<TARGET_FILE:planecast-scan>"
-    PLANECAST_RESAMPLE_EXE="$<TARGET_FILE:planecast-resample>")
-  add_dependencies(planecast_warning_groups_tests planecast-import planecast-scan
-                   planecast-resample)
+  planecast_test_app(planecast_warning_groups_tests PLANECAST_IMPORT_EXE planecast-import)
+  planecast_test_app(planecast_warning_groups_tests PLANECAST_SCAN_EXE planecast-scan)
+  planecast_test_app(planecast_warning_groups_tests PLANECAST_RESAMPLE_EXE planecast-resample)
   if(TARGET planecast-report)
-    target_compile_definitions(planecast_warning_groups_tests PRIVATE
-      PLANECAST_REPORT_EXE="$<TARGET_FILE:planecast-report>")
-    add_dependencies(planecast_warning_groups_tests planecast-report)
+    planecast_test_app(planecast_warning_groups_tests PLANECAST_REPORT_EXE planecast-report)
   endif()
 endif()

@@ -24,8 +24,6 @@ if(TARGET planecast_dicom AND TARGET planecast-import AND TARGET planecast-resam
     SOURCES file_chain_test.cpp
     DEPS planecast::volume planecast::phantom planecast::dicom planecast::dicom_write
          planecast::testing nlohmann_json::nlohmann_json)
-  target_compile_definitions(planecast_volume_file_chain_tests PRIVATE
-    PLANECAST_IMPORT_EXE="$<TARGET_FILE:planecast-import>"
-    PLANECAST_RESAMPLE_EXE="$<TARGET_FILE:planecast-resample>")
-  add_dependencies(planecast_volume_file_chain_tests planecast-import planecast-resample)
+  planecast_test_app(planecast_volume_file_chain_tests PLANECAST_IMPORT_EXE planecast-import)
+  planecast_test_app(planecast_volume_file_chain_tests PLANECAST_RESAMPLE_EXE planecast-resample)
 endif()
