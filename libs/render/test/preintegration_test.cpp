@@ -246,7 +246,8 @@ TEST(Preintegration, SegmentStopGivesTheFrontPartUpToThatOpacity) {
                     t.integral(sb, b);
                     float e[4];
                     t.segment(sf, a, sb, b, d, e, PreintTable::kMaxLevels, stop);
-                    const auto q = quadrature(tf, sf, sb, d);
+                    const double len[1] = {d};
+                    const auto q = quadrature(tf, sf, sb, len)[0];
                     if (q[3] < stop + 0.05) continue;  // the cut is inside the segment
                     // Opacity: at least stop, at most the whole segment's
                     EXPECT_GE(e[3], stop - 1e-3) << name << " " << sf << " -> " << sb;

@@ -5,4 +5,3 @@ target_link_libraries(planecast_bench_resample PRIVATE planecast::volume planeca
                                                        ${ITK_LIBRARIES} planecast_warnings)
 target_include_directories(planecast_bench_resample SYSTEM PRIVATE ${ITK_INCLUDE_DIRS})
 set_source_files_properties(resample_bench_itk.cpp PROPERTIES COMPILE_OPTIONS "-O2")
-target_compile_definitions(planecast_bench_resample PRIVATE PLANECAST_BENCH_CACHE="${PROJECT_BINARY_DIR}/bench-cache")

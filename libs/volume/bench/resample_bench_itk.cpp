@@ -118,6 +118,12 @@ double itk_resample_default(const Volume& in, const Geometry& out, int threads, 
     return std::chrono::duration<double>(t1 - t0).count();
 }
 
+// BUILD/bench-cache (this binary is BUILD/bin/...), found at run time: a build path compiled in
+// would make this file a compiler-cache miss in every fresh clone
+fs::path bench_cache() {
+    return fs::canonical("/proc/self/exe").parent_path().parent_path() / "bench-cache";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -141,8 +147,7 @@ int main(int argc, char** argv) {
             return 2;
         }
     }
-    planecast::volume::Stack stack{
-        head_paper_tilted(fs::path(PLANECAST_BENCH_CACHE) / "head-paper-tilt15.i16"), {}};
+    planecast::volume::Stack stack{head_paper_tilted(bench_cache() / "head-paper-tilt15.i16"), {}};
     const Volume& in = stack.volume;
     planecast::volume::ResampleOptions o;
     o.spacing = *planecast::volume::parse_spacing(spacing);
