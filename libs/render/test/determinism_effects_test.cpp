@@ -41,11 +41,6 @@ Camera view(const core::Volume& v) {
                                Projection::Perspective);
 }
 
-bool same_bits(const RenderResult& a, const RenderResult& b) {
-    return a.rgba.size() == b.rgba.size() &&
-           std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)) == 0;
-}
-
 float max_diff(const RenderResult& a, const RenderResult& b) {
     float m = 0;
     for (std::size_t i = 0; i < a.rgba.size(); ++i)

@@ -21,11 +21,6 @@ float max_diff(const RenderResult& a, const RenderResult& b) {
     return m;
 }
 
-bool same_bits(const RenderResult& a, const RenderResult& b) {
-    return a.rgba.size() == b.rgba.size() &&
-           std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)) == 0;
-}
-
 // A deterministic value in [0, 1) per voxel.
 double hash01(double i, double j, double k) {
     std::uint64_t z = static_cast<std::uint64_t>(i) * 73856093u ^

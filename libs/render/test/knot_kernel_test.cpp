@@ -18,27 +18,6 @@
 namespace planecast::render::test {
 namespace {
 
-core::Volume int16_blob(std::array<std::int64_t, 3> ext) {
-    core::Geometry g;
-    g.extent = ext;
-    g.spacing = {0.9, 1.1, 1.4};
-    core::Volume v = core::Volume::make_int16(g);
-    for (std::int64_t k = 0; k < ext[2]; ++k)
-        for (std::int64_t j = 0; j < ext[1]; ++j)
-            for (std::int64_t i = 0; i < ext[0]; ++i) {
-                const double r = std::hypot(i - 0.45 * ext[0], j - 0.5 * ext[1], k - 0.55 * ext[2]);
-                const double hu = 1500.0 * std::exp(-r * r / 40.0) - 1000.0 +
-                                  300.0 * std::sin(0.9 * i + 0.4 * k) * std::cos(0.7 * j);
-                v.set(i, j, k, std::round(hu));
-            }
-    return v;
-}
-
-bool same_bits(const RenderResult& a, const RenderResult& b) {
-    return a.rgba.size() == b.rgba.size() &&
-           std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)) == 0;
-}
-
 // Opaque everywhere, grey linear in HU over [-2000, 2000]: a pixel's red is (m + 2000) / 4000
 window::TransferFunction linear_grey() {
     window::TransferFunction tf;

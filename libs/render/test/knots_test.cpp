@@ -33,11 +33,6 @@ window::TransferFunction monotone(const core::Volume& v) {
     return ramp_tf(lo - 1.0, hi + 1.0, 1.0);
 }
 
-bool same_bits(const RenderResult& a, const RenderResult& b) {
-    return a.rgba.size() == b.rgba.size() &&
-           std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)) == 0;
-}
-
 double rmse(const RenderResult& a, const RenderResult& b) {
     double s = 0;
     for (std::size_t i = 0; i < a.rgba.size(); ++i) {

@@ -11,11 +11,6 @@
 namespace planecast::render::test {
 namespace {
 
-bool same_bits(const RenderResult& a, const RenderResult& b) {
-    return a.rgba.size() == b.rgba.size() &&
-           std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)) == 0;
-}
-
 TEST(MipSkipping, SameImageAsWithoutSkippingForEverySampler) {
     // Two blobs and a ripple on air: rays meet their max/min early and then cross cells that
     // cannot change it

@@ -280,11 +280,6 @@ double max_diff(const RenderResult& a, const RenderResult& b) {
     return m;
 }
 
-bool same_bits(const RenderResult& a, const RenderResult& b) {
-    return a.rgba.size() == b.rgba.size() &&
-           std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)) == 0;
-}
-
 window::TransferFunction soft_tf() {
     window::TransferFunction tf;
     tf.opacity = {{-150, 0.0}, {20, 0.02}, {60, 0.04}, {150, 0.1}, {300, 0.35}, {1000, 0.8}};
@@ -429,23 +424,6 @@ TEST(Preintegration, EarlyTerminationStopsAtTheThreshold) {
         EXPECT_GT(alpha_max, 0.9 - 1e-5);  // some rays do terminate
         EXPECT_LT(e_rel[1], 1.5 * e_rel[0] + 1e-3) << (knots ? "knots" : "step 2");
     }
-}
-
-core::Volume int16_blob(std::array<std::int64_t, 3> ext) {
-    core::Geometry g;
-    g.extent = ext;
-    g.spacing = {0.9, 1.1, 1.4};
-    core::Volume v = core::Volume::make_int16(g);
-    for (std::int64_t k = 0; k < ext[2]; ++k)
-        for (std::int64_t j = 0; j < ext[1]; ++j)
-            for (std::int64_t i = 0; i < ext[0]; ++i) {
-                const double rr =
-                    std::hypot(i - 0.45 * ext[0], j - 0.5 * ext[1], k - 0.55 * ext[2]);
-                const double hu = 1500.0 * std::exp(-rr * rr / 40.0) - 1000.0 +
-                                  300.0 * std::sin(0.9 * i + 0.4 * k) * std::cos(0.7 * j);
-                v.set(i, j, k, std::round(hu));
-            }
-    return v;
 }
 
 window::TransferFunction tissue() {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <string>
 #include <vector>
@@ -28,6 +29,30 @@ inline core::Volume make_field(std::array<std::int64_t, 3> ext, core::Vec3 spaci
                 v.set(i, j, k,
                       f(static_cast<double>(i), static_cast<double>(j), static_cast<double>(k)));
     return v;
+}
+
+/// An int16 volume: a Gaussian blob on a -1000 HU background with a ±300 HU ripple (rounded),
+/// spacing 0.9 × 1.1 × 1.4 mm: the AVX2 int16 kernels' test volume.
+inline core::Volume int16_blob(std::array<std::int64_t, 3> ext) {
+    core::Geometry g;
+    g.extent = ext;
+    g.spacing = {0.9, 1.1, 1.4};
+    core::Volume v = core::Volume::make_int16(g);
+    for (std::int64_t k = 0; k < ext[2]; ++k)
+        for (std::int64_t j = 0; j < ext[1]; ++j)
+            for (std::int64_t i = 0; i < ext[0]; ++i) {
+                const double r = std::hypot(i - 0.45 * ext[0], j - 0.5 * ext[1], k - 0.55 * ext[2]);
+                const double hu = 1500.0 * std::exp(-r * r / 40.0) - 1000.0 +
+                                  300.0 * std::sin(0.9 * i + 0.4 * k) * std::cos(0.7 * j);
+                v.set(i, j, k, std::round(hu));
+            }
+    return v;
+}
+
+/// Two renders with the same pixels to the bit.
+inline bool same_bits(const RenderResult& a, const RenderResult& b) {
+    return a.rgba.size() == b.rgba.size() &&
+           std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)) == 0;
 }
 
 /// Grey ramp from lo (transparent black) to hi (white, opacity `a_hi` per mm).
