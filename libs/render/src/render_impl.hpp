@@ -457,6 +457,56 @@ inline constexpr bool kPacketed = [] {
 }();
 
 #if PLANECAST_RENDER_X86
+/// The packet loops' frame: tiles in parallel, each row of a tile in packets of up to 8 pixels,
+/// `packet(xp, y, lanes, samples, hits)` for each; the tile's sample and hit counts go to the job.
+template <class Packet>
+void for_each_packet(const Job& job, Packet&& packet) {
+    const std::int64_t tiles = static_cast<std::int64_t>(job.tiles_x) * job.tiles_y;
+    core::parallel_for(tiles, job.s->threads, [&](std::int64_t t) {
+        const int tx = static_cast<int>(t % job.tiles_x), ty = static_cast<int>(t / job.tiles_x);
+        const int x0 = tx * job.tile, y0 = ty * job.tile;
+        const int x1 = std::min(x0 + job.tile, job.width), y1 = std::min(y0 + job.tile, job.height);
+        std::int64_t samples = 0, hits = 0;
+        for (int y = y0; y < y1; ++y)
+            for (int xp = x0; xp < x1; xp += 8) packet(xp, y, std::min(8, x1 - xp), samples, hits);
+        (*job.tile_samples)[static_cast<std::size_t>(t)] = samples;
+        (*job.tile_hits)[static_cast<std::size_t>(t)] = hits;
+    });
+}
+
+/// A packet lane's ray: its setup and frame (jittered when the scene asks), or none if it misses.
+struct LaneRay {
+    core::Ray r;
+    RaySetup rs;
+    RayFrame fr;
+};
+inline std::optional<LaneRay> lane_ray(const Job& job, int x, int y) {
+    const RenderSettings& s = *job.s;
+    const core::Ray r = job.rays->ray(x, y);
+    const RaySetup rs = setup_ray(job.grid, job.p2i, r, s.effects);
+    if (!rs.hit) return std::nullopt;
+    const float off = kEffectsBuilt && s.effects.jitter_seed
+                          ? jitter01(*s.effects.jitter_seed, x, y) * job.step
+                          : 0.0f;
+    return LaneRay{r, rs, make_frame(job.grid, rs, off)};
+}
+
+/// A packet's pixels (a lane without a ray is background) and its sample count.
+template <class Comp>
+void put_packet(const Job& job, std::optional<Comp> (&comp)[8], int xp, int y, int lanes,
+                std::int64_t& samples) {
+    for (int l = 0; l < lanes; ++l) {
+        float px[4] = {0, 0, 0, 0};
+        if (comp[l]) {
+            comp[l]->finish(px);
+            samples += comp[l]->count;
+        }
+        put_pixel(job, xp + l, y, px);
+    }
+}
+#endif
+
+#if PLANECAST_RENDER_X86
 /// The image loop of kPacketed: per packet, each ray's segment ends (and any ray whose family
 /// differs from the packet's first) one by one, the interior knots of the others by one
 /// packet_fold_i16, eight rays a plane at a time. Every ray folds the same values as alone.
@@ -464,86 +514,64 @@ template <class Cursor, class Comp, class F, class GF>
 void cast_packets(const Job& job, const F& field, const GF& gfield) {
     const RenderSettings& s = *job.s;
     constexpr int kKind = fold_kind<Comp>();
-    const std::int64_t tiles = static_cast<std::int64_t>(job.tiles_x) * job.tiles_y;
-    core::parallel_for(tiles, s.threads, [&](std::int64_t t) {
-        const int tx = static_cast<int>(t % job.tiles_x), ty = static_cast<int>(t / job.tiles_x);
-        const int x0 = tx * job.tile, y0 = ty * job.tile;
-        const int x1 = std::min(x0 + job.tile, job.width), y1 = std::min(y0 + job.tile, job.height);
-        std::int64_t samples = 0, hits = 0;
-        for (int y = y0; y < y1; ++y) {
-            for (int xp = x0; xp < x1; xp += 8) {
-                const int lanes = std::min(8, x1 - xp);
-                std::optional<Cursor> cur[8];
-                std::optional<Comp> comp[8];
-                int cnt[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-                simd::PacketParams q;
-                int family = -1, kmin = std::numeric_limits<int>::max(), kmax = -1;
-                for (int l = 0; l < 8; ++l) q.klo[l] = 1, q.khi[l] = 0;
-                for (int l = 0; l < lanes; ++l) {
-                    const core::Ray r = job.rays->ray(xp + l, y);
-                    const RaySetup rs = setup_ray(job.grid, job.p2i, r, s.effects);
-                    if (!rs.hit) continue;
-                    ++hits;
-                    const float off = kEffectsBuilt && s.effects.jitter_seed
-                                          ? jitter01(*s.effects.jitter_seed, xp + l, y) * job.step
-                                          : 0.0f;
-                    const RayFrame fr = make_frame(job.grid, rs, off);
-                    cur[l].emplace(field, job.grid, rs, fr, job.step, s.plane_family);
-                    comp[l].emplace(job, gfield, fr, r);
-                    cnt[l] = cur[l]->packet_begin(*comp[l]);
-                    if (cnt[l] < 0) {
-                        cur[l]->run(0.0f, fr.tau_end, *comp[l]);
-                        cnt[l] = 0;
-                    }
-                    if (cnt[l] == 0) continue;
-                    const auto& line = cur[l]->line();
-                    const int k0 = cur[l]->first();
-                    const int k1 = k0 + cur[l]->dir() * (cnt[l] - 1);
-                    int lo = std::min(k0, k1), hi = std::max(k0, k1);
-                    if (family < 0) family = line.axis();
-                    if (line.axis() == family) {
-                        // x normal: the kernel reads voxel pairs (x, x + 1), so x <= E_x − 2
-                        const int cap = family == 0 ? (job.grid.ext[0] - 2) / line.plane_of(1) : hi;
-                        if (hi > cap) {
-                            const int from = std::max(lo, cap + 1);
-                            comp[l]->m =
-                                line.template fold<kKind>(from, 1, hi - from + 1, comp[l]->m);
-                            hi = cap;
-                        }
-                        if (lo <= hi) {
-                            line.lane(q, l);
-                            q.klo[l] = lo, q.khi[l] = hi;
-                            kmin = std::min(kmin, lo), kmax = std::max(kmax, hi);
-                        }
-                    } else {  // another family than the packet's: alone
-                        comp[l]->m = line.template fold<kKind>(lo, 1, hi - lo + 1, comp[l]->m);
-                    }
-                    comp[l]->count += cnt[l];
-                }
-                if (kmin <= kmax) {
-                    alignas(32) float m[8];
-                    for (int l = 0; l < 8; ++l) m[l] = comp[l] ? comp[l]->m : 0.0f;
-                    constexpr bool kPaper = !std::is_same_v<Cursor, KnotCursor<F, false>> &&
-                                            !std::is_same_v<Cursor, CrossingCursor<F, false>>;
-                    if constexpr (kPaper)
-                        simd::packet_fold_i16<true, kKind>(field.p, q, kmin, kmax, m);
-                    else
-                        simd::packet_fold_i16<false, kKind>(field.p, q, kmin, kmax, m);
-                    for (int l = 0; l < lanes; ++l)
-                        if (comp[l] && q.klo[l] <= q.khi[l]) comp[l]->m = m[l];
-                }
-                for (int l = 0; l < lanes; ++l) {
-                    float px[4] = {0, 0, 0, 0};
-                    if (comp[l]) {
-                        comp[l]->finish(px);
-                        samples += comp[l]->count;
-                    }
-                    put_pixel(job, xp + l, y, px);
-                }
+    for_each_packet(job, [&](int xp, int y, int lanes, std::int64_t& samples, std::int64_t& hits) {
+        std::optional<Cursor> cur[8];
+        std::optional<Comp> comp[8];
+        int cnt[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+        simd::PacketParams q;
+        int family = -1, kmin = std::numeric_limits<int>::max(), kmax = -1;
+        for (int l = 0; l < 8; ++l) q.klo[l] = 1, q.khi[l] = 0;
+        for (int l = 0; l < lanes; ++l) {
+            const auto lr = lane_ray(job, xp + l, y);
+            if (!lr) continue;
+            ++hits;
+            const core::Ray& r = lr->r;
+            const RaySetup& rs = lr->rs;
+            const RayFrame& fr = lr->fr;
+            cur[l].emplace(field, job.grid, rs, fr, job.step, s.plane_family);
+            comp[l].emplace(job, gfield, fr, r);
+            cnt[l] = cur[l]->packet_begin(*comp[l]);
+            if (cnt[l] < 0) {
+                cur[l]->run(0.0f, fr.tau_end, *comp[l]);
+                cnt[l] = 0;
             }
+            if (cnt[l] == 0) continue;
+            const auto& line = cur[l]->line();
+            const int k0 = cur[l]->first();
+            const int k1 = k0 + cur[l]->dir() * (cnt[l] - 1);
+            int lo = std::min(k0, k1), hi = std::max(k0, k1);
+            if (family < 0) family = line.axis();
+            if (line.axis() == family) {
+                // x normal: the kernel reads voxel pairs (x, x + 1), so x <= E_x − 2
+                const int cap = family == 0 ? (job.grid.ext[0] - 2) / line.plane_of(1) : hi;
+                if (hi > cap) {
+                    const int from = std::max(lo, cap + 1);
+                    comp[l]->m = line.template fold<kKind>(from, 1, hi - from + 1, comp[l]->m);
+                    hi = cap;
+                }
+                if (lo <= hi) {
+                    line.lane(q, l);
+                    q.klo[l] = lo, q.khi[l] = hi;
+                    kmin = std::min(kmin, lo), kmax = std::max(kmax, hi);
+                }
+            } else {  // another family than the packet's: alone
+                comp[l]->m = line.template fold<kKind>(lo, 1, hi - lo + 1, comp[l]->m);
+            }
+            comp[l]->count += cnt[l];
         }
-        (*job.tile_samples)[static_cast<std::size_t>(t)] = samples;
-        (*job.tile_hits)[static_cast<std::size_t>(t)] = hits;
+        if (kmin <= kmax) {
+            alignas(32) float m[8];
+            for (int l = 0; l < 8; ++l) m[l] = comp[l] ? comp[l]->m : 0.0f;
+            constexpr bool kPaper = !std::is_same_v<Cursor, KnotCursor<F, false>> &&
+                                    !std::is_same_v<Cursor, CrossingCursor<F, false>>;
+            if constexpr (kPaper)
+                simd::packet_fold_i16<true, kKind>(field.p, q, kmin, kmax, m);
+            else
+                simd::packet_fold_i16<false, kKind>(field.p, q, kmin, kmax, m);
+            for (int l = 0; l < lanes; ++l)
+                if (comp[l] && q.klo[l] <= q.khi[l]) comp[l]->m = m[l];
+        }
+        put_packet(job, comp, xp, y, lanes, samples);
     });
 }
 #endif
@@ -556,52 +584,31 @@ template <class F, class Comp, class GF>
 void cast_tri_packets(const Job& job, const F& field, const GF& gfield) {
     const RenderSettings& s = *job.s;
     constexpr int kKind = fold_kind<Comp>();
-    const std::int64_t tiles = static_cast<std::int64_t>(job.tiles_x) * job.tiles_y;
-    core::parallel_for(tiles, s.threads, [&](std::int64_t t) {
-        const int tx = static_cast<int>(t % job.tiles_x), ty = static_cast<int>(t / job.tiles_x);
-        const int x0 = tx * job.tile, y0 = ty * job.tile;
-        const int x1 = std::min(x0 + job.tile, job.width), y1 = std::min(y0 + job.tile, job.height);
-        std::int64_t samples = 0, hits = 0;
-        for (int y = y0; y < y1; ++y) {
-            for (int xp = x0; xp < x1; xp += 8) {
-                const int lanes = std::min(8, x1 - xp);
-                std::optional<Comp> comp[8];
-                simd::TriPacket q;
-                int smax = 0;
-                for (int l = 0; l < lanes; ++l) {
-                    const core::Ray r = job.rays->ray(xp + l, y);
-                    const RaySetup rs = setup_ray(job.grid, job.p2i, r, s.effects);
-                    if (!rs.hit) continue;
-                    ++hits;
-                    const float off = kEffectsBuilt && s.effects.jitter_seed
-                                          ? jitter01(*s.effects.jitter_seed, xp + l, y) * job.step
-                                          : 0.0f;
-                    const RayFrame fr = make_frame(job.grid, rs, off);
-                    const TrilinearCursor<F> cur(field, job.grid, rs, fr, job.step, s.plane_family);
-                    comp[l].emplace(job, gfield, fr, r);
-                    q.count[l] = cur.packet_lane(q, l);
-                    comp[l]->count += q.count[l];
-                    smax = std::max(smax, q.count[l]);
-                }
-                if (smax > 0) {
-                    alignas(32) float m[8];
-                    for (int l = 0; l < 8; ++l) m[l] = comp[l] ? comp[l]->m : 0.0f;
-                    simd::tri_packet_fold_i16<kKind>(field.p, q, smax, m);
-                    for (int l = 0; l < lanes; ++l)
-                        if (comp[l]) comp[l]->m = m[l];
-                }
-                for (int l = 0; l < lanes; ++l) {
-                    float px[4] = {0, 0, 0, 0};
-                    if (comp[l]) {
-                        comp[l]->finish(px);
-                        samples += comp[l]->count;
-                    }
-                    put_pixel(job, xp + l, y, px);
-                }
-            }
+    for_each_packet(job, [&](int xp, int y, int lanes, std::int64_t& samples, std::int64_t& hits) {
+        std::optional<Comp> comp[8];
+        simd::TriPacket q;
+        int smax = 0;
+        for (int l = 0; l < lanes; ++l) {
+            const auto lr = lane_ray(job, xp + l, y);
+            if (!lr) continue;
+            ++hits;
+            const core::Ray& r = lr->r;
+            const RaySetup& rs = lr->rs;
+            const RayFrame& fr = lr->fr;
+            const TrilinearCursor<F> cur(field, job.grid, rs, fr, job.step, s.plane_family);
+            comp[l].emplace(job, gfield, fr, r);
+            q.count[l] = cur.packet_lane(q, l);
+            comp[l]->count += q.count[l];
+            smax = std::max(smax, q.count[l]);
         }
-        (*job.tile_samples)[static_cast<std::size_t>(t)] = samples;
-        (*job.tile_hits)[static_cast<std::size_t>(t)] = hits;
+        if (smax > 0) {
+            alignas(32) float m[8];
+            for (int l = 0; l < 8; ++l) m[l] = comp[l] ? comp[l]->m : 0.0f;
+            simd::tri_packet_fold_i16<kKind>(field.p, q, smax, m);
+            for (int l = 0; l < lanes; ++l)
+                if (comp[l]) comp[l]->m = m[l];
+        }
+        put_packet(job, comp, xp, y, lanes, samples);
     });
 }
 #endif
