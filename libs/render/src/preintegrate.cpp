@@ -2,6 +2,9 @@
 // table (prefix integrals of extinction and extinction-weighted colour), O(n) in the LUT size.
 #include "preintegrate.hpp"
 
+#include <cmath>
+#include <limits>
+
 namespace planecast::render::detail {
 
 PreintTable build_preint_table(const std::vector<float>& rgba, int n, double hu_min,
@@ -68,6 +71,42 @@ PreintTable build_preint_table(const std::vector<float>& rgba, int n, double hu_
     fill(b, tau[0], 0);
     fill(f, tau[m - 1], m - 1);
     for (int c = 0; c < 4; ++c) t.before[c] = b[c], t.after[c] = f[c];
+    // Colour variation per interval (where τ is zero at one end the colour τ·c / τ is constant
+    // across it, τ·c being zero there too) and its prefix over the grid points
+    t.tv.assign(static_cast<std::size_t>(m), 0.0f);
+    double run = 0;
+    for (int k = 0; k + 1 < m; ++k) {
+        const PreintTable::Entry& e = t.v[static_cast<std::size_t>(k)];
+        double var = 0;
+        if (e.s[0] > 0.0f && e.e[0] > 0.0f)
+            for (int c = 1; c < 4; ++c)
+                var = std::max(var, std::abs(static_cast<double>(e.e[c]) / e.e[0] -
+                                             static_cast<double>(e.s[c]) / e.s[0]));
+        run += var;
+        // Rounded up so that a difference of two prefixes is not below the sum it stands for
+        t.tv[static_cast<std::size_t>(k) + 1] =
+            std::nextafter(static_cast<float>(run), std::numeric_limits<float>::infinity());
+    }
+    // The clear ends: grid intervals with no extinction at either end, from the first one up
+    // (from the last one down), where also nothing comes before (after) the grid. The bounds
+    // are rounded inwards to float, so a float value beyond one lies in the clear range.
+    auto zero = [&](int k) { return t.v[k].s[0] == 0.0f && t.v[k].e[0] == 0.0f; };
+    if (t.before[0] == 0.0) {
+        int k = 0;
+        while (k < m - 1 && zero(k)) ++k;  // intervals 0 .. k − 1 are clear
+        const double lo = t.hu0 + k * t.h;
+        float f32 = static_cast<float>(lo);
+        if (static_cast<double>(f32) > lo) f32 = std::nextafter(f32, -INFINITY);
+        t.clear_lo = f32;
+    }
+    if (t.after[0] == 0.0) {
+        int k = m - 2;
+        while (k >= 0 && zero(k)) --k;  // intervals k + 1 .. m − 2 are clear
+        const double hi = t.hu0 + (k + 1) * t.h;
+        float f32 = static_cast<float>(hi);
+        if (static_cast<double>(f32) < hi) f32 = std::nextafter(f32, INFINITY);
+        t.clear_hi = f32;
+    }
     return t;
 }
 

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 namespace planecast::render::detail {
@@ -66,7 +67,18 @@ struct PreintTable {
         const Entry& a = v[k];
         for (int c = 0; c < 4; ++c) out[c] = a.s[c] + f * (static_cast<double>(a.e[c]) - a.s[c]);
     }
-    std::size_t bytes() const noexcept { return v.size() * sizeof(Entry); }
+    std::size_t bytes() const noexcept {
+        return v.size() * sizeof(Entry) + tv.size() * sizeof(float);
+    }
+
+    /// HU below clear_lo (above clear_hi) have no extinction, nor has any grid interval there:
+    /// a segment with both ends there is transparent, known from its two float values before
+    /// any table read (air and fat on every built-in TF). ±infinity when there is no such range.
+    float clear_lo = -std::numeric_limits<float>::infinity();
+    float clear_hi = std::numeric_limits<float>::infinity();
+    [[gnu::always_inline]] bool clear(float sf, float sb) const noexcept {
+        return std::max(sf, sb) < clear_lo || std::min(sf, sb) > clear_hi;
+    }
 
     /// No extinction between sf and sb (equal τ integrals, ends not within 1e-4 grid intervals
     /// of each other): segment() would give opacity 0, so the caller can skip it before any
@@ -87,18 +99,51 @@ struct PreintTable {
                                         const double Ib[4], double d, float out[4],
                                         int max_levels = kMaxLevels,
                                         double stop = kOpaque) const noexcept {
-        double m[4], depth;
-        moments(sf, If, sb, Ib, d, m, depth);
-        if (!(depth > kMaxDepth) || max_levels <= 0) {
+        if (max_levels <= 0) {
+            double m[4], depth;
+            moments(sf, If, sb, Ib, d, m, depth);
             piece(m, depth, out);
             return;
         }
+        if (thin(static_cast<float>(sf), If, static_cast<float>(sb), Ib, static_cast<float>(d),
+                 out))
+            return;
         thick(sf, If, sb, Ib, d, max_levels, std::min(stop, kOpaque), out);
     }
     static constexpr int kMaxLevels = 16;
     static constexpr double kOpaque = 1.0 - 1e-7;
+    /// A thick piece is composited whole when its colour error bound is below kColourTol times
+    /// its opacity (whole(); tested against the quadrature).
+    static constexpr double kColourTol = 1e-3;
+    /// Prefix over the grid points of each interval's colour variation (largest over r, g, b;
+    /// the colour τ·c / τ is monotone within an interval, {τ, τ·c} being linear there).
+    std::vector<float> tv;
 
-private:
+    /// The hot path of segment(): a thin segment (optical depth <= kMaxDepth, the bulk of a
+    /// ray's visible segments) in float once the integral differences are taken in double (the
+    /// integrals are large, their differences small), with a low-latency polynomial for the
+    /// opacity. False, and `out` untouched, when the segment is thick: the caller then calls
+    /// thick() (and computes its stop only then).
+    [[gnu::always_inline]] bool thin(float sf, const double If[4], float sb, const double Ib[4],
+                                     float d, float out[4]) const noexcept {
+        const float ds = sb - sf;
+        float m[4], depth;
+        if (std::abs(ds) > 1e-4f * static_cast<float>(h)) {
+            for (int c = 0; c < 4; ++c) m[c] = static_cast<float>(Ib[c] - If[c]);
+            depth = m[0] * (d / ds);
+        } else {
+            double sl[4];
+            slope(0.5 * (static_cast<double>(sf) + sb), sl);
+            for (int c = 0; c < 4; ++c) m[c] = static_cast<float>(sl[c]);
+            depth = m[0] * d;
+        }
+        if (depth > static_cast<float>(kMaxDepth)) return false;
+        out[3] = absorb_thin(std::max(depth, 0.0f));
+        const float inv = m[0] != 0.0f ? 1.0f / m[0] : 0.0f;
+        for (int c = 0; c < 3; ++c) out[c] = std::clamp(m[c + 1] * inv, 0.0f, 1.0f);
+        return true;
+    }
+
     /// A thick segment, out of line (few per ray: the ones where the ray becomes opaque).
     [[gnu::noinline]] void thick(double sf, const double If[4], double sb, const double Ib[4],
                                  double d, int max_levels, double stop,
@@ -109,13 +154,24 @@ private:
         const double inv = acc > 0.0 ? 1.0 / acc : 0.0;
         for (int c = 0; c < 3; ++c) out[c] = static_cast<float>(std::min(col[c] * inv, 1.0));
     }
+
+private:
+    /// 1 − exp(−x) for 0 <= x <= kMaxDepth in float: x·(1 − x/2 + x²/6 − x³/24 + x⁴/120)
+    /// (truncation x⁶/720 <= 1.4e-9, below float's rounding of the result), evaluated in
+    /// Estrin's form (three dependent multiply-adds instead of five).
+    [[gnu::always_inline]] static float absorb_thin(float x) noexcept {
+        const float x2 = x * x;
+        const float lo = 1.0f - 0.5f * x;
+        const float hi = (1.0f / 6.0f - x * (1.0f / 24.0f)) + x2 * (1.0f / 120.0f);
+        return x * (lo + x2 * hi);
+    }
     /// Front-to-back over the halves of [sa, sb] (d mm) into acc / col (premultiplied), halving
     /// while a piece is thick, until acc reaches `stop`.
     void split(double sa, const double Ia[4], double sb, const double Ib[4], double d, int levels,
                double stop, double& acc, double col[3]) const noexcept {
         double m[4], depth;
         moments(sa, Ia, sb, Ib, d, m, depth);
-        if (!(depth > kMaxDepth) || levels <= 0 || std::abs(sb - sa) <= h) {
+        if (levels <= 0 || std::abs(sb - sa) <= h || whole(sa, sb, depth, acc, stop)) {
             float e[4];
             piece(m, depth, e);
             const double w = (1.0 - acc) * e[3];
@@ -128,6 +184,37 @@ private:
         integral(sm, im);
         split(sa, Ia, sm, im, 0.5 * d, levels - 1, stop, acc, col);
         if (acc < stop) split(sm, im, sb, Ib, 0.5 * d, levels - 1, stop, acc, col);
+    }
+    /// Can the piece [sa, sb] of optical depth `depth` be composited whole (the 1-D form: exact
+    /// opacity, the τ-weighted mean colour)? Yes when thin (depth <= kMaxDepth), or when its
+    /// colour varies so little that the 1-D form's colour error is below kColourTol times its
+    /// opacity: with u the optical depth along the piece and D its total, the exact colour is
+    /// ∫ c(u) D e^(−Du) du and the 1-D form ∫ c(u) α du; their difference is at most the colour's
+    /// total variation TV over the piece times spread(D) = ∫ |D e^(−Du) − α| du / 2
+    /// = 1 − r (1 − ln r) with r = α / D (≈ D² / 8 for small D, → 1 for large D). Summed over
+    /// a ray the accepted pieces then err by at most kColourTol per channel (Σ T·α <= 1). A piece
+    /// within which the ray stops (acc reaches `stop`) must have TV <= kColourTol, since any
+    /// front part of it takes the whole piece's colour.
+    bool whole(double sa, double sb, double depth, double acc, double stop) const noexcept {
+        if (!(depth > kMaxDepth)) return true;
+        const double var = colour_tv(sa, sb);
+        if (!(var > 0.0)) return true;
+        // No transcendental: α <= min(D, 1) for the stop test (a wrong "crosses" only asks
+        // more), α >= D / (1 + D) and spread(D) <= min(D² / 8, 1) (numerically: spread / (D²/8)
+        // peaks at 0.995) for the bound
+        if (stop < kOpaque && acc + (1.0 - acc) * std::min(depth, 1.0) >= stop)
+            return var <= kColourTol;
+        return var * std::min(0.125 * depth * depth, 1.0) * (1.0 + depth) <= kColourTol * depth;
+    }
+    /// An upper bound of the total variation of the colour (largest over r, g, b) between sa
+    /// and sb: the prefix tv over the grid points that enclose both (the colour is constant
+    /// beyond the grid).
+    double colour_tv(double sa, double sb) const noexcept {
+        const double lo = (std::min(sa, sb) - hu0) * inv_h, hi = (std::max(sa, sb) - hu0) * inv_h;
+        const double last = n - 1;
+        const auto k0 = static_cast<std::size_t>(std::clamp(std::floor(lo), 0.0, last));
+        const auto k1 = static_cast<std::size_t>(std::clamp(std::ceil(hi), 0.0, last));
+        return static_cast<double>(tv[k1]) - tv[k0];
     }
     /// {τ, τ·c} over the segment [sf, sb] up to a common positive factor (m[c + 1] / m[0] is the
     /// τ-weighted mean colour) and the segment's optical depth (d mm long): the integral

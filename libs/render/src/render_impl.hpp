@@ -239,6 +239,7 @@ struct PreintComp : CompositeBase<GF> {
     using Base::job;
     float max_gap = 0;
     bool have = false;
+    bool prev_known = false;  // prev_i holds the integrals at prev_v
     float prev_tau = 0, prev_v = 0;
     double prev_i[4] = {0, 0, 0, 0};
 
@@ -257,29 +258,42 @@ struct PreintComp : CompositeBase<GF> {
     [[gnu::always_inline]] bool operator()(float tau, float, float v) noexcept {
         ++this->count;
         const PreintTable& t = *job.preint;
-        double iv[4];
-        t.integral(v, iv);
         const float d = tau - prev_tau;
         const bool segment = have && d > 0.0f && d <= max_gap;
         const float sf = prev_v;
-        double i_front[4];
-        for (int k = 0; k < 4; ++k) i_front[k] = prev_i[k], prev_i[k] = iv[k];
         const float tau_front = prev_tau;
-        prev_tau = tau, prev_v = v, have = true;
-        // Nothing behind an opaque front is visible: skip the segment (its splitting would cost);
-        // a segment with no extinction is skipped before any division or exponential
-        if (!segment || acc >= 1.0f - 1e-7f || t.transparent(sf, i_front, v, iv)) return true;
+        const bool front_known = prev_known;
+        prev_tau = tau, prev_v = v, have = true, prev_known = false;
+        // Both ends where the TF is clear: skipped on the two floats, no table read. Nothing
+        // behind an opaque front is visible: skipped too (its splitting would cost).
+        if (!segment || t.clear(sf, v) || acc >= 1.0f - 1e-7f) return true;
+        // The integrals at the two ends; the front one is the previous back one when that was
+        // read (consecutive visible segments), else it is read now
+        double i_front[4], iv[4];
+        if (front_known)
+            for (int k = 0; k < 4; ++k) i_front[k] = prev_i[k];
+        else
+            t.integral(sf, i_front);
+        t.integral(v, iv);
+        for (int k = 0; k < 4; ++k) prev_i[k] = iv[k];
+        prev_known = true;
+        // A segment with no extinction is skipped before any division or exponential
+        if (t.transparent(sf, i_front, v, iv)) return true;
         bool et_on = kEt, gop_set = false;
         if constexpr (kFull) {
             et_on = (job.flags & kFlagEt) != 0;
             gop_set = (job.flags & kFlagGop) != 0;
         }
-        // With early termination only the segment's front part up to the ray's stop is seen
-        // (not so with gradient opacity, which scales the segment's opacity afterwards)
-        const double stop = et_on && !gop_set ? (job.et - acc) / (1.0 - static_cast<double>(acc))
-                                              : PreintTable::kOpaque;
         float e[4];
-        t.segment(sf, i_front, v, iv, d, e, PreintTable::kMaxLevels, stop);
+        if (!t.thin(sf, i_front, v, iv, d, e)) {
+            // With early termination only the segment's front part up to the ray's stop is
+            // seen (not so with gradient opacity, which scales the segment's opacity afterwards)
+            const double stop = et_on && !gop_set
+                                    ? (job.et - acc) / (1.0 - static_cast<double>(acc))
+                                    : PreintTable::kOpaque;
+            t.thick(sf, i_front, v, iv, d, PreintTable::kMaxLevels,
+                    std::min(stop, PreintTable::kOpaque), e);
+        }
         if (!(e[3] > 0.0f)) return true;
         if constexpr (kFull) {
             const bool shade_on = (job.flags & kFlagShade) != 0;
