@@ -175,7 +175,7 @@ TEST(Preintegration, ConstantSegmentGivesThePostClassifiedOpacityAtEveryLength) 
 // transparent) skips exactly the segments segment() composites with opacity 0, never a visible
 // one, for every built-in TF.
 TEST(Preintegration, TransparentShortcutSkipsExactlyTheInvisibleSegments) {
-    std::size_t skipped = 0, total = 0;
+    std::size_t skipped = 0, total = 0, cleared = 0;
     for (const std::string& name : window::tf_preset_names()) {
         const window::TransferFunction tf = *window::tf_preset(name);
         const PreintTable t = table_of(tf);
@@ -196,12 +196,21 @@ TEST(Preintegration, TransparentShortcutSkipsExactlyTheInvisibleSegments) {
                     ++skipped;
                     EXPECT_EQ(e[3], 0.0f) << name << " " << sf << " -> " << sb << " d " << d;
                 }
+                // The float clear-range test, before any table read: a subset of those
+                if (t.clear(static_cast<float>(sf), static_cast<float>(sb))) {
+                    ++cleared;
+                    EXPECT_EQ(e[3], 0.0f) << name << " clear " << sf << " -> " << sb;
+                    EXPECT_EQ(a[0], b[0]) << name << " clear " << sf << " -> " << sb;
+                }
             }
         }
     }
-    std::printf("transparent shortcut: %zu of %zu segments skipped\n", skipped, total);
+    std::printf(
+        "transparent shortcut: %zu of %zu segments skipped, %zu of them by the clear range\n",
+        skipped, total, cleared);
     EXPECT_GT(skipped, total / 20);  // the shortcut is taken (air and fat in every TF)
     EXPECT_LT(skipped, total);
+    EXPECT_GT(cleared, total / 40);  // air is clear on every built-in TF
 }
 
 /// The quadrature above, stopped where its opacity reaches `stop`: the front part's
