@@ -514,11 +514,13 @@ template <class Cursor, class Comp, class F, class GF>
 void cast_packets(const Job& job, const F& field, const GF& gfield) {
     const RenderSettings& s = *job.s;
     constexpr int kKind = fold_kind<Comp>();
+    const std::int64_t n_vox = std::int64_t{job.grid.ext[0]} * job.grid.ext[1] * job.grid.ext[2];
     for_each_packet(job, [&](int xp, int y, int lanes, std::int64_t& samples, std::int64_t& hits) {
         std::optional<Cursor> cur[8];
         std::optional<Comp> comp[8];
         int cnt[8] = {0, 0, 0, 0, 0, 0, 0, 0};
         simd::PacketParams q;
+        q.n_vox = n_vox;
         int family = -1, kmin = std::numeric_limits<int>::max(), kmax = -1;
         for (int l = 0; l < 8; ++l) q.klo[l] = 1, q.khi[l] = 0;
         for (int l = 0; l < lanes; ++l) {
@@ -584,9 +586,11 @@ template <class F, class Comp, class GF>
 void cast_tri_packets(const Job& job, const F& field, const GF& gfield) {
     const RenderSettings& s = *job.s;
     constexpr int kKind = fold_kind<Comp>();
+    const std::int64_t n_vox = std::int64_t{job.grid.ext[0]} * job.grid.ext[1] * job.grid.ext[2];
     for_each_packet(job, [&](int xp, int y, int lanes, std::int64_t& samples, std::int64_t& hits) {
         std::optional<Comp> comp[8];
         simd::TriPacket q;
+        q.n_vox = n_vox;
         int smax = 0;
         for (int l = 0; l < lanes; ++l) {
             const auto lr = lane_ray(job, xp + l, y);
