@@ -21,6 +21,10 @@
 
 #include <benchmark/benchmark.h>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
 #include <planecast/phantom/phantom.hpp>
 #include <planecast/render/render.hpp>
 
@@ -41,6 +45,27 @@ double cpu_seconds() {
     return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
+/// PLANECAST_BENCH_HUGEPAGES=1: ask for transparent huge pages (madvise) on the head's voxels
+/// before they are first written (a machine with THP "madvise" gives 4 KB pages otherwise), to
+/// see what TLB misses cost the kernels (issue 12 point 6).
+void hugepages(void* p, std::size_t bytes) {
+#if defined(__linux__)
+    const char* e = std::getenv("PLANECAST_BENCH_HUGEPAGES");
+    if (e == nullptr || std::string(e) != "1") return;
+    const auto a = reinterpret_cast<std::uintptr_t>(p);
+    const std::uintptr_t lo = (a + 4095) & ~std::uintptr_t{4095};
+    const std::uintptr_t hi = (a + bytes) & ~std::uintptr_t{4095};
+    // make_int16 has written its zeros already: drop those pages so that the file's read
+    // faults them in again, now as huge pages
+    void* q = reinterpret_cast<void*>(lo);
+    if (hi <= lo || madvise(q, hi - lo, MADV_HUGEPAGE) != 0 ||
+        madvise(q, hi - lo, MADV_DONTNEED) != 0)
+        std::fprintf(stderr, "madvise(MADV_HUGEPAGE) failed\n");
+#else
+    (void)p, (void)bytes;
+#endif
+}
+
 const core::Volume& head() {
     static core::Volume v = [] {
         core::Geometry g;
@@ -50,9 +75,17 @@ const core::Volume& head() {
             std::ifstream in(std::string(dir) + "/head.raw", std::ios::binary);
             core::Volume h = core::Volume::make_int16(g);
             auto d = h.int16();
+            hugepages(d.data(), d.size_bytes());
             if (in && in.read(reinterpret_cast<char*>(d.data()),
-                              static_cast<std::streamsize>(d.size_bytes())))
+                              static_cast<std::streamsize>(d.size_bytes()))) {
+                if (std::getenv("PLANECAST_BENCH_HUGEPAGES") != nullptr) {
+                    std::ifstream smaps("/proc/self/smaps_rollup");
+                    for (std::string line; std::getline(smaps, line);)
+                        if (line.rfind("AnonHugePages", 0) == 0)
+                            std::fprintf(stderr, "%s\n", line.c_str());
+                }
                 return h;
+            }
         }
         g.origin = {-0.5 * 511 * 0.486, -0.5 * 511 * 0.486, -0.5 * 294 * 0.7};
         const core::Volume f = phantom::sample(phantom::Anatomy::Head, g);
