@@ -98,6 +98,15 @@ template <bool kLoads = false>
 /// base + 1 (words base .. base + 16) and two permutes: lane with d = b − base even takes
 /// dword d/2 of the first, odd d dword (d − 1)/2 of the second. 2 loads, 2 permutes and a
 /// blend instead of 8 scalar loads and 7 inserts; the values are the same voxels.
+///
+/// Off by default (kSpanLoads): on the SPEC §8 head MIP (1 thread, loaded 2-vCPU AMD EPYC,
+/// 2026-12-16) only 10 % of the knot packet-planes fit a span (90 % have their lanes on two rows
+/// of the plane: the camera's elevation) and 2 % of the trilinear packet-steps, the kernel is
+/// bound by the voxel loads' latency, not their count (with every plane forced onto span loads:
+/// within noise), and on the cache-resident head, where 71 % of the knot planes fit, the
+/// data-dependent choice made knots 10-15 % slower (201-220 against 224-267 M/s). Both paths
+/// stay compiled into the tests (SpanKernel.*), bit-identical to the plain loads.
+inline constexpr bool kSpanLoads = false;
 struct Span {
     __m256i half;  ///< d >> 1
     __m256 odd;    ///< d & 1 in the sign bit (the blend's selector)
@@ -222,25 +231,28 @@ PLANECAST_AVX2 inline __m256i lane_sources(__m256i active) noexcept {
     }
     return _mm256_load_si256(reinterpret_cast<const __m256i*>(src));
 }
-/// The 8 floats at a, each lane's from its source lane.
+/// The 8 floats at a, each lane's from its source lane (kFill), or as they are.
+template <bool kFill>
 [[gnu::always_inline]] PLANECAST_AVX2 inline __m256 lane_load(const float* a,
                                                               __m256i src) noexcept {
-    return _mm256_permutevar8x32_ps(_mm256_load_ps(a), src);
+    if constexpr (kFill) return _mm256_permutevar8x32_ps(_mm256_load_ps(a), src);
+    return _mm256_load_ps(a);
 }
 /// MIP (kKind 0) / MinIP (1) of the packet's samples 0 .. s1 − 1 folded into m[lane]: the eight
 /// rays' samples of one step lie side by side, so they share their cache lines, as the plane
 /// packets (packet_fold_i16) do.
-/// kSpan: span loads (span8) where the 8 samples' cells lie within 16 words (see
-/// plane_span_values8), plain loads elsewhere; same values either way.
-template <int kKind, bool kLoads = kPlainLoads, bool kSpan = true>
+/// kSpan: span loads (span8) where the 8 samples' cells lie within 16 words, plain loads
+/// elsewhere; same values either way.
+template <int kKind, bool kLoads = kPlainLoads, bool kSpan = kSpanLoads>
 PLANECAST_AVX2 inline void tri_packet_fold_i16(const std::int16_t* p, const TriPacket& q, int s1,
                                                float* m) noexcept {
     const __m256i count = _mm256_load_si256(reinterpret_cast<const __m256i*>(q.count));
     const __m256i src = lane_sources(_mm256_cmpgt_epi32(count, _mm256_setzero_si256()));
-    const __m256 p0x = lane_load(q.p0x, src), p0y = lane_load(q.p0y, src),
-                 p0z = lane_load(q.p0z, src);
-    const __m256 dx = lane_load(q.dx, src), dy = lane_load(q.dy, src), dz = lane_load(q.dz, src);
-    const __m256 off = lane_load(q.off, src), step = _mm256_set1_ps(q.step);
+    const __m256 p0x = lane_load<kSpan>(q.p0x, src), p0y = lane_load<kSpan>(q.p0y, src),
+                 p0z = lane_load<kSpan>(q.p0z, src);
+    const __m256 dx = lane_load<kSpan>(q.dx, src), dy = lane_load<kSpan>(q.dy, src),
+                 dz = lane_load<kSpan>(q.dz, src);
+    const __m256 off = lane_load<kSpan>(q.off, src), step = _mm256_set1_ps(q.step);
     const int last =
         kSpan && q.geo.oy >= 0 && q.geo.oz >= 0 ? span_last(q.n_vox, q.geo.oy + q.geo.oz) : -1;
     __m256 acc = _mm256_loadu_ps(m);
@@ -395,16 +407,17 @@ template <bool kPaper>
 /// kSpan: where x is in the plane (x_role 1, 2) and the 8 cell corners of a plane lie within 16
 /// words (one x-row, neighbouring pixels; span8), the two rows of pairs come from span loads
 /// (2 × 2 loads and permutes), else from 16 plain loads; same values either way.
-template <bool kPaper, int kKind, bool kLoads = kPlainLoads, int kAheadP = 4, bool kSpan = true>
+template <bool kPaper, int kKind, bool kLoads = kPlainLoads, int kAheadP = 4,
+          bool kSpan = kSpanLoads>
 PLANECAST_AVX2 inline void packet_fold_i16(const std::int16_t* p, const PacketParams& q, int k0,
                                            int k1, float* m) noexcept {
     const __m256i klo = _mm256_load_si256(reinterpret_cast<const __m256i*>(q.klo));
     const __m256i khi = _mm256_load_si256(reinterpret_cast<const __m256i*>(q.khi));
     const __m256i src =
         lane_sources(_mm256_xor_si256(_mm256_cmpgt_epi32(klo, khi), _mm256_set1_epi32(-1)));
-    const __m256 p0a = lane_load(q.p0a, src), inv_da = lane_load(q.inv_da, src);
-    const __m256 p0u = lane_load(q.p0u, src), du = lane_load(q.du, src);
-    const __m256 p0v = lane_load(q.p0v, src), dv = lane_load(q.dv, src);
+    const __m256 p0a = lane_load<kSpan>(q.p0a, src), inv_da = lane_load<kSpan>(q.inv_da, src);
+    const __m256 p0u = lane_load<kSpan>(q.p0u, src), du = lane_load<kSpan>(q.du, src);
+    const __m256 p0v = lane_load<kSpan>(q.p0v, src), dv = lane_load<kSpan>(q.dv, src);
     const __m256i st_u = _mm256_set1_epi32(q.st_u), st_v = _mm256_set1_epi32(q.st_v);
     const int far = q.x_role == 1 ? q.off_v : q.off_u;  // the second row of pairs
     const int last = kSpan && q.x_role != 0 && far >= 0 ? span_last(q.n_vox, far) : -1;
@@ -432,11 +445,14 @@ PLANECAST_AVX2 inline void packet_fold_i16(const std::int16_t* p, const PacketPa
             __builtin_prefetch(p + (b7 + ahead + pf));
         }
         __m256 val;
-        const int base = span_base(b0, b7);
-        Span sp;
-        if (base <= last && span8(b, base, sp)) {
-            val = plane_words8<kPaper>(span_word8(p + base, sp), span_word8(p + base + far, sp), fu,
-                                       fv, q.x_role);
+        if constexpr (kSpan) {
+            const int base = span_base(b0, b7);
+            Span sp;
+            if (base <= last && span8(b, base, sp))
+                val = plane_words8<kPaper>(span_word8(p + base, sp), span_word8(p + base + far, sp),
+                                           fu, fv, q.x_role);
+            else
+                val = plane_values8<kPaper, kLoads>(p, b, fu, fv, q.off_u, q.off_v, q.x_role);
         } else {
             val = plane_values8<kPaper, kLoads>(p, b, fu, fv, q.off_u, q.off_v, q.x_role);
         }
