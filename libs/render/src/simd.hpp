@@ -101,11 +101,11 @@ template <bool kLoads = false>
 ///
 /// Off by default (kSpanLoads): on the SPEC §8 head MIP (1 thread, loaded 2-vCPU AMD EPYC,
 /// 2026-12-16) only 10 % of the knot packet-planes fit a span (90 % have their lanes on two rows
-/// of the plane: the camera's elevation) and 2 % of the trilinear packet-steps, the kernel is
-/// bound by the voxel loads' latency, not their count (with every plane forced onto span loads:
-/// within noise), and on the cache-resident head, where 71 % of the knot planes fit, the
-/// data-dependent choice made knots 10-15 % slower (201-220 against 224-267 M/s). Both paths
-/// stay compiled into the tests (SpanKernel.*), bit-identical to the plain loads.
+/// of the plane: the camera's elevation) and 2 % of the trilinear packet-steps; the kernel is
+/// bound by the voxel loads' latency, not their count (every plane forced onto span loads:
+/// within noise), and the fallback pays the span test: knots 270-286 M/s on against 304-306
+/// off, crossings -11 %, trilinear -4 %, the cache-resident head (71 % of planes fit) equal.
+/// Both paths stay compiled into the tests (SpanKernel.*), bit-identical to the plain loads.
 inline constexpr bool kSpanLoads = false;
 struct Span {
     __m256i half;  ///< d >> 1
