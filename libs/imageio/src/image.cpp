@@ -1,13 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0 — libs/imageio/src/image.cpp: PNG/TIFF/EXR reading and
-// atomic writing through OpenImageIO.
+// atomic writing; the pixels go through the OpenImageIO codec module (codec.hpp), loaded on the
+// first image.
 #include <algorithm>
 #include <cctype>
-#include <memory>
 #include <string>
 #include <system_error>
-#include <vector>
 
-#include <OpenImageIO/imageio.h>
+#include "codec.hpp"
 
 #include <planecast/core/atomic_file.hpp>
 #include <planecast/core/error.hpp>
@@ -17,7 +16,6 @@ namespace planecast::imageio {
 namespace {
 
 namespace fs = std::filesystem;
-namespace oiio = OIIO;
 
 enum class Format { Png, Tiff, Exr };
 
@@ -45,30 +43,6 @@ const char* oiio_name(Format f) noexcept {
             return "openexr";
     }
     return "png";
-}
-
-oiio::TypeDesc oiio_type(PixelType t) noexcept {
-    switch (t) {
-        case PixelType::U8:
-            return oiio::TypeDesc::UINT8;
-        case PixelType::U16:
-            return oiio::TypeDesc::UINT16;
-        case PixelType::F32:
-            return oiio::TypeDesc::FLOAT;
-    }
-    return oiio::TypeDesc::UINT8;
-}
-
-const void* pixels(const Image& im) noexcept {
-    switch (im.type) {
-        case PixelType::U8:
-            return im.u8.data();
-        case PixelType::U16:
-            return im.u16.data();
-        case PixelType::F32:
-            return im.f32.data();
-    }
-    return nullptr;
 }
 
 std::size_t stored_samples(const Image& im) noexcept {
@@ -136,28 +110,6 @@ Image Image::make(int width, int height, int channels, PixelType type) {
     return im;
 }
 
-namespace {
-
-// The whole file decodes to the image's shape (a truncated PNG/TIFF/EXR fails to decode)
-bool reads_back(const std::string& file, const Image& image) {
-    auto in = oiio::ImageInput::open(file);
-    if (!in) {
-        (void)oiio::geterror();  // clear OIIO's pending global error message
-        return false;
-    }
-    const oiio::ImageSpec& spec = in->spec();
-    if (spec.width != image.width || spec.height != image.height ||
-        spec.nchannels != image.channels)
-        return false;
-    std::vector<float> pixels(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels);
-    const bool ok = in->read_image(0, 0, 0, spec.nchannels, oiio::TypeDesc::FLOAT, pixels.data());
-    if (!ok) (void)in->geterror();
-    in->close();
-    return ok;
-}
-
-}  // namespace
-
 void write_image(const fs::path& path, const Image& image) {
     const Format f = format_of(path);
     check_writable(path, image, f);
@@ -165,85 +117,19 @@ void write_image(const fs::path& path, const Image& image) {
     // folder is missing or unwritable
     core::AtomicOutput out(path, path.extension().string());
 
-    // Describe the pixels and the text metadata
-    oiio::ImageSpec spec(image.width, image.height, image.channels, oiio_type(image.type));
-    for (const auto& [key, value] : image.metadata) spec.attribute(key, value);
-    // Alpha is straight (unassociated) in our images, as PNG stores it: no premultiplication
-    if (image.channels == 4) {
-        spec.alpha_channel = 3;
-        spec.attribute("oiio:UnassociatedAlpha", 1);
-    }
-    if (f == Format::Tiff) spec.attribute("compression", "zip");
-    // OpenImageIO's TIFF and EXR writers stamp the wall-clock time (DateTime) unless told a
-    // value; an empty one writes none, so the same pixels give the same bytes (reproducible
-    // outputs, content-keyed caches)
-    if (spec.find_attribute("DateTime") == nullptr) spec.attribute("DateTime", "");
-    if (f == Format::Exr) spec.attribute("compression", "zip");
-
-    // Write to the temporary sibling, then rename
-    auto writer = oiio::ImageOutput::create(oiio_name(f));
-    if (!writer)
-        throw Error(Errc::Unsupported, path.string() + ": OpenImageIO has no " + oiio_name(f) +
-                                           " writer: " + oiio::geterror());
-    const std::string temp = out.temp_path().string();
-    if (!writer->open(temp, spec))
-        throw Error(Errc::WriteFailed,
-                    path.string() + ": cannot open for writing: " + writer->geterror());
-    if (!writer->write_image(oiio_type(image.type), pixels(image))) {
-        const std::string why = writer->geterror();
-        writer->close();
-        throw Error(Errc::WriteFailed, path.string() + ": write failed: " + why);
-    }
-    if (!writer->close())
-        throw Error(Errc::WriteFailed, path.string() + ": close failed: " + writer->geterror());
-    // OpenImageIO's writers do not report a failed fwrite (a full disk leaves an empty or cut
-    // file and close() succeeds): read the temporary back before it takes the final name
-    // (issue 14, crash_safety_test FullDisk...)
-    if (!reads_back(temp, image))
-        throw Error(Errc::WriteFailed,
-                    path.string() +
-                        ": could not be written (the file does not read back; is the "
-                        "disk full?)");
+    // Write to the temporary sibling (read back whole by the codec), then rename
+    const detail::CodecStatus st =
+        detail::codec(path.string()).write(out.temp_path().string(), oiio_name(f), image);
+    if (!st.ok()) throw Error(st.code, path.string() + ": " + st.message);
     out.commit();
 }
 
 Image read_image(const fs::path& path) {
     std::error_code ec;
     if (!fs::exists(path, ec)) throw Error(Errc::InputMissing, path.string() + ": no such file");
-    // Keep straight alpha as stored (OIIO would otherwise premultiply PNG/TIFF alpha)
-    oiio::ImageSpec config;
-    config.attribute("oiio:UnassociatedAlpha", 1);
-    auto in = oiio::ImageInput::open(path.string(), &config);
-    if (!in)
-        throw Error(Errc::BadInput, path.string() + ": cannot read image: " + oiio::geterror());
-    const oiio::ImageSpec& spec = in->spec();
-    PixelType type = PixelType::F32;
-    if (spec.format == oiio::TypeDesc::UINT8) type = PixelType::U8;
-    if (spec.format == oiio::TypeDesc::UINT16) type = PixelType::U16;
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.nchannels > 4)
-        throw Error(Errc::Unsupported,
-                    path.string() + ": unsupported image shape " + std::to_string(spec.width) +
-                        "x" + std::to_string(spec.height) + "x" + std::to_string(spec.nchannels));
-    Image im = Image::make(spec.width, spec.height, spec.nchannels, type);
-    void* data = nullptr;
-    switch (type) {
-        case PixelType::U8:
-            data = im.u8.data();
-            break;
-        case PixelType::U16:
-            data = im.u16.data();
-            break;
-        case PixelType::F32:
-            data = im.f32.data();
-            break;
-    }
-    if (!in->read_image(0, 0, 0, spec.nchannels, oiio_type(type), data))
-        throw Error(Errc::BadInput, path.string() + ": cannot decode image: " + in->geterror());
-    in->close();
-    // String metadata comes back as text (PNG tEXt, TIFF/EXR attributes)
-    for (const auto& attr : spec.extra_attribs)
-        if (attr.type() == oiio::TypeDesc::STRING)
-            im.metadata.emplace_back(attr.name().string(), attr.get_string());
+    Image im;
+    const detail::CodecStatus st = detail::codec(path.string()).read(path.string(), im);
+    if (!st.ok()) throw Error(st.code, path.string() + ": " + st.message);
     return im;
 }
 
