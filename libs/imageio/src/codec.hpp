@@ -2,7 +2,7 @@
 // planecast_imageio and its OpenImageIO codec, a separate module (libplanecast_imageio_oiio.so)
 // that codec.cpp loads on the first image read or write: OpenImageIO's dependency tree (about
 // 260 shared libraries: ffmpeg, OpenCV, OpenEXR, GDAL...) costs every process that maps it
-// about half a second of relocation and static initialisers (docs/imageio.md), and most runs
+// about half a second of relocation and static initialisers (docs/architecture.md), and most runs
 // (--help, argument errors, scans, reports from cache) write no image. Private to the library.
 #pragma once
 
