@@ -27,7 +27,11 @@ foreach(f IN LISTS _pc_py)
   configure_file(${f} ${_pc_pkg}/${n} COPYONLY)
 endforeach()
 
-install(TARGETS planecast_python LIBRARY DESTINATION ${PLANECAST_PYTHON_INSTALL_DIR}/planecast)
+# The OpenImageIO codec module (libs/imageio, loaded on the first image) is installed beside the
+# extension, which finds it through its run path ($ORIGIN; BUILD/lib in the build tree).
+set_target_properties(planecast_python PROPERTIES INSTALL_RPATH "$ORIGIN")
+install(TARGETS planecast_python planecast_imageio_oiio
+        LIBRARY DESTINATION ${PLANECAST_PYTHON_INSTALL_DIR}/planecast)
 install(FILES ${_pc_py} DESTINATION ${PLANECAST_PYTHON_INSTALL_DIR}/planecast)
 
 # pytest suite (python/tests), run by ctest with Debian's interpreter and the build tree's
