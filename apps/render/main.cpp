@@ -65,10 +65,7 @@ int main(int argc, char** argv) {
         const render::RenderResult& res = t.last;
         planecast::imageio::Image im =
             planecast::imageio::render_to_image(res.rgba, res.width, res.height, type);
-        im.metadata.push_back({"planecast:sampler", render::to_string(s.sampler)});
-        im.metadata.push_back({"planecast:step", s.step_crossings ? "crossings"
-                                                 : s.step_knots   ? "knots"
-                                                                  : std::to_string(s.step_mm)});
+        im.metadata = planecast::scene::render_image_metadata(s);
         planecast::imageio::write_image(out_path, im);
         for (const auto& note : sc.notes)
             std::fprintf(stderr, "planecast-render: note: %s\n", note.c_str());

@@ -260,8 +260,8 @@ py::tuple render(std::shared_ptr<PyVolume> vol, const std::string& text, const s
     st["sampler"] = render::to_string(s.sampler);
     st["plane_interp"] = render::to_string(s.plane_interp);
     st["plane_family"] = render::to_string(s.plane_family);
-    if (s.step_crossings)
-        st["step"] = "crossings";
+    if (s.step_crossings || s.step_knots)
+        st["step"] = s.step_crossings ? "crossings" : "knots";
     else
         st["step"] = s.step_mm;
     st["classification"] = render::to_string(s.classification);
@@ -282,9 +282,7 @@ py::tuple render(std::shared_ptr<PyVolume> vol, const std::string& text, const s
     st["notes"] = sc.notes;
     // What planecast-render writes into the image file
     py::dict meta;
-    meta["planecast:sampler"] = render::to_string(s.sampler);
-    meta["planecast:step"] =
-        s.step_crossings ? std::string("crossings") : std::to_string(s.step_mm);
+    for (const auto& [key, value] : scene::render_image_metadata(s)) meta[key.c_str()] = value;
     st["image_metadata"] = meta;
     return py::make_tuple(rgba, st);
 }

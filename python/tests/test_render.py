@@ -24,6 +24,8 @@ def gridded(study):
                                    {"sampler": "plane", "step": "crossings", "plane_family": "z"},
                                    {"sampler": "plane", "plane_interp": "paper", "step": 0.75},
                                    {"mode": "mip", "size": (48, 40)},
+                                   {"sampler": "plane", "mode": "mip", "step": "knots",
+                                    "size": (48, 40)},
                                    {"classification": "pre"}])
 def test_png_byte_identical_to_planecast_render(flags, gridded, tmp):
     scene, _ = write_scene(tmp, gridded)
@@ -37,8 +39,12 @@ def test_png_byte_identical_to_planecast_render(flags, gridded, tmp):
     rgba, stats = planecast.render(planecast.read(gridded), scene, out=mine, threads=2, **flags)
     assert file_bytes(mine) == file_bytes(ref)
     assert rgba.dtype == np.float32 and rgba.shape == (stats["height"], stats["width"], 4)
-    for key in ("sampler", "plane_interp", "plane_family", "classification", "mode", "width",
-                "height", "threads", "samples", "rays_hit", "volume_bytes", "extra_bytes"):
+    # the image says what was rendered: "crossings", "knots" or the step in mm
+    if flags.get("step") in ("crossings", "knots"):
+        assert stats["image_metadata"]["planecast:step"] == flags["step"]
+    for key in ("sampler", "plane_interp", "plane_family", "step", "classification", "mode",
+                "width", "height", "threads", "samples", "rays_hit", "volume_bytes",
+                "extra_bytes"):
         assert stats[key] == app_stats[key], key
     # the scene's own volume (volume=None) and the Python-written file: the same again
     rgba2, _ = planecast.render(None, scene, threads=2, **flags)

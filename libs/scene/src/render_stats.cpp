@@ -54,4 +54,12 @@ TimedRender timed_render(render::Renderer& renderer, const render::Camera& camer
     return t;
 }
 
+std::vector<std::pair<std::string, std::string>> render_image_metadata(
+    const render::RenderSettings& s) {
+    const std::string step = s.step_crossings ? "crossings"
+                             : s.step_knots   ? "knots"
+                                              : std::to_string(s.step_mm);
+    return {{"planecast:sampler", render::to_string(s.sampler)}, {"planecast:step", step}};
+}
+
 }  // namespace planecast::scene

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <planecast/render/render.hpp>
@@ -34,5 +35,11 @@ struct RenderStats {
 };
 std::string render_stats_json(const RenderStats& stats, const render::RenderSettings& settings,
                               const render::RenderResult& res);
+
+/// The text metadata of a rendered image file, as planecast-render and the Python module write
+/// it: planecast:sampler, and planecast:step, what was rendered: "crossings", "knots" or the
+/// step in mm.
+std::vector<std::pair<std::string, std::string>> render_image_metadata(
+    const render::RenderSettings& settings);
 
 }  // namespace planecast::scene
