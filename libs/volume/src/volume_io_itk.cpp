@@ -235,18 +235,15 @@ namespace {
 
 // ITK's NiftiImageIO hands the header's affine to VNL, which calls abort() on a non-finite
 // element: check the fields the affine is built from first (corrupt-corpus finding).
-void check_nifti_header_finite(const fs::path& path) {
-    nifti_image* nim = nifti_image_read(path.c_str(), 0);
-    if (!nim) return;  // ITK reports what is wrong with it
+void check_nifti_header_finite(const nifti_image& h, const fs::path& path) {
     bool finite = true;
-    for (int d = 1; d <= 3; ++d) finite = finite && std::isfinite(nim->pixdim[d]);
-    for (float v : {nim->quatern_b, nim->quatern_c, nim->quatern_d, nim->qoffset_x, nim->qoffset_y,
-                    nim->qoffset_z, nim->qfac})
+    for (int d = 1; d <= 3; ++d) finite = finite && std::isfinite(h.pixdim[d]);
+    for (float v :
+         {h.quatern_b, h.quatern_c, h.quatern_d, h.qoffset_x, h.qoffset_y, h.qoffset_z, h.qfac})
         finite = finite && std::isfinite(v);
-    if (nim->sform_code > 0)
+    if (h.sform_code > 0)
         for (int r = 0; r < 3; ++r)
-            for (int c = 0; c < 4; ++c) finite = finite && std::isfinite(nim->sto_xyz.m[r][c]);
-    nifti_image_free(nim);
+            for (int c = 0; c < 4; ++c) finite = finite && std::isfinite(h.sto_xyz.m[r][c]);
     if (!finite)
         throw Error(Errc::BadInput, path.string() +
                                         ": non-finite value in the NIfTI header's geometry "
@@ -280,7 +277,14 @@ core::Volume read_impl(const fs::path& path, std::string* offsets) {
         auto reader = itk::ImageFileReader<InfoImage>::New();
         reader->SetImageIO(io);
         reader->SetFileName(path.string());
-        if (dynamic_cast<itk::NiftiImageIO*>(io.GetPointer())) check_nifti_header_finite(path);
+        // NIfTI: the header read once by the NIfTI library, before ITK reads it (checked finite
+        // first), gives the sheared sform (which ITK 5.2 replaces by the qform), the zero-slope
+        // rule and the voxels' place in the file; ITK's own information pass reads it again
+        detail::NiftiHeader nifti;
+        if (dynamic_cast<itk::NiftiImageIO*>(io.GetPointer())) {
+            nifti = detail::read_nifti_header(path);
+            if (nifti) check_nifti_header_finite(*nifti, path);
+        }
         reader->UpdateOutputInformation();
         if (io->GetNumberOfComponents() != 1)
             throw Error(Errc::BadInput, path.string() + ": not a scalar volume (" +
@@ -311,15 +315,9 @@ core::Volume read_impl(const fs::path& path, std::string* offsets) {
         }
         core::Geometry g = detail::geometry_of(*info);
 
-        // NIfTI: one header read by the NIfTI library gives the sheared sform (which ITK 5.2
-        // replaces by the qform), the zero-slope rule and the voxels' place in the file
-        detail::NiftiHeader nifti;
-        if (dynamic_cast<itk::NiftiImageIO*>(io.GetPointer())) {
-            nifti = detail::read_nifti_header(path);
-            if (const auto sform = detail::sheared_sform_geometry(nifti);
-                sform && sform->extent == g.extent)
-                g = *sform;
-        }
+        if (const auto sform = detail::sheared_sform_geometry(nifti);
+            sform && sform->extent == g.extent)
+            g = *sform;
         core::validate(g, path.string());
 
         // The voxels, once, into the volume's own buffer
