@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0 — libs/bench/src/options.cpp: the sweep's lists from text,
 // checked, and planecast-bench's summary (planecast/bench/options.hpp).
-#include <cmath>
 #include <cstdlib>
 #include <sstream>
 
 #include <planecast/bench/options.hpp>
 #include <planecast/core/error.hpp>
 #include <planecast/core/printf.hpp>
+#include <planecast/core/text.hpp>
 
 namespace planecast::bench {
 namespace {
@@ -59,12 +59,11 @@ std::vector<double> parse_steps(const std::vector<std::string>& items, bool& kno
             knots = true;
             continue;
         }
-        char* end = nullptr;
-        const double v = std::strtod(item.c_str(), &end);
-        if (end == item.c_str() || *end != '\0' || !std::isfinite(v) || !(v > 0.0))
+        const auto v = core::parse_positive(item);
+        if (!v)
             throw Error(Errc::Usage, "--steps: \"" + item +
                                          "\" is neither a positive number of mm nor \"knots\"");
-        out.push_back(v);
+        out.push_back(*v);
     }
     return out;
 }
@@ -106,11 +105,7 @@ std::optional<phantom::Anatomy> parse_truth(const std::string& name) {
 }
 
 std::vector<double> check_steps(const std::vector<double>& mm) {
-    for (double v : mm)
-        if (!std::isfinite(v) || !(v > 0.0))
-            throw Error(Errc::Usage,
-                        "--steps: \"" + std::to_string(v) + "\" is not a positive number of mm");
-    return mm;
+    return core::check_positive("--steps", mm, "a positive number of mm");
 }
 
 std::vector<int> check_threads(const std::vector<int>& threads) {

@@ -1,6 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0 — libs/core/test/text_hash_test.cpp
+#include <limits>
+#include <string>
+#include <vector>
+
 #include <gtest/gtest.h>
 
+#include <planecast/core/error.hpp>
 #include <planecast/core/hash.hpp>
 #include <planecast/core/text.hpp>
 
@@ -23,6 +28,23 @@ TEST(ShortNumber, SixSignificantDigits) {
 TEST(ValueRange, OneValueOrBothEnds) {
     EXPECT_EQ(value_range(6.0, 6.0), "6");
     EXPECT_EQ(value_range(1.25, 6.0), "1.25 to 6");
+}
+
+// The one check of planecast-bench --steps and planecast-report --bench-steps (and Python's)
+TEST(PositiveNumbers, WholeTextFiniteAndAboveZero) {
+    EXPECT_EQ(parse_positive("0.5"), 0.5);
+    EXPECT_EQ(parse_positive("2e-1"), 0.2);
+    for (const char* bad : {"", "0", "-1", "inf", "nan", "1mm", "x", " "})
+        EXPECT_FALSE(parse_positive(bad)) << bad;
+    EXPECT_EQ(check_positive("--steps", {1.0, 0.5}, "a step"), (std::vector<double>{1.0, 0.5}));
+    try {
+        check_positive("--steps", {1.0, -0.5, 0.0}, "a positive number of mm");
+        ADD_FAILURE() << "no error";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), Errc::Usage);
+        EXPECT_STREQ(e.what(), "--steps: \"-0.500000\" is not a positive number of mm");
+    }
+    EXPECT_THROW(check_positive("--x", {std::numeric_limits<double>::infinity()}, "y"), Error);
 }
 
 }  // namespace

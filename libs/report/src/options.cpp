@@ -1,11 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0 — libs/report/src/options.cpp: planecast-report's option
 // checks and summary (planecast/report/options.hpp).
-#include <cmath>
-#include <cstdlib>
 #include <sstream>
 
 #include <planecast/core/error.hpp>
 #include <planecast/core/printf.hpp>
+#include <planecast/core/text.hpp>
 #include <planecast/report/options.hpp>
 
 namespace planecast::report {
@@ -20,21 +19,16 @@ std::vector<double> parse_bench_steps(const std::string& text) {
     std::vector<double> out;
     std::stringstream ss(text);
     for (std::string item; std::getline(ss, item, ',');) {
-        char* end = nullptr;
-        const double v = std::strtod(item.c_str(), &end);
-        if (item.empty() || *end != '\0' || !std::isfinite(v) || !(v > 0.0))
+        const auto v = core::parse_positive(item);
+        if (!v)
             throw Error(Errc::Usage, "--bench-steps: \"" + item + "\" is not a positive number");
-        out.push_back(v);
+        out.push_back(*v);
     }
     return out;
 }
 
 std::vector<double> check_bench_steps(const std::vector<double>& mm) {
-    for (double v : mm)
-        if (!std::isfinite(v) || !(v > 0.0))
-            throw Error(Errc::Usage,
-                        "--bench-steps: \"" + std::to_string(v) + "\" is not a positive number");
-    return mm;
+    return core::check_positive("--bench-steps", mm, "a positive number");
 }
 
 std::string summary_text(const ReportResult& r, const std::string& out,
