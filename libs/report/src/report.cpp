@@ -145,20 +145,6 @@ imageio::Image diff_image(const render::RenderResult& a, const render::RenderRes
     return im;
 }
 
-// `tf`: a preset name, or an inline transfer function (a JSON object)
-std::string scene_json(const std::string& tf, const std::string& sampler, int size, double step,
-                       bool shading) {
-    std::ostringstream o;
-    const std::string tf_value = !tf.empty() && tf.front() == '{' ? tf : "\"" + tf + "\"";
-    o << "{\n  \"volume\": \"volume.nrrd\",\n  \"transfer_function\": " << tf_value << ",\n"
-      << "  \"camera\": {\"view\": \"anterior\", \"azimuth\": 30, \"elevation\": 20},\n"
-      << "  \"image\": {\"width\": " << size << ", \"height\": " << size << "},\n"
-      << "  \"sampler\": \"" << sampler << "\",\n  \"step\": " << step << ",\n"
-      << "  \"effects\": {" << (shading ? "\"shading\": true, " : "")
-      << "\"early_termination\": 0.99}\n}\n";
-    return o.str();
-}
-
 void write_text(const fs::path& file, const std::string& text) {
     std::ofstream f(file, std::ios::binary);
     f << text;
@@ -325,7 +311,8 @@ void volume_renders(const ReportOptions& o, const core::Volume& vol, const std::
     render::Renderer renderer(vol);
     std::vector<render::RenderResult> results;
     for (const char* sampler : {"trilinear", "plane"}) {
-        const std::string text = scene_json(tf, sampler, o.render_size, 0.5, true);
+        const std::string text =
+            scene::scene_json("volume.nrrd", tf, sampler, o.render_size, 0.5, true);
         const std::string file = std::string("render-") + sampler + ".json";
         write_text(out / "scenes" / file, text);
         d.scenes.emplace_back("scenes/" + file, text);
@@ -356,7 +343,8 @@ void volume_renders(const ReportOptions& o, const core::Volume& vol, const std::
 // scene in memory (bench::run_sweep's in-memory entry; nothing is written back to be re-read)
 void bench_sweep(const ReportOptions& o, const core::Volume& vol, const std::string& tf,
                  const fs::path& out, const fs::path& scratch, ReportData& d) {
-    const std::string btext = scene_json(tf, "trilinear", o.bench_size, 0.5, false);
+    const std::string btext =
+        scene::scene_json("volume.nrrd", tf, "trilinear", o.bench_size, 0.5, false);
     write_text(out / "scenes" / "bench.json", btext);
     d.scenes.emplace_back("scenes/bench.json", btext);
     bench::SweepConfig bc;

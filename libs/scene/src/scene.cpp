@@ -329,4 +329,17 @@ std::string read_scene_file(const std::filesystem::path& path) {
     return ss.str();
 }
 
+std::string scene_json(const std::string& volume, const std::string& tf, const std::string& sampler,
+                       int size, double step_mm, bool shading) {
+    std::ostringstream o;
+    const std::string tf_value = !tf.empty() && tf.front() == '{' ? tf : "\"" + tf + "\"";
+    o << "{\n  \"volume\": \"" << volume << "\",\n  \"transfer_function\": " << tf_value << ",\n"
+      << "  \"camera\": {\"view\": \"anterior\", \"azimuth\": 30, \"elevation\": 20},\n"
+      << "  \"image\": {\"width\": " << size << ", \"height\": " << size << "},\n"
+      << "  \"sampler\": \"" << sampler << "\",\n  \"step\": " << step_mm << ",\n"
+      << "  \"effects\": {" << (shading ? "\"shading\": true, " : "")
+      << "\"early_termination\": 0.99}\n}\n";
+    return o.str();
+}
+
 }  // namespace planecast::scene

@@ -63,6 +63,31 @@ TEST(Scene, ParsesEveryKey) {
     EXPECT_EQ(s.camera.projection, render::Projection::Orthographic);
 }
 
+// The scene text the report writes parses back to what it says
+TEST(Scene, WrittenSceneTextParsesBack) {
+    const std::string text = scene_json("volume.nrrd", "CT-Bone", "plane", 96, 0.5, true);
+    const Scene s = parse_scene(text, "render-plane.json", "/r/scenes");
+    EXPECT_EQ(s.volume, std::filesystem::path("/r/scenes/volume.nrrd"));
+    EXPECT_EQ(s.settings.width, 96);
+    EXPECT_EQ(s.settings.height, 96);
+    EXPECT_EQ(s.settings.sampler, render::SamplerKind::Plane);
+    EXPECT_DOUBLE_EQ(s.settings.step_mm, 0.5);
+    EXPECT_TRUE(s.settings.effects.shading);
+    EXPECT_EQ(*s.settings.effects.early_termination, 0.99);
+    ASSERT_TRUE(s.camera.view);
+    EXPECT_EQ(*s.camera.view, render::PatientView::Anterior);
+    EXPECT_DOUBLE_EQ(s.camera.azimuth_deg, 30.0);
+    EXPECT_DOUBLE_EQ(s.camera.elevation_deg, 20.0);
+    // No shading, and an inline transfer function (a JSON object) as is
+    const std::string inline_tf = R"({"name": "ramp", "scalar_opacity": [[100, 0], [900, 0.6]], )"
+                                  R"("color": [[100, 0.25, 0.25, 0.25], [900, 1, 1, 1]]})";
+    const Scene b = parse_scene(scene_json("v.nrrd", inline_tf, "trilinear", 32, 0.25, false),
+                                "bench.json", "/b");
+    EXPECT_EQ(b.settings.sampler, render::SamplerKind::Trilinear);
+    EXPECT_DOUBLE_EQ(b.settings.step_mm, 0.25);
+    EXPECT_FALSE(b.settings.effects.shading);
+}
+
 TEST(Scene, ConstantGradientOpacityIsDroppedWithANote) {
     // CT-Bone's gradient opacity is the constant 1 (Slicer's "4 0 1 255 1")
     const Scene s = parse_scene(kFull, "s.json", "/data");

@@ -51,6 +51,13 @@ std::string read_scene_file(const std::filesystem::path& path);
 // The volume a scene names (a gridded volume file or a DICOM folder) is loaded by
 // volume::load_volume_source (planecast/volume/source.hpp), the one volume source.
 
+/// The text of a scene file (parse_scene reads it back): `volume` as written, `tf` a preset name
+/// or an inline transfer function (a JSON object, spliced as is), an anterior view turned 30°
+/// azimuth and 20° elevation, a square image of `size`, the sampler's name and step in mm, early
+/// termination at 0.99, shading when asked. The report's render and bench scenes.
+std::string scene_json(const std::string& volume, const std::string& tf, const std::string& sampler,
+                       int size, double step_mm, bool shading);
+
 /// The camera for a volume's geometry.
 render::Camera resolve_camera(const CameraSpec& spec, const core::Geometry& volume);
 
