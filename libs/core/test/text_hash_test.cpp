@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <planecast/core/error.hpp>
+#include <planecast/core/group.hpp>
 #include <planecast/core/hash.hpp>
 #include <planecast/core/text.hpp>
 
@@ -28,6 +29,25 @@ TEST(ShortNumber, SixSignificantDigits) {
 TEST(ValueRange, OneValueOrBothEnds) {
     EXPECT_EQ(value_range(6.0, 6.0), "6");
     EXPECT_EQ(value_range(1.25, 6.0), "1.25 to 6");
+}
+
+// The grouping under every grouped warning line: groups in first-appearance order
+TEST(GroupInOrder, GroupsByKeyInTheOrderKeysFirstAppear) {
+    const std::vector<std::string> items{"b1", "a1", "b2", "c1", "a2", "b3"};
+    const auto groups = group_in_order(items, [](const std::string& s) { return s[0]; });
+    ASSERT_EQ(groups.size(), 3u);
+    std::vector<std::string> got;
+    for (const auto& g : groups) {
+        std::string joined;
+        for (const std::string* s : g) joined += *s;
+        got.push_back(joined);
+    }
+    EXPECT_EQ(got, (std::vector<std::string>{"b1b2b3", "a1a2", "c1"}));
+    EXPECT_EQ(groups[1][0], &items[1]);  // pointers into the input
+    EXPECT_TRUE(group_in_order(std::vector<int>{}, [](int i) { return i; }).empty());
+    const std::vector<double> v{6.0, 2.5, 9.0};
+    EXPECT_EQ(value_range_of(v, [](double x) { return x; }), "2.5 to 9");
+    EXPECT_EQ(value_range_of(std::vector<double>{6.0}, [](double x) { return x; }), "6");
 }
 
 // The one check of planecast-bench --steps and planecast-report --bench-steps (and Python's)

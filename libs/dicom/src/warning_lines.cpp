@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0 — libs/dicom/src/warning_lines.cpp: repeated warnings of
 // one kind as one line with the count and the range (planecast-scan, -import, the report).
-#include <algorithm>
 #include <string>
 #include <vector>
 
+#include <planecast/core/group.hpp>
 #include <planecast/core/text.hpp>
 #include <planecast/dicom/report_json.hpp>
 
@@ -25,12 +25,9 @@ std::string group_line(const std::vector<const Warning*>& g) {
     std::string line = std::string(to_string(first.kind)) + ": ";
     if (g.size() == 1) return line + first.message;
     line += std::to_string(g.size()) + " times";
-    if (first.kind == WarningKind::IrregularSpacing || first.kind == WarningKind::MissingSlice) {
-        const auto [lo, hi] = std::minmax_element(
-            g.begin(), g.end(),
-            [](const Warning* a, const Warning* b) { return a->value < b->value; });
-        line += ", steps of " + core::value_range((*lo)->value, (*hi)->value) + " mm";
-    }
+    if (first.kind == WarningKind::IrregularSpacing || first.kind == WarningKind::MissingSlice)
+        line += ", steps of " + core::value_range_of(g, [](const Warning* w) { return w->value; }) +
+                " mm";
     if (first.position && g.back()->position)
         line += ", from " + fmt(*first.position) + " to " + fmt(*g.back()->position);
     return line + " (first: " + first.message + ")";
@@ -39,17 +36,9 @@ std::string group_line(const std::vector<const Warning*>& g) {
 }  // namespace
 
 std::vector<std::string> warning_lines(const std::vector<Warning>& warnings) {
-    std::vector<std::vector<const Warning*>> groups;
-    for (const auto& w : warnings) {
-        auto it = std::find_if(groups.begin(), groups.end(),
-                               [&](const auto& g) { return g.front()->kind == w.kind; });
-        if (it == groups.end())
-            groups.push_back({&w});
-        else
-            it->push_back(&w);
-    }
     std::vector<std::string> lines;
-    for (const auto& g : groups) lines.push_back(group_line(g));
+    for (const auto& g : core::group_in_order(warnings, [](const Warning& w) { return w.kind; }))
+        lines.push_back(group_line(g));
     return lines;
 }
 

@@ -7,6 +7,7 @@
 
 #include "report_internal.hpp"
 
+#include <planecast/core/group.hpp>
 #include <planecast/dicom/report_json.hpp>
 #include <planecast/report/html.hpp>
 
@@ -113,17 +114,15 @@ string plain_warning(const dicom::Warning& w, const ReportData& d) {
 // One item per kind: repeated warnings (13 uneven steps) are one item with the count and the
 // range (dicom::warning_lines); report.json keeps every instance
 string warning_list(const std::vector<dicom::Warning>& ws, const ReportData& d) {
-    std::vector<const dicom::Warning*> firsts;  // the first of each kind, as warning_lines
-    for (const auto& w : ws)
-        if (std::none_of(firsts.begin(), firsts.end(),
-                         [&](const dicom::Warning* f) { return f->kind == w.kind; }))
-            firsts.push_back(&w);
+    // The groups in warning_lines' order (the same grouping by kind)
+    const auto groups = core::group_in_order(ws, [](const dicom::Warning& w) { return w.kind; });
     const std::vector<string> lines = dicom::warning_lines(ws);
     std::ostringstream o;
-    for (std::size_t i = 0; i < firsts.size(); ++i) {
-        const string kind = dicom::to_string(firsts[i]->kind);
+    for (std::size_t i = 0; i < groups.size(); ++i) {
+        const dicom::Warning& first = *groups[i].front();
+        const string kind = dicom::to_string(first.kind);
         const string detail = lines[i].substr(std::min(lines[i].size(), kind.size() + 2));
-        o << "<li><b>" << esc(kind) << "</b>: " << esc(plain_warning(*firsts[i], d))
+        o << "<li><b>" << esc(kind) << "</b>: " << esc(plain_warning(first, d))
           << " <span class=\"detail\">(" << esc(detail) << ")</span></li>";
     }
     return o.str();
