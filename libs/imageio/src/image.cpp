@@ -45,18 +45,6 @@ const char* oiio_name(Format f) noexcept {
     return "png";
 }
 
-std::size_t stored_samples(const Image& im) noexcept {
-    switch (im.type) {
-        case PixelType::U8:
-            return im.u8.size();
-        case PixelType::U16:
-            return im.u16.size();
-        case PixelType::F32:
-            return im.f32.size();
-    }
-    return 0;
-}
-
 // Checks the image is well-formed and the format can hold its pixel type.
 void check_writable(const fs::path& path, const Image& im, Format f) {
     if (im.width <= 0 || im.height <= 0)
@@ -68,9 +56,9 @@ void check_writable(const fs::path& path, const Image& im, Format f) {
                                      " channels (1 grey, 3 RGB or 4 RGBA supported)");
     const auto expected = static_cast<std::size_t>(im.width) * static_cast<std::size_t>(im.height) *
                           static_cast<std::size_t>(im.channels);
-    if (stored_samples(im) != expected)
+    if (im.samples() != expected)
         throw Error(Errc::Internal, path.string() + ": image buffer holds " +
-                                        std::to_string(stored_samples(im)) + " samples, expected " +
+                                        std::to_string(im.samples()) + " samples, expected " +
                                         std::to_string(expected));
     const bool integer = im.type == PixelType::U8 || im.type == PixelType::U16;
     if (f == Format::Exr && integer)

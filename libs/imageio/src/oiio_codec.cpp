@@ -25,18 +25,6 @@ oiio::TypeDesc oiio_type(PixelType t) noexcept {
     return oiio::TypeDesc::UINT8;
 }
 
-const void* pixels(const Image& im) noexcept {
-    switch (im.type) {
-        case PixelType::U8:
-            return im.u8.data();
-        case PixelType::U16:
-            return im.u16.data();
-        case PixelType::F32:
-            return im.f32.data();
-    }
-    return nullptr;
-}
-
 CodecStatus fail(Errc code, std::string message) { return {code, std::move(message)}; }
 
 // The whole file decodes to the image's shape (a truncated PNG/TIFF/EXR fails to decode)
@@ -79,7 +67,7 @@ CodecStatus write_file(const std::string& file, const char* format, const Image&
         return fail(Errc::Unsupported, "OpenImageIO has no " + f + " writer: " + oiio::geterror());
     if (!writer->open(file, spec))
         return fail(Errc::WriteFailed, "cannot open for writing: " + writer->geterror());
-    if (!writer->write_image(oiio_type(image.type), pixels(image))) {
+    if (!writer->write_image(oiio_type(image.type), image.data())) {
         const std::string why = writer->geterror();
         writer->close();
         return fail(Errc::WriteFailed, "write failed: " + why);
@@ -116,22 +104,10 @@ CodecStatus read_file(const std::string& file, Image& im) {
     const std::size_t n = static_cast<std::size_t>(spec.width) *
                           static_cast<std::size_t>(spec.height) *
                           static_cast<std::size_t>(spec.nchannels);
-    void* data = nullptr;
-    switch (type) {
-        case PixelType::U8:
-            im.u8.assign(n, 0);
-            data = im.u8.data();
-            break;
-        case PixelType::U16:
-            im.u16.assign(n, 0);
-            data = im.u16.data();
-            break;
-        case PixelType::F32:
-            im.f32.assign(n, 0.0f);
-            data = im.f32.data();
-            break;
-    }
-    if (!in->read_image(0, 0, 0, spec.nchannels, oiio_type(type), data))
+    if (type == PixelType::U8) im.u8.assign(n, 0);
+    if (type == PixelType::U16) im.u16.assign(n, 0);
+    if (type == PixelType::F32) im.f32.assign(n, 0.0f);
+    if (!in->read_image(0, 0, 0, spec.nchannels, oiio_type(type), im.data()))
         return fail(Errc::BadInput, "cannot decode image: " + in->geterror());
     in->close();
     // String metadata comes back as text (PNG tEXt, TIFF/EXR attributes)

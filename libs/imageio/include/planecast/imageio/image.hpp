@@ -2,6 +2,7 @@
 // (PNG, TIFF, EXR through OpenImageIO, which stays private to this library).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -27,6 +28,16 @@ struct Image {
     std::vector<std::pair<std::string, std::string>> metadata;
 
     static Image make(int width, int height, int channels, PixelType type);
+    /// The samples of the vector `type` names, and how many it holds.
+    const void* data() const noexcept {
+        return type == PixelType::U8    ? static_cast<const void*>(u8.data())
+               : type == PixelType::U16 ? static_cast<const void*>(u16.data())
+                                        : static_cast<const void*>(f32.data());
+    }
+    void* data() noexcept { return const_cast<void*>(static_cast<const Image*>(this)->data()); }
+    std::size_t samples() const noexcept {
+        return type == PixelType::U8 ? u8.size() : type == PixelType::U16 ? u16.size() : f32.size();
+    }
 };
 
 /// Writes by extension (.png, .tif/.tiff, .exr) atomically (temporary name, then rename).
