@@ -123,6 +123,10 @@ struct Renderer::State {
     int nc[3]{1, 1, 1};
     std::vector<float> cmin, cmax;
     std::vector<std::uint8_t> occ;
+    // MIP/MinIP skipping bounds (Job::blo/bhi), keyed by the reach they were widened for
+    std::vector<float> blo, bhi;
+    std::vector<float> dlo[4], dhi[4];  // dilated (Job::dlo/dhi)
+    float bound_reach = -1.0f;
     // Pre-classified RGBA8, keyed by the LUT it was built from
     std::vector<std::array<std::uint8_t, 4>> rgba;
     std::vector<float> rgba_key;
@@ -160,6 +164,31 @@ detail::Grid make_grid(const core::Geometry& g) {
     gr.simd = detail::simd::cpu_has_avx2() && gr.ext[0] >= 2 &&
               voxels < std::numeric_limits<std::int32_t>::max();
     return gr;
+}
+
+/// Cell bounds over 2 cells along each axis but `keep` (keep 3: along all three): out[c] is
+/// the max (hi) or min of b over c + {0, 1} per dilated axis, clamped to the last cell.
+void dilate_cells(const std::vector<float>& b, const int nc[3], int keep, bool hi,
+                  std::vector<float>& out) {
+    out.resize(b.size());
+    const std::int64_t st[3] = {1, nc[0], static_cast<std::int64_t>(nc[0]) * nc[1]};
+    for (int z = 0; z < nc[2]; ++z)
+        for (int y = 0; y < nc[1]; ++y)
+            for (int x = 0; x < nc[0]; ++x) {
+                const int c[3] = {x, y, z};
+                int d[3];
+                for (int a = 0; a < 3; ++a) d[a] = a != keep && c[a] + 1 < nc[a] ? 1 : 0;
+                const std::int64_t i = x + y * st[1] + z * st[2];
+                float v = b[static_cast<std::size_t>(i)];
+                for (int dz = 0; dz <= d[2]; ++dz)
+                    for (int dy = 0; dy <= d[1]; ++dy)
+                        for (int dx = 0; dx <= d[0]; ++dx) {
+                            const float w =
+                                b[static_cast<std::size_t>(i + dx + dy * st[1] + dz * st[2])];
+                            v = hi ? std::max(v, w) : std::min(v, w);
+                        }
+                out[static_cast<std::size_t>(i)] = v;
+            }
 }
 
 }  // namespace
@@ -233,8 +262,8 @@ std::int64_t Renderer::nonfinite_replaced() const noexcept { return m_state->rep
 
 std::size_t Renderer::extra_bytes() const noexcept {
     const State& st = *m_state;
-    return st.sanitized.bytes() + st.cmin.size() * 8 + st.occ.size() + st.rgba.size() * 4 +
-           st.preint.bytes();
+    return st.sanitized.bytes() + (st.cmin.size() + 5 * st.blo.size()) * 8 + st.occ.size() +
+           st.rgba.size() * 4 + st.preint.bytes();
 }
 
 namespace {
@@ -372,9 +401,28 @@ RenderResult Renderer::render(const Camera& camera, const window::TransferFuncti
         st.build_cells();
         std::copy(std::begin(st.nc), std::end(st.nc), job.nc);
         job.cell = State::kCell;
-        job.cmin = st.cmin.data();
-        job.cmax = st.cmax.data();
-        job.reach = reach;
+    }
+    if (job.ess && extremum) {
+        // Every value a sample in the cell can take lies in [blo, bhi]: its voxels' range,
+        // widened by the interpolation's reach, and at least by kBoundMargin of it (a sample
+        // a float rounding puts a hair outside the domain extrapolates by that much)
+        const float k = std::max(reach, detail::kBoundMargin);
+        if (st.bound_reach != k || st.blo.size() != st.cmin.size()) {
+            st.blo.resize(st.cmin.size());
+            st.bhi.resize(st.cmin.size());
+            for (std::size_t c = 0; c < st.cmin.size(); ++c) {
+                const float w = k * (st.cmax[c] - st.cmin[c]);
+                st.blo[c] = st.cmin[c] - w, st.bhi[c] = st.cmax[c] + w;
+            }
+            for (int t = 0; t < 4; ++t) {
+                dilate_cells(st.blo, st.nc, t, false, st.dlo[t]);
+                dilate_cells(st.bhi, st.nc, t, true, st.dhi[t]);
+            }
+            st.bound_reach = k;
+        }
+        job.blo = st.blo.data();
+        job.bhi = st.bhi.data();
+        for (int t = 0; t < 4; ++t) job.dlo[t] = st.dlo[t].data(), job.dhi[t] = st.dhi[t].data();
     }
     if (job.ess && composite) {
         const auto& lut = job.lut_raw;

@@ -51,6 +51,10 @@ struct Table {
 
 enum Flag : int { kFlagShade = 1, kFlagGop = 2, kFlagEt = 4 };
 
+/// MIP/MinIP skipping: a cell's bounds are widened by at least this fraction of its value range
+/// (render.cpp, Job::blo/bhi).
+inline constexpr float kBoundMargin = 1e-3f;
+
 struct Job {
     Grid grid{};
     core::Affine p2i;
@@ -68,11 +72,16 @@ struct Job {
     // Empty-space skipping: occupancy of B³ macro cells
     bool ess = false;
     const std::vector<std::uint8_t>* occ = nullptr;
-    // MIP/MinIP skipping: the macro cells' min/max HU, widened by `reach` · (max − min) for an
-    // interpolation that extrapolates (the paper's 3-vertex formula reaches 2·max − min)
-    const float* cmin = nullptr;
-    const float* cmax = nullptr;
-    float reach = 0.0f;
+    // MIP/MinIP skipping: bounds of every value a sample in a macro cell can take, the cell's
+    // min/max HU widened by max(reach, kBoundMargin) · (max − min) (reach 1: the paper's 3-vertex
+    // formula reaches 2·max − min; the margin covers a fraction a float rounding puts a hair
+    // outside [0, 1] at the domain's faces)
+    const float* blo = nullptr;
+    const float* bhi = nullptr;
+    // The same bounds over 2 cells along each of two axes (dlo/dhi[a]: the axes other than a,
+    // the knots of family a) or all three (index 3, trilinear): the packets' one-gather bound
+    const float* dlo[4]{};
+    const float* dhi[4]{};
     int nc[3]{1, 1, 1};
     int cell = 8;
     // Output
@@ -446,8 +455,8 @@ inline void put_pixel(const Job& job, int x, int y, const float px[4]) noexcept 
     o[3] = px[3] + rest;
 }
 
-/// Knot and crossing MIP/MinIP of an int16 volume with the AVX2 kernels and no skipping: rays
-/// go in packets of 8 neighbouring pixels of a row.
+/// Knot and crossing MIP/MinIP of an int16 volume with the AVX2 kernels: rays go in packets of
+/// 8 neighbouring pixels of a row (with MIP skipping, by the chunks that can change a lane).
 template <class Cursor, class Comp, class F>
 inline constexpr bool kPacketed = [] {
     if constexpr (requires(Cursor & c, Comp & m) { c.packet_begin(m); })
@@ -456,25 +465,8 @@ inline constexpr bool kPacketed = [] {
         return false;
 }();
 
-#if PLANECAST_RENDER_X86
-/// The packet loops' frame: tiles in parallel, each row of a tile in packets of up to 8 pixels,
-/// `packet(xp, y, lanes, samples, hits)` for each; the tile's sample and hit counts go to the job.
-template <class Packet>
-void for_each_packet(const Job& job, Packet&& packet) {
-    const std::int64_t tiles = static_cast<std::int64_t>(job.tiles_x) * job.tiles_y;
-    core::parallel_for(tiles, job.s->threads, [&](std::int64_t t) {
-        const int tx = static_cast<int>(t % job.tiles_x), ty = static_cast<int>(t / job.tiles_x);
-        const int x0 = tx * job.tile, y0 = ty * job.tile;
-        const int x1 = std::min(x0 + job.tile, job.width), y1 = std::min(y0 + job.tile, job.height);
-        std::int64_t samples = 0, hits = 0;
-        for (int y = y0; y < y1; ++y)
-            for (int xp = x0; xp < x1; xp += 8) packet(xp, y, std::min(8, x1 - xp), samples, hits);
-        (*job.tile_samples)[static_cast<std::size_t>(t)] = samples;
-        (*job.tile_hits)[static_cast<std::size_t>(t)] = hits;
-    });
-}
-
-/// A packet lane's ray: its setup and frame (jittered when the scene asks), or none if it misses.
+/// A ray of the image (a packet's lane or a pixel): its setup and frame (jittered when the
+/// scene asks), or none if it misses the volume.
 struct LaneRay {
     core::Ray r;
     RaySetup rs;
@@ -491,143 +483,457 @@ inline std::optional<LaneRay> lane_ray(const Job& job, int x, int y) {
     return LaneRay{r, rs, make_frame(job.grid, rs, off)};
 }
 
-/// A packet's pixels (a lane without a ray is background) and its sample count.
-template <class Comp>
-void put_packet(const Job& job, std::optional<Comp> (&comp)[8], int xp, int y, int lanes,
-                std::int64_t& samples) {
-    for (int l = 0; l < lanes; ++l) {
-        float px[4] = {0, 0, 0, 0};
-        if (comp[l]) {
-            comp[l]->finish(px);
-            samples += comp[l]->count;
-        }
-        put_pixel(job, xp + l, y, px);
+#if PLANECAST_RENDER_X86
+/// The packet loops' frame: tiles in parallel, each row of a tile in packets of up to 8 pixels;
+/// per packet a fresh State st, `lane(st, l, ray, comp)` for each lane whose ray hits (its
+/// compositor just made), then `fold(st, comp)`, then the pixels (a lane without a ray is
+/// background). The tile's sample and hit counts go to the job.
+template <class Comp, class State, class GF, class Lane, class Fold>
+void for_each_packet(const Job& job, const GF& gfield, Lane&& lane, Fold&& fold) {
+    const std::int64_t tiles = static_cast<std::int64_t>(job.tiles_x) * job.tiles_y;
+    core::parallel_for(tiles, job.s->threads, [&](std::int64_t t) {
+        const int tx = static_cast<int>(t % job.tiles_x), ty = static_cast<int>(t / job.tiles_x);
+        const int x0 = tx * job.tile, y0 = ty * job.tile;
+        const int x1 = std::min(x0 + job.tile, job.width), y1 = std::min(y0 + job.tile, job.height);
+        std::int64_t samples = 0, hits = 0;
+        for (int y = y0; y < y1; ++y)
+            for (int xp = x0; xp < x1; xp += 8) {
+                const int lanes = std::min(8, x1 - xp);
+                State st;
+                std::optional<Comp> comp[8];
+                for (int l = 0; l < lanes; ++l) {
+                    const auto lr = lane_ray(job, xp + l, y);
+                    if (!lr) continue;
+                    ++hits;
+                    comp[l].emplace(job, gfield, lr->fr, lr->r);
+                    lane(st, l, *lr, *comp[l]);
+                }
+                fold(st, comp);
+                for (int l = 0; l < lanes; ++l) {
+                    float px[4] = {0, 0, 0, 0};
+                    if (comp[l]) {
+                        comp[l]->finish(px);
+                        samples += comp[l]->count;
+                    }
+                    put_pixel(job, xp + l, y, px);
+                }
+            }
+        (*job.tile_samples)[static_cast<std::size_t>(t)] = samples;
+        (*job.tile_hits)[static_cast<std::size_t>(t)] = hits;
+    });
+}
+
+/// MIP/MinIP skipping in packets (issue 12 point 5). A packet's samples are cut into chunks
+/// (knots: those of one 8-plane layer of macro cells; trilinear: runs of steps that move at most
+/// 7 voxels along any axis), each lane's chunk bounded by the cells its samples read
+/// (`chunk_bound8`). Each lane's brightest chunk (MinIP: darkest) is folded first, so the running
+/// extrema are high at once; then every other chunk only if some lane's bound exceeds its running
+/// max (MinIP: is below its running min). A skipped sample is ≤ its cell's bound ≤ the lane's max:
+/// the image is the brute-force one bit for bit (max/min do not depend on the order).
+struct SkipChunks {
+    std::vector<float> bound;  ///< 8 per chunk: lane l's bound, ±inf for a lane not in it
+    std::vector<int> first, last;
+    std::vector<std::uint8_t> done;
+    void clear() { bound.clear(), first.clear(), last.clear(), done.clear(); }
+};
+inline SkipChunks& skip_chunks() {
+    thread_local SkipChunks c;
+    c.clear();
+    return c;
+}
+
+/// The bound of each lane's chunk from the voxel cells its first and last sample read (ia0/ia1
+/// along axis a, …, as clamp(trunc(position)); positions are monotone along a ray, so every
+/// sample in between reads cells between them): one gather from the table that bounds 2 cells
+/// along each axis it is dilated over (t: Job::dhi/dlo), from the chunk's lowest cell;
+/// "must sample" (±inf) where the chunk spans more than that.
+template <int kKind>
+PLANECAST_AVX2 inline __m256 chunk_bound8(const float* t, const int cs[3], __m256i ia0, __m256i ia1,
+                                          __m256i ib0, __m256i ib1, __m256i ic0, __m256i ic1,
+                                          int span_a) noexcept {
+    const __m256i lo_a = _mm256_srli_epi32(_mm256_min_epi32(ia0, ia1), 3);
+    const __m256i hi_a = _mm256_srli_epi32(_mm256_max_epi32(ia0, ia1), 3);
+    const __m256i lo_b = _mm256_srli_epi32(_mm256_min_epi32(ib0, ib1), 3);
+    const __m256i hi_b = _mm256_srli_epi32(_mm256_max_epi32(ib0, ib1), 3);
+    const __m256i lo_c = _mm256_srli_epi32(_mm256_min_epi32(ic0, ic1), 3);
+    const __m256i hi_c = _mm256_srli_epi32(_mm256_max_epi32(ic0, ic1), 3);
+    const __m256i one = _mm256_set1_epi32(1);
+    const __m256i wide = _mm256_or_si256(
+        _mm256_or_si256(_mm256_cmpgt_epi32(_mm256_sub_epi32(hi_a, lo_a), _mm256_set1_epi32(span_a)),
+                        _mm256_cmpgt_epi32(_mm256_sub_epi32(hi_b, lo_b), one)),
+        _mm256_cmpgt_epi32(_mm256_sub_epi32(hi_c, lo_c), one));
+    const __m256i idx =
+        _mm256_add_epi32(_mm256_add_epi32(_mm256_mullo_epi32(lo_a, _mm256_set1_epi32(cs[0])),
+                                          _mm256_mullo_epi32(lo_b, _mm256_set1_epi32(cs[1]))),
+                         _mm256_mullo_epi32(lo_c, _mm256_set1_epi32(cs[2])));
+    const __m256 b = _mm256_i32gather_ps(t, idx, 4);
+    const __m256 must = _mm256_set1_ps(kKind == 0 ? std::numeric_limits<float>::infinity()
+                                                  : -std::numeric_limits<float>::infinity());
+    return _mm256_blendv_ps(b, must, _mm256_castsi256_ps(wide));
+}
+
+/// Can chunk c change some lane's running value m?
+template <int kKind>
+PLANECAST_AVX2 inline bool chunk_gains(const SkipChunks& ch, int c, const float* m) noexcept {
+    const __m256 b = _mm256_loadu_ps(ch.bound.data() + 8 * c);
+    const __m256 mv = _mm256_loadu_ps(m);
+    const __m256 gain =
+        kKind == 0 ? _mm256_cmp_ps(b, mv, _CMP_GT_OQ) : _mm256_cmp_ps(b, mv, _CMP_LT_OQ);
+    return _mm256_movemask_ps(gain) != 0;
+}
+
+/// The first chunk from `from` on that can change some lane's running value, and in e the
+/// last chunk of its run of such chunks; n if none. (Runs through one unneeded chunk between
+/// two needed ones measured the same on the head MIP.)
+template <int kKind>
+PLANECAST_AVX2 inline int next_needed_run(const SkipChunks& ch, int from, const float* m,
+                                          int& e) noexcept {
+    const int n = static_cast<int>(ch.first.size());
+    for (int c = from; c < n; ++c) {
+        if (ch.done[c] || !chunk_gains<kKind>(ch, c, m)) continue;
+        e = c;
+        while (e + 1 < n && !ch.done[e + 1] && chunk_gains<kKind>(ch, e + 1, m)) ++e;
+        return c;
+    }
+    return n;
+}
+
+/// Folds the chunks (their bounds in ch) with fold(first, last): each lane's extreme chunk
+/// first, then the others some lane's running value m can still gain from.
+template <int kKind, class FoldChunk, class Prefetch>
+PLANECAST_AVX2 inline void fold_needed_chunks(SkipChunks& ch, float* m, FoldChunk&& fold,
+                                              Prefetch&& prefetch) {
+    const int n = static_cast<int>(ch.first.size());
+    if (n == 0) return;
+    ch.done.assign(static_cast<std::size_t>(n), 0);
+    // Each lane's extreme chunk
+    __m256 best = _mm256_loadu_ps(ch.bound.data());
+    __m256i arg = _mm256_setzero_si256();
+    for (int c = 1; c < n; ++c) {
+        const __m256 b = _mm256_loadu_ps(ch.bound.data() + 8 * c);
+        const __m256 better =
+            kKind == 0 ? _mm256_cmp_ps(b, best, _CMP_GT_OQ) : _mm256_cmp_ps(b, best, _CMP_LT_OQ);
+        best = _mm256_blendv_ps(best, b, better);
+        arg = _mm256_blendv_epi8(arg, _mm256_set1_epi32(c), _mm256_castps_si256(better));
+    }
+    alignas(32) int a8[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(a8), arg);
+    for (int l = 0; l < 8; ++l) {
+        const int c = a8[l];
+        if (!ch.done[c] && chunk_gains<kKind>(ch, c, m)) fold(ch.first[c], ch.last[c]);
+        ch.done[c] = 1;
+    }
+    // Then the others in order, consecutive needed chunks (by the running values before the
+    // first of them) in one call, so the
+    // kernel's prefetch runs on through them; the next run's start is prefetched before this
+    // one is folded (its memory latency overlaps the fold)
+    int e = -1;
+    int c = next_needed_run<kKind>(ch, 0, m, e);
+    while (c < n) {
+        int e2 = -1;
+        const int c2 = next_needed_run<kKind>(ch, e + 1, m, e2);
+        if (c2 < n) prefetch(ch.first[c2]);
+        fold(ch.first[c], ch.last[e]);
+        c = next_needed_run<kKind>(ch, c2, m, e);
     }
 }
-#endif
 
-#if PLANECAST_RENDER_X86
+/// The in-plane cells (u, v) knot k of the packet's lanes reads, as packet_fold_i16 computes
+/// its position.
+PLANECAST_AVX2 inline void knot_cells8(const simd::PacketParams& q, __m256 p0a, __m256 inv_da,
+                                       __m256 p0u, __m256 du, __m256 p0v, __m256 dv, int k,
+                                       __m256i& iu, __m256i& iv) noexcept {
+    const __m256 tau =
+        _mm256_mul_ps(_mm256_sub_ps(_mm256_cvtepi32_ps(_mm256_set1_epi32(k * q.n)), p0a), inv_da);
+    iu = simd::cell8(_mm256_add_ps(p0u, _mm256_mul_ps(tau, du)), q.cmax_u);
+    iv = simd::cell8(_mm256_add_ps(p0v, _mm256_mul_ps(tau, dv)), q.cmax_v);
+}
+
+/// Starts loading the voxels of knots k0 .. k1 of the packet's first and last lane (the lines
+/// between them are those of the other lanes), as packet_fold_i16 locates them.
+inline void prefetch_knots(const std::int16_t* p, const simd::PacketParams& q, int k0,
+                           int k1) noexcept {
+    int l0 = 0, l1 = 7;
+    while (l0 < 7 && q.klo[l0] > q.khi[l0]) ++l0;
+    while (l1 > l0 && q.klo[l1] > q.khi[l1]) --l1;
+    for (int k = k0; k <= k1; ++k) {
+        const int j = k * q.n;
+        for (int l : {l0, l1}) {
+            const float tau = (static_cast<float>(j) - q.p0a[l]) * q.inv_da[l];
+            const int iu = cell_of(q.p0u[l] + tau * q.du[l], q.cmax_u);
+            const int iv = cell_of(q.p0v[l] + tau * q.dv[l], q.cmax_v);
+            const std::int64_t b = static_cast<std::int64_t>(j) * q.st_a +
+                                   static_cast<std::int64_t>(iu) * q.st_u +
+                                   static_cast<std::int64_t>(iv) * q.st_v;
+            __builtin_prefetch(p + b);
+            __builtin_prefetch(p + b + q.off_u + q.off_v);
+        }
+    }
+}
+
+/// The same for steps s0 .. s1 of a trilinear packet.
+inline void prefetch_steps(const std::int16_t* p, const simd::TriPacket& q, int s0,
+                           int s1) noexcept {
+    const simd::TriParams& g = q.geo;
+    for (int s = s0; s <= s1; ++s)
+        for (int l : {0, 7}) {
+            if (q.count[l] <= s) continue;
+            const float tau = q.off[l] + static_cast<float>(s) * q.step;
+            const int i = cell_of(q.p0x[l] + tau * q.dx[l], g.cmax[0]);
+            const int j = cell_of(q.p0y[l] + tau * q.dy[l], g.cmax[1]);
+            const int k = cell_of(q.p0z[l] + tau * q.dz[l], g.cmax[2]);
+            const std::int64_t b =
+                i + static_cast<std::int64_t>(j) * g.st1 + static_cast<std::int64_t>(k) * g.st2;
+            __builtin_prefetch(p + b);
+            __builtin_prefetch(p + b + g.oy);
+            __builtin_prefetch(p + b + g.oz);
+            __builtin_prefetch(p + b + g.oy + g.oz);
+        }
+}
+
+/// Knot packets with skipping: the chunks are the knots of one 8-plane layer of cells (one knot
+/// each for a stride above 8); lane l folds its knots klo[l] .. khi[l] of each needed chunk.
+template <bool kPaper, int kKind>
+PLANECAST_AVX2 void skip_fold_knots(const Job& job, const std::int16_t* p,
+                                    const simd::PacketParams& q, int family, int kmin, int kmax,
+                                    float* m, std::int64_t* taken) {
+    SkipChunks& ch = skip_chunks();
+    const int a = family, u = (a + 1) % 3, v = (a + 2) % 3;
+    const std::int64_t cst[3] = {1, job.nc[0], static_cast<std::int64_t>(job.nc[0]) * job.nc[1]};
+    const int cs[3] = {static_cast<int>(cst[a]), static_cast<int>(cst[u]),
+                       static_cast<int>(cst[v])};
+    const int cmax_a = job.grid.cmax[a];
+    const float* t = kKind == 0 ? job.dhi[a] : job.dlo[a];
+    const __m256 p0a = _mm256_load_ps(q.p0a), inv_da = _mm256_load_ps(q.inv_da);
+    const __m256 p0u = _mm256_load_ps(q.p0u), du = _mm256_load_ps(q.du);
+    const __m256 p0v = _mm256_load_ps(q.p0v), dv = _mm256_load_ps(q.dv);
+    const __m256i klo = _mm256_load_si256(reinterpret_cast<const __m256i*>(q.klo));
+    const __m256i khi = _mm256_load_si256(reinterpret_cast<const __m256i*>(q.khi));
+    const __m256 none = _mm256_set1_ps(kKind == 0 ? -std::numeric_limits<float>::infinity()
+                                                  : std::numeric_limits<float>::infinity());
+    for (int k = kmin; k <= kmax;) {
+        const int layer = (k * q.n) >> 3;
+        const int k1 = q.n <= 8 ? std::min(kmax, ((layer + 1) * 8 - 1) / q.n) : k;
+        __m256i iu0, iv0, iu1, iv1;
+        knot_cells8(q, p0a, inv_da, p0u, du, p0v, dv, k, iu0, iv0);
+        knot_cells8(q, p0a, inv_da, p0u, du, p0v, dv, k1, iu1, iv1);
+        const __m256i ia0 = _mm256_set1_epi32(std::clamp(k * q.n, 0, cmax_a));
+        const __m256i ia1 = _mm256_set1_epi32(std::clamp(k1 * q.n, 0, cmax_a));
+        __m256 b = chunk_bound8<kKind>(t, cs, ia0, ia1, iu0, iu1, iv0, iv1, 0);
+        const __m256i out = _mm256_or_si256(_mm256_cmpgt_epi32(klo, _mm256_set1_epi32(k1)),
+                                            _mm256_cmpgt_epi32(_mm256_set1_epi32(k), khi));
+        b = _mm256_blendv_ps(b, none, _mm256_castsi256_ps(out));
+        ch.bound.resize(ch.bound.size() + 8);
+        _mm256_storeu_ps(ch.bound.data() + ch.bound.size() - 8, b);
+        ch.first.push_back(k), ch.last.push_back(k1);
+        k = k1 + 1;
+    }
+    fold_needed_chunks<kKind>(
+        ch, m,
+        [&](int k0, int k1) {
+            simd::packet_fold_i16<kPaper, kKind>(p, q, k0, k1, m);
+            for (int l = 0; l < 8; ++l)
+                taken[l] += std::max(0, std::min(k1, q.khi[l]) - std::max(k0, q.klo[l]) + 1);
+        },
+        [&](int k0) { prefetch_knots(p, q, k0, std::min(kmax, k0 + 3)); });
+}
+
+/// Trilinear packets, steps s0 .. s1 − 1 of lane l folded into m[l] where s < count[l]: the
+/// arithmetic of simd::tri_packet_fold_i16 (which folds from step 0) on a range of steps.
+template <int kKind>
+PLANECAST_AVX2 inline void tri_fold_range(const std::int16_t* p, const simd::TriPacket& q, int s0,
+                                          int s1, float* m) noexcept {
+    const __m256 p0x = _mm256_load_ps(q.p0x), p0y = _mm256_load_ps(q.p0y);
+    const __m256 p0z = _mm256_load_ps(q.p0z), dx = _mm256_load_ps(q.dx);
+    const __m256 dy = _mm256_load_ps(q.dy), dz = _mm256_load_ps(q.dz);
+    const __m256 off = _mm256_load_ps(q.off), step = _mm256_set1_ps(q.step);
+    const __m256i count = _mm256_load_si256(reinterpret_cast<const __m256i*>(q.count));
+    __m256 acc = _mm256_loadu_ps(m);
+    for (int s = s0; s < s1; ++s) {
+        const __m256i sv = _mm256_set1_epi32(s);
+        const __m256 tau = _mm256_add_ps(off, _mm256_mul_ps(_mm256_cvtepi32_ps(sv), step));
+        const __m256 x = _mm256_add_ps(p0x, _mm256_mul_ps(tau, dx));
+        const __m256 y = _mm256_add_ps(p0y, _mm256_mul_ps(tau, dy));
+        const __m256 z = _mm256_add_ps(p0z, _mm256_mul_ps(tau, dz));
+        const __m256 val = simd::trilinear_values8(p, q.geo, x, y, z);
+        const __m256i in = _mm256_cmpgt_epi32(count, sv);
+        acc = _mm256_blendv_ps(acc, simd::fold8<kKind>(val, acc), _mm256_castsi256_ps(in));
+    }
+    _mm256_storeu_ps(m, acc);
+}
+
+/// The voxel cells step s of the packet's lanes reads, as tri_packet_fold_i16 computes its
+/// position.
+PLANECAST_AVX2 inline void tri_cells8(const simd::TriPacket& q, int s, __m256i& i, __m256i& j,
+                                      __m256i& k) noexcept {
+    const __m256 tau = _mm256_add_ps(
+        _mm256_load_ps(q.off),
+        _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_set1_epi32(s)), _mm256_set1_ps(q.step)));
+    i = simd::cell8(_mm256_add_ps(_mm256_load_ps(q.p0x), _mm256_mul_ps(tau, _mm256_load_ps(q.dx))),
+                    q.geo.cmax[0]);
+    j = simd::cell8(_mm256_add_ps(_mm256_load_ps(q.p0y), _mm256_mul_ps(tau, _mm256_load_ps(q.dy))),
+                    q.geo.cmax[1]);
+    k = simd::cell8(_mm256_add_ps(_mm256_load_ps(q.p0z), _mm256_mul_ps(tau, _mm256_load_ps(q.dz))),
+                    q.geo.cmax[2]);
+}
+
+/// Trilinear packets with skipping: chunks of steps that move at most 7 voxels along any axis
+/// (so that a lane's chunk reads at most 2 cells per axis).
+template <int kKind>
+PLANECAST_AVX2 void skip_fold_tri(const Job& job, const std::int16_t* p, const simd::TriPacket& q,
+                                  int smax, float* m, std::int64_t* taken) {
+    SkipChunks& ch = skip_chunks();
+    float dmax = 0.0f;
+    for (int l = 0; l < 8; ++l)
+        if (q.count[l] > 0)
+            dmax = std::max({dmax, std::abs(q.dx[l]), std::abs(q.dy[l]), std::abs(q.dz[l])});
+    const float span = 7.0f / (q.step * dmax);
+    const int len = span < 1e6f ? std::max(1, 1 + static_cast<int>(span)) : 1000000;
+    const int cs[3] = {1, job.nc[0], job.nc[0] * job.nc[1]};
+    const float* t = kKind == 0 ? job.dhi[3] : job.dlo[3];
+    const __m256i count = _mm256_load_si256(reinterpret_cast<const __m256i*>(q.count));
+    const __m256 none = _mm256_set1_ps(kKind == 0 ? -std::numeric_limits<float>::infinity()
+                                                  : std::numeric_limits<float>::infinity());
+    for (int s = 0; s < smax; s += len) {
+        const int s1 = std::min(smax, s + len);
+        __m256i i0, j0, k0, i1, j1, k1;
+        tri_cells8(q, s, i0, j0, k0);
+        tri_cells8(q, s1 - 1, i1, j1, k1);
+        __m256 b = chunk_bound8<kKind>(t, cs, i0, i1, j0, j1, k0, k1, 1);
+        const __m256i in = _mm256_cmpgt_epi32(count, _mm256_set1_epi32(s));
+        b = _mm256_blendv_ps(none, b, _mm256_castsi256_ps(in));
+        ch.bound.resize(ch.bound.size() + 8);
+        _mm256_storeu_ps(ch.bound.data() + ch.bound.size() - 8, b);
+        ch.first.push_back(s), ch.last.push_back(s1 - 1);
+    }
+    fold_needed_chunks<kKind>(
+        ch, m,
+        [&](int s0, int s1) {
+            tri_fold_range<kKind>(p, q, s0, s1 + 1, m);
+            for (int l = 0; l < 8; ++l) taken[l] += std::max(0, std::min(s1 + 1, q.count[l]) - s0);
+        },
+        [&](int s0) { prefetch_steps(p, q, s0, std::min(smax - 1, s0 + 3)); });
+}
+
 /// The image loop of kPacketed: per packet, each ray's segment ends (and any ray whose family
-/// differs from the packet's first) one by one, the interior knots of the others by one
-/// packet_fold_i16, eight rays a plane at a time. Every ray folds the same values as alone.
+/// differs from the packet's first) one by one, the interior knots of the others by
+/// packet_fold_i16, eight rays a plane at a time (with skipping: only the chunks some lane
+/// needs). Every ray folds the same values as alone.
 template <class Cursor, class Comp, class F, class GF>
-void cast_packets(const Job& job, const F& field, const GF& gfield) {
+void cast_packets(const Job& job, const F& field, const GF& gfield, bool skip) {
     const RenderSettings& s = *job.s;
     constexpr int kKind = fold_kind<Comp>();
-    for_each_packet(job, [&](int xp, int y, int lanes, std::int64_t& samples, std::int64_t& hits) {
+    constexpr bool kPaper = !std::is_same_v<Cursor, KnotCursor<F, false>> &&
+                            !std::is_same_v<Cursor, CrossingCursor<F, false>>;
+    struct State {
         std::optional<Cursor> cur[8];
-        std::optional<Comp> comp[8];
-        int cnt[8] = {0, 0, 0, 0, 0, 0, 0, 0};
         simd::PacketParams q;
         int family = -1, kmin = std::numeric_limits<int>::max(), kmax = -1;
-        for (int l = 0; l < 8; ++l) q.klo[l] = 1, q.khi[l] = 0;
-        for (int l = 0; l < lanes; ++l) {
-            const auto lr = lane_ray(job, xp + l, y);
-            if (!lr) continue;
-            ++hits;
-            const core::Ray& r = lr->r;
-            const RaySetup& rs = lr->rs;
-            const RayFrame& fr = lr->fr;
-            cur[l].emplace(field, job.grid, rs, fr, job.step, s.plane_family);
-            comp[l].emplace(job, gfield, fr, r);
-            cnt[l] = cur[l]->packet_begin(*comp[l]);
-            if (cnt[l] < 0) {
-                cur[l]->run(0.0f, fr.tau_end, *comp[l]);
-                cnt[l] = 0;
-            }
-            if (cnt[l] == 0) continue;
-            const auto& line = cur[l]->line();
-            const int k0 = cur[l]->first();
-            const int k1 = k0 + cur[l]->dir() * (cnt[l] - 1);
-            int lo = std::min(k0, k1), hi = std::max(k0, k1);
-            if (family < 0) family = line.axis();
-            if (line.axis() == family) {
-                // x normal: the kernel reads voxel pairs (x, x + 1), so x <= E_x − 2
-                const int cap = family == 0 ? (job.grid.ext[0] - 2) / line.plane_of(1) : hi;
-                if (hi > cap) {
-                    const int from = std::max(lo, cap + 1);
-                    comp[l]->m = line.template fold<kKind>(from, 1, hi - from + 1, comp[l]->m);
-                    hi = cap;
-                }
-                if (lo <= hi) {
-                    line.lane(q, l);
-                    q.klo[l] = lo, q.khi[l] = hi;
-                    kmin = std::min(kmin, lo), kmax = std::max(kmax, hi);
-                }
-            } else {  // another family than the packet's: alone
-                comp[l]->m = line.template fold<kKind>(lo, 1, hi - lo + 1, comp[l]->m);
-            }
-            comp[l]->count += cnt[l];
+        State() {
+            for (int l = 0; l < 8; ++l) q.klo[l] = 1, q.khi[l] = 0;
         }
-        if (kmin <= kmax) {
-            alignas(32) float m[8];
-            for (int l = 0; l < 8; ++l) m[l] = comp[l] ? comp[l]->m : 0.0f;
-            constexpr bool kPaper = !std::is_same_v<Cursor, KnotCursor<F, false>> &&
-                                    !std::is_same_v<Cursor, CrossingCursor<F, false>>;
-            if constexpr (kPaper)
-                simd::packet_fold_i16<true, kKind>(field.p, q, kmin, kmax, m);
-            else
-                simd::packet_fold_i16<false, kKind>(field.p, q, kmin, kmax, m);
-            for (int l = 0; l < lanes; ++l)
-                if (comp[l] && q.klo[l] <= q.khi[l]) comp[l]->m = m[l];
+    };
+    auto lane = [&](State& st, int l, const LaneRay& lr, Comp& comp) {
+        simd::PacketParams& q = st.q;
+        Cursor& c = st.cur[l].emplace(field, job.grid, lr.rs, lr.fr, job.step, s.plane_family);
+        int cnt = c.packet_begin(comp);
+        if (cnt < 0) {
+            c.run(0.0f, lr.fr.tau_end, comp);
+            cnt = 0;
         }
-        put_packet(job, comp, xp, y, lanes, samples);
-    });
+        if (cnt == 0) return;
+        const auto& line = c.line();
+        const int k0 = c.first(), k1 = k0 + c.dir() * (cnt - 1);
+        int lo = std::min(k0, k1), hi = std::max(k0, k1);
+        comp.count += cnt;
+        if (st.family < 0) st.family = line.axis();
+        if (line.axis() != st.family) {  // another family than the packet's: alone
+            comp.m = line.template fold<kKind>(lo, 1, hi - lo + 1, comp.m);
+            return;
+        }
+        // x normal: the kernel reads voxel pairs (x, x + 1), so x <= E_x − 2
+        const int cap = st.family == 0 ? (job.grid.ext[0] - 2) / line.plane_of(1) : hi;
+        if (hi > cap) {
+            const int from = std::max(lo, cap + 1);
+            comp.m = line.template fold<kKind>(from, 1, hi - from + 1, comp.m);
+            hi = cap;
+        }
+        if (lo <= hi) {
+            line.lane(q, l);
+            q.klo[l] = lo, q.khi[l] = hi;
+            st.kmin = std::min(st.kmin, lo), st.kmax = std::max(st.kmax, hi);
+            if (skip) comp.count -= hi - lo + 1;  // counted as they are folded
+        }
+    };
+    auto fold = [&](State& st, std::optional<Comp>(&comp)[8]) {
+        if (st.kmin > st.kmax) return;
+        alignas(32) float m[8];
+        for (int l = 0; l < 8; ++l) m[l] = comp[l] ? comp[l]->m : 0.0f;
+        std::int64_t taken[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+        if (skip)
+            skip_fold_knots<kPaper, kKind>(job, field.p, st.q, st.family, st.kmin, st.kmax, m,
+                                           taken);
+        else
+            simd::packet_fold_i16<kPaper, kKind>(field.p, st.q, st.kmin, st.kmax, m);
+        for (int l = 0; l < 8; ++l)
+            if (comp[l] && st.q.klo[l] <= st.q.khi[l]) {
+                comp[l]->m = m[l];
+                comp[l]->count += taken[l];
+            }
+    };
+    for_each_packet<Comp, State>(job, gfield, lane, fold);
 }
-#endif
 
-#if PLANECAST_RENDER_X86
-/// Trilinear MIP/MinIP of an int16 volume, AVX2, no skipping: packets of 8 neighbouring pixels
-/// of a row, the 8 rays' samples of one step computed together (tri_packet_fold_i16); every ray
-/// folds the same samples, with the same values, as alone.
+/// Trilinear MIP/MinIP of an int16 volume, AVX2: packets of 8 neighbouring pixels of a row,
+/// the 8 rays' samples of one step computed together (tri_packet_fold_i16; with skipping, the
+/// needed chunks of steps); every ray folds the same samples, with the same values, as alone.
 template <class F, class Comp, class GF>
-void cast_tri_packets(const Job& job, const F& field, const GF& gfield) {
+void cast_tri_packets(const Job& job, const F& field, const GF& gfield, bool skip) {
     const RenderSettings& s = *job.s;
     constexpr int kKind = fold_kind<Comp>();
-    for_each_packet(job, [&](int xp, int y, int lanes, std::int64_t& samples, std::int64_t& hits) {
-        std::optional<Comp> comp[8];
+    struct State {
         simd::TriPacket q;
         int smax = 0;
-        for (int l = 0; l < lanes; ++l) {
-            const auto lr = lane_ray(job, xp + l, y);
-            if (!lr) continue;
-            ++hits;
-            const core::Ray& r = lr->r;
-            const RaySetup& rs = lr->rs;
-            const RayFrame& fr = lr->fr;
-            const TrilinearCursor<F> cur(field, job.grid, rs, fr, job.step, s.plane_family);
-            comp[l].emplace(job, gfield, fr, r);
-            q.count[l] = cur.packet_lane(q, l);
-            comp[l]->count += q.count[l];
-            smax = std::max(smax, q.count[l]);
-        }
-        if (smax > 0) {
-            alignas(32) float m[8];
-            for (int l = 0; l < 8; ++l) m[l] = comp[l] ? comp[l]->m : 0.0f;
-            simd::tri_packet_fold_i16<kKind>(field.p, q, smax, m);
-            for (int l = 0; l < lanes; ++l)
-                if (comp[l]) comp[l]->m = m[l];
-        }
-        put_packet(job, comp, xp, y, lanes, samples);
-    });
+    };
+    auto lane = [&](State& st, int l, const LaneRay& lr, Comp& comp) {
+        const TrilinearCursor<F> cur(field, job.grid, lr.rs, lr.fr, job.step, s.plane_family);
+        st.q.count[l] = cur.packet_lane(st.q, l);
+        if (!skip) comp.count += st.q.count[l];
+        st.smax = std::max(st.smax, st.q.count[l]);
+    };
+    auto fold = [&](State& st, std::optional<Comp>(&comp)[8]) {
+        if (st.smax <= 0) return;
+        alignas(32) float m[8];
+        for (int l = 0; l < 8; ++l) m[l] = comp[l] ? comp[l]->m : 0.0f;
+        std::int64_t taken[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+        if (skip)
+            skip_fold_tri<kKind>(job, field.p, st.q, st.smax, m, taken);
+        else
+            simd::tri_packet_fold_i16<kKind>(field.p, st.q, st.smax, m);
+        for (int l = 0; l < 8; ++l)
+            if (comp[l]) comp[l]->m = m[l], comp[l]->count += taken[l];
+    };
+    for_each_packet<Comp, State>(job, gfield, lane, fold);
 }
 #endif
 
 /// The image loop: tiles in parallel, each pixel independent of the others and of the thread
-/// that renders it (bit-identical for any thread count).
+/// that renders it (bit-identical for any thread count). MIP/MinIP of int16 volumes (AVX2) go
+/// in packets, with skipping when the scene declares it (docs/render.md, "MIP skipping").
 template <class Cursor, class Comp, class F, class GF>
 void cast_image(const Job& job, const F& field, const GF& gfield) {
+    const bool ess = kEffectsBuilt && job.ess;
 #if PLANECAST_RENDER_X86
     if constexpr (std::is_same_v<Cursor, TrilinearCursor<F>> && fold_kind<Comp>() >= 0 &&
                   kIsInt16Field<F>) {
-        if (job.grid.simd && !(kEffectsBuilt && job.ess)) {
-            cast_tri_packets<F, Comp>(job, field, gfield);
+        if (job.grid.simd) {
+            cast_tri_packets<F, Comp>(job, field, gfield, ess);
             return;
         }
     }
     if constexpr (kPacketed<Cursor, Comp, F>) {
-        if (job.grid.simd && !(kEffectsBuilt && job.ess)) {
-            cast_packets<Cursor, Comp>(job, field, gfield);
+        if (job.grid.simd) {
+            cast_packets<Cursor, Comp>(job, field, gfield, ess);
             return;
         }
     }
@@ -641,34 +947,25 @@ void cast_image(const Job& job, const F& field, const GF& gfield) {
         std::int64_t samples = 0, hits = 0;
         for (int y = y0; y < y1; ++y) {
             for (int x = x0; x < x1; ++x) {
-                const core::Ray r = job.rays->ray(x, y);
-                const RaySetup rs = setup_ray(job.grid, job.p2i, r, s.effects);
                 float px[4] = {0, 0, 0, 0};
-                if (rs.hit) {
+                if (const auto lr = lane_ray(job, x, y)) {
                     ++hits;
-                    const float off = kEffectsBuilt && s.effects.jitter_seed
-                                          ? jitter01(*s.effects.jitter_seed, x, y) * job.step
-                                          : 0.0f;
-                    const RayFrame fr = make_frame(job.grid, rs, off);
+                    const RaySetup& rs = lr->rs;
+                    const RayFrame& fr = lr->fr;
                     Cursor cur(field, job.grid, rs, fr, job.step, s.plane_family);
-                    Comp comp(job, gfield, fr, r);
+                    Comp comp(job, gfield, fr, lr->r);
                     auto sample = [&](float a, float b) { return cur.run(a, b, comp); };
                     if constexpr (Comp::kExtremum) {
-                        if (kEffectsBuilt && job.ess) {
-                            const float* lo = job.cmin;
-                            const float* hi = job.cmax;
-                            const float k = job.reach;
+                        if (ess) {
+                            const float* lo = job.blo;
+                            const float* hi = job.bhi;
                             occupied_runs<true>(
                                 job, rs, fr, cur.margin(),
-                                [&](std::int64_t c) {
-                                    const float w = k * (hi[c] - lo[c]);
-                                    return comp.needs(lo[c] - w, hi[c] + w);
-                                },
-                                sample);
+                                [&](std::int64_t c) { return comp.needs(lo[c], hi[c]); }, sample);
                         } else {
                             cur.run(0.0f, fr.tau_end, comp);
                         }
-                    } else if (kEffectsBuilt && job.ess) {
+                    } else if (ess) {
                         const std::uint8_t* occ = job.occ->data();
                         occupied_runs(
                             job, rs, fr, cur.margin(),
@@ -685,7 +982,6 @@ void cast_image(const Job& job, const F& field, const GF& gfield) {
         (*job.tile_hits)[static_cast<std::size_t>(t)] = hits;
     });
 }
-
 /// The effect code a compositor is built with: none when the image declares no effect, else
 /// all of it (CompositeComp picks the declared set at run time).
 inline constexpr int kFlagsAll = kFlagShade | kFlagGop | kFlagEt;

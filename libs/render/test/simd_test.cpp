@@ -64,7 +64,11 @@ TEST(Simd, Int16KernelsGiveTheScalarPixelsForEveryConfiguration) {
                 const RenderResult b = r.render(cam, tf, s);
                 EXPECT_TRUE(same_bits(a, b))
                     << c.name << " " << k.name << " view " << to_string(view);
-                EXPECT_EQ(a.samples, b.samples) << c.name << " " << k.name;
+                // MIP skipping: the packets skip chunks, the scalar code cells (the same
+                // image, other sample counts)
+                if (!(k.mode == Mode::Mip && k.ess_et)) {
+                    EXPECT_EQ(a.samples, b.samples) << c.name << " " << k.name;
+                }
                 EXPECT_GT(a.samples, 0) << c.name << " " << k.name;
             }
         }
