@@ -254,6 +254,7 @@ int main(int argc, char** argv) {
         {"mip/plane-knots", {K::Plane, false, true}},
         {"mip-skipping/trilinear-0.3mm", {K::Trilinear, false, false, false, 0.3, "", true}},
         {"mip-skipping/plane-knots", {K::Plane, false, true, false, 0.3, "", true}},
+        {"mip-skipping/plane-crossings", {K::Plane, true, false, false, 0.3, "", true}},
         {"mip-cached/trilinear-1.2mm", {K::Trilinear, false, false, true, 1.2}},
         {"mip-cached/plane-knots", {K::Plane, false, true, true}}};
     for (const auto& c : configs) {
