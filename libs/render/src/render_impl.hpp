@@ -624,9 +624,8 @@ PLANECAST_AVX2 inline void fold_needed_chunks(SkipChunks& ch, float* m, FoldChun
         ch.done[c] = 1;
     }
     // Then the others in order, consecutive needed chunks (by the running values before the
-    // first of them) in one call, so the
-    // kernel's prefetch runs on through them; the next run's start is prefetched before this
-    // one is folded (its memory latency overlaps the fold)
+    // first of them) in one call, so the kernel's prefetch runs on through them; the next
+    // run's start is prefetched before this one is folded (its latency overlaps the fold)
     int e = -1;
     int c = next_needed_run<kKind>(ch, 0, m, e);
     while (c < n) {
