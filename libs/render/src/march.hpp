@@ -413,9 +413,20 @@ inline int choose_family(const Grid& g, const float d[3], PlaneFamily policy) no
     return most;
 }
 
-/// The plane reconstruction along one ray: knots at the domain entry and exit (values
-/// interpolated in their face's plane) and at every crossing of the family's planes (t_j from
-/// j directly); the value between two knots is the linear blend of theirs.
+// ---- the plane sampler: one crossing source, one ring, three readers ----------------------
+// PlaneLine is the crossing source of one ray (its knots and their values), KnotRing the only
+// cache of those values (8 computed at a time, prefetched ahead); the three step modes read
+// them: PlaneCursor blends two knots per regular step, CrossingCursor emits each knot standing
+// for its spacing (midpoint rule), KnotCursor each knot standing for half its two intervals
+// (trapezoid rule; MIP/MinIP fold whole runs of knots, PlaneLine::fold).
+
+/// The crossing source of one ray (SPEC §6): its plane family, stride N and knots. Knot k lies
+/// on plane N·k, at t_k computed from k directly (knot coordinates: the a-coordinate over N);
+/// the two domain-face knots are interpolated in their face's own plane. Knot values come one
+/// at a time (`knot`), 8 at a time from the crossing kernel (`knots8`: AVX2 on int16, else the
+/// scalar `in_plane` with the same float operations), prefetched (`prefetch8`) or folded whole
+/// (`fold`). `at` is the reconstruction anywhere on the line: the blend of the two knots around
+/// the point (the interval of the last point kept), for the few points off the ring's path.
 template <class F, bool kPaper>
 class PlaneLine {
 public:
@@ -426,7 +437,6 @@ public:
         const int a = choose_family(g, fr.d, policy);
         m_pa = plane_axes(g, a);
         m_simd = g.simd;
-        // Knot coordinate: the a-coordinate in units of the stride N (knot k on plane N·k)
         m_n = std::max(g.plane_stride, 1);
         m_invn = 1.0f / static_cast<float>(m_n);
         m_inv_da = 1.0f / fr.d[a];
@@ -440,116 +450,57 @@ public:
             m_alo = a_in, m_ahi = a_out, m_vlo = v_in, m_vhi = v_out;
         else
             m_alo = a_out, m_ahi = a_in, m_vlo = v_out, m_vhi = v_in;
-        m_dir_j = m_da > 0 ? 1 : -1;
+        m_dir = m_da > 0 ? 1 : -1;
         m_jlo = static_cast<int>(std::floor(m_alo)) + 1;  // integers strictly inside
         m_jhi = static_cast<int>(std::ceil(m_ahi)) - 1;
-        m_cur_lo = 1.0f, m_cur_hi = 0.0f;  // empty: the first sample locates its interval
     }
     int axis() const noexcept { return m_pa.a; }
-    /// Knot coordinate per mm along the ray, and at tau = 0.
+    /// Knot coordinate per mm along the ray, and at tau = 0; +1 or −1 as it grows or falls.
     float da() const noexcept { return m_da; }
     float a0() const noexcept { return m_fr.p0[m_pa.a] * m_invn; }
-    /// Plane index of knot k.
+    int dir() const noexcept { return m_dir; }
+    /// The knots strictly inside the domain segment, jlo .. jhi, within [alo, ahi].
+    int jlo() const noexcept { return m_jlo; }
+    int jhi() const noexcept { return m_jhi; }
+    float alo() const noexcept { return m_alo; }
+    float ahi() const noexcept { return m_ahi; }
+    /// Plane index of knot k, its tau, and the knot spacing along the ray (mm).
     int plane_of(int k) const noexcept { return k * m_n; }
-    /// Knot spacing along the ray (mm).
+    float tau_of(int k) const noexcept {
+        return (static_cast<float>(plane_of(k)) - m_fr.p0[m_pa.a]) * m_inv_da;
+    }
     float spacing() const noexcept { return std::abs(m_inv_da) * static_cast<float>(m_n); }
+    bool simd() const noexcept { return m_simd; }
 
     /// Reconstructed value at knot coordinate xa (on the ray).
     Value at(float xa) noexcept {
         if (!(xa >= m_cur_lo && xa <= m_cur_hi)) locate(xa);
         return lerp(m_il, m_ir, (xa - m_cur_lo) * m_cur_inv);
     }
-    /// The same reconstruction for samples that advance monotonically along the ray (the
-    /// regular-step loop): between two planes (the common case) the two knots come from a
-    /// small ring of crossing values filled kBatch at a time, so the loop has no per-interval
-    /// branch; the rare intervals at the domain ends go through at().
-    [[gnu::always_inline]] Value at_forward(float xa) noexcept {
-        const float xc = std::clamp(xa, m_alo, m_ahi);
-        const int k = static_cast<int>(xc);  // xc >= -0.5: truncation is floor where it matters
-        if (k >= m_jlo && k < m_jhi) [[likely]] {
-            // ring position n counts crossings from the first one in the ray's direction
-            const int n_near = m_dir_j > 0 ? k - m_jlo : m_jhi - (k + 1);
-            if (n_near < m_ring_lo || n_near >= m_refill_at) [[unlikely]]
-                fill(n_near);
-            const Value& vk = m_ring[(m_dir_j > 0 ? n_near : n_near + 1) & kRingMask];
-            const Value& vk1 = m_ring[(m_dir_j > 0 ? n_near + 1 : n_near) & kRingMask];
-            return lerp(vk, vk1, xa - static_cast<float>(k));
-        }
-        return at(xa);
-    }
-    bool simd() const noexcept { return m_simd; }
-#if PLANECAST_RENDER_X86
-    /// Samples s .. s + 7 of the regular steps in one AVX2 call, when all of them lie between
-    /// interior planes and their knots fit the ring (else false: the caller goes one by one).
-    PLANECAST_AVX2 bool samples8(const RegularSteps& st, float pa0, int s,
-                                 float* out) noexcept requires std::is_same_v<Value, float> {
-        auto k_of = [&](int si) {
-            return static_cast<int>(std::clamp(pa0 + st.tau(si) * m_da, m_alo, m_ahi));
-        };
-        const int k0 = k_of(s), k7 = k_of(s + 7);
-        if (!(k0 >= m_jlo && k0 < m_jhi && k7 >= m_jlo && k7 < m_jhi)) return false;
-        const int n0 = m_dir_j > 0 ? k0 - m_jlo : m_jhi - (k0 + 1);
-        const int n7 = m_dir_j > 0 ? k7 - m_jlo : m_jhi - (k7 + 1);
-        if (n7 - n0 >= kBatch) return false;
-        if (n0 < m_ring_lo || n0 >= m_refill_at) fill(n0);
-        if (n7 + 1 >= m_ring_hi) return false;
-        const simd::RingParams q{st.tau(0), st.step(), pa0,     m_da,
-                                 m_alo,     m_ahi,     m_dir_j, m_dir_j > 0 ? -m_jlo : m_jhi};
-        simd::plane_samples8(m_ring, kRingMask, q, s, out);
-        return true;
-    }
-#endif
-    /// Value at knot j (in-plane interpolation on plane N·j), cached for the neighbouring
-    /// interval.
-    Value crossing(int j) noexcept {
-        if (j == m_cj[0]) return m_cv[0];
-        if (j == m_cj[1]) return m_cv[1];
-        const int pj = plane_of(j);
-        const float tau = (static_cast<float>(pj) - m_fr.p0[m_pa.a]) * m_inv_da;
-        const Value v = in_plane<kPaper>(m_f, m_pa, pj, m_fr.p0[m_pa.u] + tau * m_fr.d[m_pa.u],
-                                         m_fr.p0[m_pa.v] + tau * m_fr.d[m_pa.v]);
-        prefetch(j + kAhead * m_dir_j);
-        m_cj[m_slot] = j;
-        m_cv[m_slot] = v;
-        m_slot ^= 1;
-        return v;
-    }
-    /// Starts loading the voxels of crossing j (a few crossings ahead): the crossings are
-    /// independent of each other, so their memory latency need not be paid one at a time.
-    void prefetch(int k) const noexcept {
-        if (k < m_jlo || k > m_jhi) return;
+    /// Value of knot k: in-plane interpolation on plane N·k.
+    Value knot(int k) const noexcept {
         const int j = plane_of(k);
         const float tau = (static_cast<float>(j) - m_fr.p0[m_pa.a]) * m_inv_da;
-        const int iu = cell_of(m_fr.p0[m_pa.u] + tau * m_fr.d[m_pa.u], m_pa.cmax_u);
-        const int iv = cell_of(m_fr.p0[m_pa.v] + tau * m_fr.d[m_pa.v], m_pa.cmax_v);
-        const std::int64_t b = j * m_pa.st_a + iu * m_pa.st_u + iv * m_pa.st_v;
-        m_f.prefetch(b);
-        m_f.prefetch(b + m_pa.off_u + m_pa.off_v);
+        return in_plane<kPaper>(m_f, m_pa, j, m_fr.p0[m_pa.u] + tau * m_fr.d[m_pa.u],
+                                m_fr.p0[m_pa.v] + tau * m_fr.d[m_pa.v]);
     }
-    float tau_of(int k) const noexcept {
-        return (static_cast<float>(plane_of(k)) - m_fr.p0[m_pa.a]) * m_inv_da;
-    }
-    /// The crossing kernel: the values of knots k0, k0 + dk, ... (cnt <= 8 of them, dk = ±1),
-    /// as crossing() computes them, into out. Eight knots on interior planes of an int16
-    /// volume are one AVX2 call (two 32-bit pair gathers when x is an in-plane axis).
+    /// The crossing kernel: the values of knots k0, k0 + dk, ... (cnt <= 8, dk = ±1) into out.
+    /// Eight knots on interior planes of an int16 volume are one AVX2 call (two 32-bit pair
+    /// loads when x is an in-plane axis).
     void knots8(int k0, int dk, int cnt, Value* out) const noexcept {
 #if PLANECAST_RENDER_X86
         if constexpr (kIsInt16Field<F>) {
             const int k7 = k0 + 7 * dk;
-            if (m_simd && cnt == kBatch && std::min(k0, k7) >= m_jlo && std::max(k0, k7) <= m_jhi) {
+            if (m_simd && cnt == 8 && std::min(k0, k7) >= m_jlo && std::max(k0, k7) <= m_jhi) {
                 simd::plane8_i16<kPaper>(m_f.p, plane_params(), plane_of(k0), dk * m_n, out);
                 return;
             }
         }
 #endif
-        for (int i = 0; i < cnt; ++i) {
-            const int j = plane_of(k0 + i * dk);
-            const float tau = (static_cast<float>(j) - m_fr.p0[m_pa.a]) * m_inv_da;
-            out[i] = in_plane<kPaper>(m_f, m_pa, j, m_fr.p0[m_pa.u] + tau * m_fr.d[m_pa.u],
-                                      m_fr.p0[m_pa.v] + tau * m_fr.d[m_pa.v]);
-        }
+        for (int i = 0; i < cnt; ++i) out[i] = knot(k0 + i * dk);
     }
-    /// Starts loading the voxels of knots k0, k0 + dk, ... (cnt <= 8 of them).
+    /// Starts loading the voxels of knots k0, k0 + dk, ... (cnt <= 8): knots are independent of
+    /// each other, so their memory latency need not be paid one at a time.
     void prefetch8(int k0, int dk, int cnt) const noexcept {
         if (cnt <= 0) return;
 #if PLANECAST_RENDER_X86
@@ -569,17 +520,16 @@ public:
     float fold(int k0, int dk, int cnt, float m) const noexcept {
 #if PLANECAST_RENDER_X86
         if constexpr (kIsInt16Field<F>) {
-            if (m_simd && cnt >= kBatch) return fold_simd<kKind>(k0, dk, cnt, m);
+            if (m_simd && cnt >= 8) return fold_simd<kKind>(k0, dk, cnt, m);
         }
 #endif
         for (int i = 0; i < cnt; ++i) {
-            if (i % kBatch == 0) prefetch8(k0 + (i + kFoldAhead * kBatch) * dk, dk, kBatch);
-            const float v = knot_value(k0 + i * dk);
+            if (i % 8 == 0) prefetch8(k0 + (i + kFoldAhead * 8) * dk, dk, 8);
+            const float v = knot(k0 + i * dk);
             m = kKind == 0 ? (v > m ? v : m) : (v < m ? v : m);
         }
         return m;
     }
-
 #if PLANECAST_RENDER_X86
     /// This ray as lane l of a packet of its family (the family's shared fields too).
     void lane(simd::PacketParams& q, int l) const noexcept {
@@ -593,81 +543,42 @@ public:
 
 private:
     static constexpr int kFoldAhead = 2;
-    /// Value of knot k, as crossing() and knots8() compute it.
-    Value knot_value(int k) const noexcept {
+    void prefetch(int k) const noexcept {
+        if (k < m_jlo || k > m_jhi) return;
         const int j = plane_of(k);
         const float tau = (static_cast<float>(j) - m_fr.p0[m_pa.a]) * m_inv_da;
-        return in_plane<kPaper>(m_f, m_pa, j, m_fr.p0[m_pa.u] + tau * m_fr.d[m_pa.u],
-                                m_fr.p0[m_pa.v] + tau * m_fr.d[m_pa.v]);
+        const int iu = cell_of(m_fr.p0[m_pa.u] + tau * m_fr.d[m_pa.u], m_pa.cmax_u);
+        const int iv = cell_of(m_fr.p0[m_pa.v] + tau * m_fr.d[m_pa.v], m_pa.cmax_v);
+        const std::int64_t b = j * m_pa.st_a + iu * m_pa.st_u + iv * m_pa.st_v;
+        m_f.prefetch(b);
+        m_f.prefetch(b + m_pa.off_u + m_pa.off_v);
     }
 #if PLANECAST_RENDER_X86
     template <int kKind>
     PLANECAST_AVX2 float fold_simd(int k0, int dk, int cnt, float m) const noexcept {
-        return fold_loop<kKind, simd::kPlainLoads, kFoldAhead>(k0, dk, cnt, m);
-    }
-    template <int kKind, bool kLoads, int kAheadB>
-    PLANECAST_AVX2 float fold_loop(int k0, int dk, int cnt, float m) const noexcept {
         const simd::PlaneParams q = plane_params();
         __m256 acc = _mm256_set1_ps(m);
         const int dj = dk * m_n;
         int i = 0;
-        for (; i + kBatch <= cnt; i += kBatch) {
+        for (; i + 8 <= cnt; i += 8) {
             const int k = k0 + i * dk, k7 = k + 7 * dk;
-            if constexpr (kAheadB > 0)
-                simd::plane_prefetch8_i16(m_f.p, q, plane_of(k + kAheadB * kBatch * dk), dj);
+            simd::plane_prefetch8_i16(m_f.p, q, plane_of(k + kFoldAhead * 8 * dk), dj);
             if (std::min(k, k7) >= m_jlo && std::max(k, k7) <= m_jhi) {
-                acc = simd::fold8<kKind>(
-                    simd::plane8v_i16<kPaper, kLoads>(m_f.p, q, plane_of(k), dj), acc);
+                acc = simd::fold8<kKind>(simd::plane8v_i16<kPaper>(m_f.p, q, plane_of(k), dj), acc);
             } else {
-                for (int l = 0; l < kBatch; ++l) {
-                    const float v = knot_value(k + l * dk);
+                for (int l = 0; l < 8; ++l) {
+                    const float v = knot(k + l * dk);
                     m = kKind == 0 ? (v > m ? v : m) : (v < m ? v : m);
                 }
             }
         }
         for (; i < cnt; ++i) {
-            const float v = knot_value(k0 + i * dk);
+            const float v = knot(k0 + i * dk);
             m = kKind == 0 ? (v > m ? v : m) : (v < m ? v : m);
         }
         return simd::fold_lanes<kKind>(acc, m);
     }
 #endif
-
-    /// Makes crossings n_near and n_near + 1 available in the ring, and one batch beyond them
-    /// so that the next batch's loads overlap the samples of this one: continues the ring when
-    /// n_near is in it, else restarts it at n_near (a skipped stretch of the ray).
-    [[gnu::noinline]] void fill(int n_near) noexcept {
-        const int count = m_jhi - m_jlo + 1;
-        const bool restart = !(n_near >= m_ring_lo && n_near < m_ring_hi);
-        if (restart) m_ring_lo = m_ring_hi = n_near;
-        while (m_ring_hi < count && m_ring_hi <= n_near + 1 + kAheadBatches * kBatch)
-            fill_batch(count);
-        m_ring_lo = std::max(m_ring_lo, m_ring_hi - kRing);
-        m_refill_at = m_ring_hi < count ? m_ring_hi - kAheadBatches * kBatch - 1
-                                        : std::numeric_limits<int>::max();
-        // Start loading the batches after: crossings are independent of each other, so their
-        // memory latency need not be paid in turn
-#if PLANECAST_RENDER_X86
-        if constexpr (kIsInt16Field<F>) {
-            if (m_simd) {
-                const simd::PlaneParams q = plane_params();
-                for (int n = restart ? m_ring_hi : m_ring_hi + (kPrefetchBatches - 1) * kBatch;
-                     n < std::min(m_ring_hi + kPrefetchBatches * kBatch, count); n += kBatch)
-                    simd::plane_prefetch8_i16(m_f.p, q, plane_of(j_of(n)), m_dir_j * m_n);
-                return;
-            }
-        }
-#endif
-        for (int n = m_ring_hi; n < std::min(m_ring_hi + kBatch, count); ++n) prefetch(j_of(n));
-    }
-    void fill_batch(int count) noexcept {
-        const int from = m_ring_hi, to = std::min(from + kBatch, count);
-        alignas(32) Value buf[kBatch];
-        knots8(j_of(from), m_dir_j, to - from, buf);
-        for (int n = from; n < to; ++n) m_ring[n & kRingMask] = buf[n - from];
-        m_ring_hi = to;
-    }
-    int j_of(int n) const noexcept { return m_dir_j > 0 ? m_jlo + n : m_jhi - n; }
     simd::PlaneParams plane_params() const noexcept {
         simd::PlaneParams q;
         q.p0a = m_fr.p0[m_pa.a], q.inv_da = m_inv_da;
@@ -692,18 +603,19 @@ private:
         const float v = std::clamp(static_cast<float>(p[fa.v]), g.lo[fa.v], g.hi[fa.v]);
         return in_plane<kPaper>(m_f, fa, j, u, v);
     }
+    /// The interval around xa: two interior knots, or a face knot and the nearest plane's.
     void locate(float xa) noexcept {
         const float xc = std::clamp(xa, m_alo, m_ahi);
         const int k = static_cast<int>(xc);  // xc >= -0.5: truncation is floor where it matters
         if (k >= m_jlo && k < m_jhi) {       // between two crossings (the common case)
             m_cur_lo = static_cast<float>(k), m_cur_hi = static_cast<float>(k + 1);
-            m_il = crossing(k), m_ir = crossing(k + 1), m_cur_inv = 1.0f;
+            m_il = knot(k), m_ir = knot(k + 1), m_cur_inv = 1.0f;
         } else if (m_jlo > m_jhi) {  // no plane strictly inside the domain segment
             set(m_alo, m_ahi, m_vlo, m_vhi);
         } else if (xc <= static_cast<float>(m_jlo)) {
-            set(m_alo, static_cast<float>(m_jlo), m_vlo, crossing(m_jlo));
+            set(m_alo, static_cast<float>(m_jlo), m_vlo, knot(m_jlo));
         } else {
-            set(static_cast<float>(m_jhi), m_ahi, crossing(m_jhi), m_vhi);
+            set(static_cast<float>(m_jhi), m_ahi, knot(m_jhi), m_vhi);
         }
     }
     void set(float lo, float hi, Value il, Value ir) noexcept {
@@ -719,62 +631,62 @@ private:
     float m_invn = 1;
     float m_alo = 0, m_ahi = 0;
     Value m_vlo{}, m_vhi{};
-    int m_jlo = 0, m_jhi = -1;
-    float m_cur_lo, m_cur_hi, m_cur_inv = 0;
-    Value m_il{}, m_ir{};
-    int m_cj[2] = {std::numeric_limits<int>::min(), std::numeric_limits<int>::min()};
-    Value m_cv[2]{};
-    int m_slot = 0;
-    int m_dir_j = 1;
-    static constexpr int kAhead = 4;
-    /// Ring filled kAheadBatches ahead of the samples, prefetched kPrefetchBatches beyond it
-    /// (1 to 3 batches measured the same on the head MIP, 2026-12-12).
-    static constexpr int kPrefetchBatches = 1, kAheadBatches = 1;
-    static constexpr int kBatch = 8, kRing = 32, kRingMask = kRing - 1;
+    int m_jlo = 0, m_jhi = -1, m_dir = 1;
     bool m_simd = false;
-    int m_ring_lo = 0, m_ring_hi = 0;  ///< ring holds crossings n in [lo, hi) (n & mask)
-    int m_refill_at = std::numeric_limits<int>::min();  ///< n_near from which to fill again
-    Value m_ring[kRing];
+    float m_cur_lo = 1.0f, m_cur_hi = 0.0f, m_cur_inv = 0;  ///< empty: the first at() locates
+    Value m_il{}, m_ir{};
 };
 
-/// The knots of one ray in its direction (knot k = first + dir·n for n = 0 .. count − 1), each
-/// computed once by the crossing kernel, 8 at a time, the batch kAhead batches beyond
-/// prefetched so that its memory latency overlaps this batch's work.
+/// The knots of one ray in its direction, knot first + dir·n for n in [0, count), each computed
+/// once by the crossing kernel, 8 at a time, into a 32-entry ring kept one batch ahead of its
+/// reader; the batch after that is prefetched, so that its memory latency overlaps this
+/// batch's work (1 to 3 batches measured the same on the head MIP, 2026-12-12). A reader that
+/// jumps (a stretch skipped) restarts the ring there.
 template <class Line>
 class KnotRing {
 public:
     using Value = typename Line::Value;
+    static constexpr int kBatch = 8, kSize = 32, kMask = kSize - 1;
     KnotRing(int first, int dir, int count) noexcept : m_first(first), m_dir(dir), m_count(count) {}
-    [[gnu::always_inline]] Value get(const Line& line, int n) noexcept {
-        if (static_cast<unsigned>(n - m_n0) >= static_cast<unsigned>(kBatch)) [[unlikely]]
-            refill(line, n);
-        return m_buf[n - m_n0];
+    /// Makes knots n and n + 1 readable, and those up to a batch beyond (or to the last).
+    [[gnu::always_inline]] void need(const Line& line, int n) noexcept {
+        if (n < m_lo || n >= m_refill_at) [[unlikely]]
+            fill(line, n);
     }
-    /// Copies the values of knots n, n + 1, ... up to the end of n's batch (at most `max`) to
-    /// out, returns how many. A consumer that reads them from its own local array keeps its
-    /// running state in registers (no possible aliasing with the ring, no call in its loop).
+    Value operator[](int n) const noexcept { return m_v[n & kMask]; }
+    const Value* data() const noexcept { return m_v; }
+    int hi() const noexcept { return m_hi; }  ///< knots [n, hi) are readable after need(n)
+    /// Copies knots n .. n + min(8, max) − 1 to out, returns how many. A consumer that reads
+    /// them from its own local array keeps its running state in registers.
     [[gnu::always_inline]] int batch(const Line& line, int n, int max, Value* out) noexcept {
-        if (static_cast<unsigned>(n - m_n0) >= static_cast<unsigned>(kBatch)) [[unlikely]]
-            refill(line, n);
-        const int off = n - m_n0, cnt = std::min(kBatch - off, max);
-        for (int i = 0; i < cnt; ++i) out[i] = m_buf[off + i];
+        need(line, n);
+        const int cnt = std::min(kBatch, max);
+        for (int i = 0; i < cnt; ++i) out[i] = m_v[(n + i) & kMask];
         return cnt;
     }
 
 private:
-    void refill(const Line& line, int n) noexcept {
-        m_n0 = n;
-        line.knots8(m_first + m_dir * n, m_dir, std::min(kBatch, m_count - n), m_buf);
-        const int p = n + kAhead * kBatch;
-        line.prefetch8(m_first + m_dir * p, m_dir, std::min(kBatch, m_count - p));
+    [[gnu::noinline]] void fill(const Line& line, int n) noexcept {
+        if (!(n >= m_lo && n < m_hi)) m_lo = m_hi = n;  // a jump: restart at n
+        while (m_hi < m_count && m_hi <= n + 1 + kBatch) {
+            const int cnt = std::min(kBatch, m_count - m_hi);
+            alignas(32) Value buf[kBatch];
+            line.knots8(m_first + m_dir * m_hi, m_dir, cnt, buf);
+            for (int i = 0; i < cnt; ++i) m_v[(m_hi + i) & kMask] = buf[i];
+            m_hi += cnt;
+        }
+        m_lo = std::max(m_lo, m_hi - kSize);
+        m_refill_at = m_hi < m_count ? m_hi - kBatch - 1 : std::numeric_limits<int>::max();
+        line.prefetch8(m_first + m_dir * m_hi, m_dir, std::min(kBatch, m_count - m_hi));
     }
-    static constexpr int kBatch = 8, kAhead = 2;
     int m_first, m_dir, m_count;
-    int m_n0 = -(1 << 29);
-    alignas(32) Value m_buf[kBatch];
+    int m_lo = 0, m_hi = 0, m_refill_at = std::numeric_limits<int>::min();
+    alignas(32) Value m_v[kSize];
 };
 
-/// Plane sampler at the regular step: every sample is the blend of its two knots.
+/// Plane sampler at the regular step: every sample is the blend of its two knots, read from
+/// the ring of the line's interior knots (8 samples per AVX2 call where they fit); the
+/// intervals at the domain ends (face knot to the first or last plane) go through `at`.
 template <class F, bool kPaper>
 class PlaneCursor {
 public:
@@ -783,6 +695,8 @@ public:
     PlaneCursor(const F& f, const Grid& g, const RaySetup& rs, const RayFrame& fr, float step,
                 PlaneFamily policy)
         : m_line(f, g, rs, fr, policy),
+          m_ring(m_line.dir() > 0 ? m_line.jlo() : m_line.jhi(), m_line.dir(),
+                 std::max(0, m_line.jhi() - m_line.jlo() + 1)),
           m_pa0(m_line.a0()),
           m_da(m_line.da()),
           m_steps(step, fr.offset, fr.tau_end) {}
@@ -791,45 +705,35 @@ public:
     template <class C>
     bool run(float ta, float tb, C& consume) noexcept {
         const float end = m_steps.end(tb);
-        int s = m_steps.first(ta);
-        bool go = true;
+        const int s = m_steps.first(ta);
 #if PLANECAST_RENDER_X86
         if constexpr (std::is_same_v<Value, float>) {
             if (m_line.simd()) return run_simd(s, end, consume);
         }
 #endif
-        for (float tau = m_steps.tau(s); tau <= end; tau = m_steps.tau(++s)) {
-            if (!consume(tau, m_steps.step(), m_line.at_forward(m_pa0 + tau * m_da))) {
-                go = false;
-                ++s;
-                break;
-            }
-        }
-        m_steps.m_next = s;
-        return go;
+        return steps<false>(s, end, consume);
     }
 
 private:
-#if PLANECAST_RENDER_X86
-    /// The same loop in blocks of 8 samples (AVX2, the consumer inlined), one sample at a time
-    /// where a block does not fit between two interior planes.
-    template <class C>
-    PLANECAST_AVX2 bool run_simd(int s, float end, C& consume) noexcept {
-        alignas(32) float buf[8];
-        for (;;) {
-            if (m_steps.tau(s + 7) <= end && m_line.samples8(m_steps, m_pa0, s, buf)) {
-                for (int i = 0; i < 8; ++i) {
-                    if (!consume(m_steps.tau(s + i), m_steps.step(), buf[i])) {
-                        m_steps.m_next = s + i + 1;
-                        return false;
+    /// The hot loop: samples s, s + 1, ... up to `end`, 8 per call of samples8 (kSimd) where
+    /// they fit between two interior planes, else one at a time.
+    template <bool kSimd, class C>
+    [[gnu::always_inline]] bool steps(int s, float end, C& consume) noexcept {
+        for (float tau = m_steps.tau(s); tau <= end; tau = m_steps.tau(s)) {
+            if constexpr (kSimd) {
+                alignas(32) float buf[8];
+                if (m_steps.tau(s + 7) <= end && samples8(s, buf)) {
+                    for (int i = 0; i < 8; ++i) {
+                        if (!consume(m_steps.tau(s + i), m_steps.step(), buf[i])) {
+                            m_steps.m_next = s + i + 1;
+                            return false;
+                        }
                     }
+                    s += 8;
+                    continue;
                 }
-                s += 8;
-                continue;
             }
-            const float tau = m_steps.tau(s);
-            if (!(tau <= end)) break;
-            if (!consume(tau, m_steps.step(), m_line.at_forward(m_pa0 + tau * m_da))) {
+            if (!consume(tau, m_steps.step(), sample(m_pa0 + tau * m_da))) {
                 m_steps.m_next = s + 1;
                 return false;
             }
@@ -838,38 +742,111 @@ private:
         m_steps.m_next = s;
         return true;
     }
+#if PLANECAST_RENDER_X86
+    template <class C>
+    PLANECAST_AVX2 bool run_simd(int s, float end, C& consume) noexcept {
+        return steps<true>(s, end, consume);
+    }
+#endif
+    /// Ring position of the nearer of knots k and k + 1 (the other is the next position).
+    int near(int k) const noexcept {
+        return m_line.dir() > 0 ? k - m_line.jlo() : m_line.jhi() - (k + 1);
+    }
+    /// The reconstruction at knot coordinate xa, for samples that advance along the ray.
+    [[gnu::always_inline]] Value sample(float xa) noexcept {
+        const float xc = std::clamp(xa, m_line.alo(), m_line.ahi());
+        const int k = static_cast<int>(xc);  // xc >= -0.5: truncation is floor where it matters
+        if (k >= m_line.jlo() && k < m_line.jhi()) [[likely]] {
+            const int n = near(k), fwd = m_line.dir() > 0;
+            m_ring.need(m_line, n);
+            return lerp(m_ring[n + 1 - fwd], m_ring[n + fwd], xa - static_cast<float>(k));
+        }
+        return m_line.at(xa);
+    }
+#if PLANECAST_RENDER_X86
+    /// Samples s .. s + 7 in one AVX2 call (simd::plane_samples8), when all of them lie between
+    /// interior planes and their knots are in the ring; else false (the caller goes one by one).
+    PLANECAST_AVX2 bool samples8(int s, float* out) noexcept requires std::is_same_v<Value, float> {
+        auto k_of = [&](int si) {
+            const float xa = m_pa0 + m_steps.tau(si) * m_da;
+            return static_cast<int>(std::clamp(xa, m_line.alo(), m_line.ahi()));
+        };
+        const int k0 = k_of(s), k7 = k_of(s + 7), lo = m_line.jlo(), hi = m_line.jhi();
+        if (!(k0 >= lo && k0 < hi && k7 >= lo && k7 < hi)) return false;
+        const int n0 = near(k0);
+        m_ring.need(m_line, n0);
+        if (near(k7) + 1 >= m_ring.hi()) return false;
+        const simd::RingParams q{m_steps.tau(0), m_steps.step(),
+                                 m_pa0,          m_da,
+                                 m_line.alo(),   m_line.ahi(),
+                                 m_line.dir(),   m_line.dir() > 0 ? -m_line.jlo() : m_line.jhi()};
+        simd::plane_samples8(m_ring.data(), m_ring.kMask, q, s, out);
+        return true;
+    }
 #endif
 
     PlaneLine<F, kPaper> m_line;
+    KnotRing<PlaneLine<F, kPaper>> m_ring;
     float m_pa0, m_da;
     RegularSteps m_steps;
+};
+
+/// What the `crossings` and `knots` cursors share: the line, the knots of the sampled segment
+/// in the ray's direction (knot first() + dir()·n, n = 0 .. count − 1: those within 1e-4 of the
+/// segment for crossings, those strictly inside it for knots) and their ring.
+template <class F, bool kPaper>
+class KnotSpan {
+public:
+    using Value = typename F::Value;
+    static constexpr bool kVariableStep = true;
+    float margin() const noexcept { return m_line.spacing(); }
+    int first() const noexcept { return m_first; }
+    int dir() const noexcept { return m_dir; }
+    const PlaneLine<F, kPaper>& line() const noexcept { return m_line; }
+
+protected:
+    KnotSpan(const F& f, const Grid& g, const RaySetup& rs, const RayFrame& fr, PlaneFamily policy,
+             bool inside)
+        : m_line(f, g, rs, fr, policy), m_end(fr.tau_end), m_p0a(m_line.a0()) {
+        const float x0 = m_p0a, x1 = m_p0a + fr.tau_end * m_line.da();
+        const float lo = std::min(x0, x1), hi = std::max(x0, x1);
+        int jlo =
+            inside ? static_cast<int>(std::floor(lo)) + 1 : static_cast<int>(std::ceil(lo - 1e-4f));
+        int jhi =
+            inside ? static_cast<int>(std::ceil(hi)) - 1 : static_cast<int>(std::floor(hi + 1e-4f));
+        jlo = std::max(jlo, 0);
+        jhi = std::min(jhi, (g.ext[m_line.axis()] - 1) / std::max(g.plane_stride, 1));
+        m_count = std::max(0, jhi - jlo + 1);
+        m_dir = m_line.dir();
+        m_first = m_dir > 0 ? jlo : jhi;
+        m_ring = KnotRing<PlaneLine<F, kPaper>>(m_first, m_dir, m_count);
+    }
+    /// Knots n in [a, b) folded into a running max/min consumer (fold_kind<C>() >= 0).
+    template <class C>
+    void fold(C& consume, int a, int b) noexcept {
+        if (b <= a) return;
+        consume.m =
+            m_line.template fold<fold_kind<C>()>(m_first + m_dir * a, m_dir, b - a, consume.m);
+        consume.count += b - a;
+    }
+    PlaneLine<F, kPaper> m_line;
+    float m_end, m_p0a;
+    int m_count = 0, m_dir = 1, m_first = 0, m_next = 0;
+    KnotRing<PlaneLine<F, kPaper>> m_ring{0, 1, 0};
 };
 
 /// `crossings` step mode: one sample exactly at each plane crossing (4 taps, or 3 for the
 /// paper's formula), standing for the crossing spacing (midpoint rule, clipped to the segment).
 template <class F, bool kPaper>
-class CrossingCursor {
+class CrossingCursor : public KnotSpan<F, kPaper> {
+    using Base = KnotSpan<F, kPaper>;
+    using Base::m_count, Base::m_dir, Base::m_end, Base::m_first, Base::m_line, Base::m_next;
+
 public:
     using Value = typename F::Value;
-    static constexpr bool kVariableStep = true;
     CrossingCursor(const F& f, const Grid& g, const RaySetup& rs, const RayFrame& fr, float,
                    PlaneFamily policy)
-        : m_line(f, g, rs, fr, policy), m_end(fr.tau_end) {
-        const int a = m_line.axis();
-        m_p0a = m_line.a0();
-        const float x0 = m_p0a, x1 = m_p0a + fr.tau_end * m_line.da();
-        const float lo = std::min(x0, x1), hi = std::max(x0, x1);
-        int jlo = static_cast<int>(std::ceil(lo - 1e-4f));
-        int jhi = static_cast<int>(std::floor(hi + 1e-4f));
-        jlo = std::max(jlo, 0);
-        jhi = std::min(jhi, (g.ext[a] - 1) / std::max(g.plane_stride, 1));
-        m_count = std::max(0, jhi - jlo + 1);
-        m_dir = m_line.da() > 0 ? 1 : -1;
-        m_first = m_dir > 0 ? jlo : jhi;
-        m_h = m_line.spacing();
-        m_ring = KnotRing<PlaneLine<F, kPaper>>(m_first, m_dir, m_count);
-    }
-    float margin() const noexcept { return m_line.spacing(); }
+        : Base(f, g, rs, fr, policy, false), m_h(m_line.spacing()) {}
 
     template <class C>
     bool run(float ta, float tb, C& consume) noexcept {
@@ -877,41 +854,36 @@ public:
             if (m_next > 0 || !(0.5f * m_end >= ta && 0.5f * m_end <= tb)) return true;
             m_next = 1;
             const float tau = 0.5f * m_end;
-            return m_end > 0.0f ? consume(tau, m_end, m_line.at(m_p0a + tau * m_line.da())) : true;
+            return m_end > 0.0f ? consume(tau, m_end, m_line.at(this->m_p0a + tau * m_line.da()))
+                                : true;
         }
+        auto tau = [&](int n) {
+            return std::clamp(m_line.tau_of(m_first + m_dir * n), 0.0f, m_end);
+        };
         if constexpr (fold_kind<C>() >= 0) {
             // Every crossing stands for a length > 0 here (dt > 0 below), so the crossings
             // with tau in [ta, tb] (monotone in n) are folded whole
             if (m_end > 0.0f && 0.5f * m_h > 1e-6f * m_end) {
-                auto tau = [&](int i) {
-                    return std::clamp(m_line.tau_of(m_first + m_dir * i), 0.0f, m_end);
-                };
                 const int a = first_true(m_next, m_count, [&](int i) { return tau(i) >= ta; });
                 const int b = first_true(a, m_count, [&](int i) { return tau(i) > tb; });
-                if (b > a) {
-                    consume.m = m_line.template fold<fold_kind<C>()>(m_first + m_dir * a, m_dir,
-                                                                     b - a, consume.m);
-                    consume.count += b - a;
-                }
+                this->fold(consume, a, b);
                 m_next = b;
                 return true;
             }
         }
         for (int n = m_next; n < m_count;) {
             Value v8[8];
-            const int cnt = m_ring.batch(m_line, n, m_count - n, v8);
+            const int cnt = this->m_ring.batch(m_line, n, m_count - n, v8);
             for (int i = 0; i < cnt; ++i, ++n) {
-                const int j = m_first + m_dir * n;
-                const float tau = std::clamp(m_line.tau_of(j), 0.0f, m_end);
-                if (tau < ta) continue;
-                if (tau > tb) {
+                const float t = tau(n);
+                if (t < ta) continue;
+                if (t > tb) {
                     m_next = n;
                     return true;
                 }
-                const float dt =
-                    std::min(tau + 0.5f * m_h, m_end) - std::max(tau - 0.5f * m_h, 0.0f);
+                const float dt = std::min(t + 0.5f * m_h, m_end) - std::max(t - 0.5f * m_h, 0.0f);
                 m_next = n + 1;
-                if (dt > 0.0f && !consume(tau, dt, v8[i])) return false;
+                if (dt > 0.0f && !consume(t, dt, v8[i])) return false;
             }
         }
         m_next = m_count;
@@ -930,16 +902,9 @@ public:
         m_next = m_count;
         return m_count;
     }
-    int first() const noexcept { return m_first; }
-    int dir() const noexcept { return m_dir; }
-    const PlaneLine<F, kPaper>& line() const noexcept { return m_line; }
 
 private:
-    PlaneLine<F, kPaper> m_line;
-    float m_end, m_p0a = 0;
-    int m_count = 0, m_dir = 1, m_first = 0, m_next = 0;
-    float m_h = 0;
-    KnotRing<PlaneLine<F, kPaper>> m_ring{0, 1, 0};
+    float m_h;
 };
 
 /// `knots` step mode (SPEC §6, MIP/MinIP/average): the plane reconstruction is piecewise linear
@@ -947,33 +912,24 @@ private:
 /// ends (on a domain face: the face knot, interpolated in the face's plane) and every knot
 /// strictly between them; each stands for half the distance to its neighbours (trapezoid rule,
 /// exact for the average of a piecewise-linear function; MIP/MinIP take the max/min over knots,
-/// also exact).
+/// also exact). Point n is the segment's start for n = 0, knot n − 1 for 1 <= n <= count, the
+/// segment's end for n = count + 1.
 template <class F, bool kPaper>
-class KnotCursor {
+class KnotCursor : public KnotSpan<F, kPaper> {
+    using Base = KnotSpan<F, kPaper>;
+    using Base::m_count, Base::m_dir, Base::m_end, Base::m_first, Base::m_line, Base::m_next;
+    using Base::m_p0a;
+
 public:
     using Value = typename F::Value;
-    static constexpr bool kVariableStep = true;
     KnotCursor(const F& f, const Grid& g, const RaySetup& rs, const RayFrame& fr, float,
                PlaneFamily policy)
-        : m_line(f, g, rs, fr, policy), m_end(fr.tau_end) {
-        m_p0a = m_line.a0();
-        const float x0 = m_p0a, x1 = m_p0a + fr.tau_end * m_line.da();
-        const float lo = std::min(x0, x1), hi = std::max(x0, x1);
-        int jlo = static_cast<int>(std::floor(lo)) + 1;  // knots strictly inside
-        int jhi = static_cast<int>(std::ceil(hi)) - 1;
-        jlo = std::max(jlo, 0);
-        jhi = std::min(jhi, (g.ext[m_line.axis()] - 1) / std::max(g.plane_stride, 1));
-        m_count = std::max(0, jhi - jlo + 1);
-        m_dir = m_line.da() > 0 ? 1 : -1;
-        m_first = m_dir > 0 ? jlo : jhi;
-        m_ring = KnotRing<PlaneLine<F, kPaper>>(m_first, m_dir, m_count);
-    }
-    float margin() const noexcept { return m_line.spacing(); }
+        : Base(f, g, rs, fr, policy, true) {}
 
     template <class C>
     bool run(float ta, float tb, C& consume) noexcept {
-        const int last = m_count + 1;  // points 0 .. last: start, knots, end
-        if (!(m_end > 0.0f)) {         // a grazing ray: one point standing for itself
+        const int last = m_count + 1;
+        if (!(m_end > 0.0f)) {  // a grazing ray: one point standing for itself
             if (m_next > 0 || !(ta <= 0.0f && tb >= 0.0f)) return true;
             m_next = last + 1;
             return consume(0.0f, 1.0f, m_line.at(m_p0a));
@@ -992,8 +948,7 @@ public:
                 const float dt =
                     0.5f * (tau_at(std::min(n + 1, last)) - tau_at(std::max(n - 1, 0)));
                 m_next = n + 1;
-                const Value v = n == 0 ? m_line.at(m_p0a) : m_line.at(m_p0a + m_end * m_line.da());
-                if (!consume(tau, dt, v)) return false;
+                if (!consume(tau, dt, n == 0 ? m_line.at(m_p0a) : end_value())) return false;
                 ++n;
                 continue;
             }
@@ -1001,22 +956,15 @@ public:
                 // The interior points with tau in [ta, tb] (tau_at is monotone), folded whole
                 const int a = first_true(n, last, [&](int i) { return tau_at(i) >= ta; });
                 const int b = first_true(a, last, [&](int i) { return tau_at(i) > tb; });
-                if (b > a) {
-                    consume.m = m_line.template fold<fold_kind<C>()>(m_first + m_dir * (a - 1),
-                                                                     m_dir, b - a, consume.m);
-                    consume.count += b - a;
-                    m_next = b;
-                }
-                if (b < last) {
-                    m_next = b;
-                    return true;
-                }
+                this->fold(consume, a - 1, b - 1);
+                if (b > a || b < last) m_next = b;
+                if (b < last) return true;
                 n = last;
                 continue;
             }
             // Interior knots n .. n + cnt − 1, from one batch of the ring
             Value v8[8];
-            const int cnt = m_ring.batch(m_line, n - 1, last - n, v8);
+            const int cnt = this->m_ring.batch(m_line, n - 1, last - n, v8);
             for (int i = 0; i < cnt; ++i, ++n) {
                 const float tau = tau_at(n);
                 if (tau < ta) continue;
@@ -1044,23 +992,17 @@ public:
             return 0;
         }
         consume(0.0f, 0.0f, m_line.at(m_p0a));
-        consume(m_end, 0.0f, m_line.at(m_p0a + m_end * m_line.da()));
+        consume(m_end, 0.0f, end_value());
         return m_count;
     }
-    int first() const noexcept { return m_first; }
-    int dir() const noexcept { return m_dir; }
-    const PlaneLine<F, kPaper>& line() const noexcept { return m_line; }
 
 private:
+    Value end_value() noexcept { return m_line.at(m_p0a + m_end * m_line.da()); }
     float tau_at(int n) const noexcept {
         if (n <= 0) return 0.0f;
         if (n > m_count) return m_end;
         return std::clamp(m_line.tau_of(m_first + m_dir * (n - 1)), 0.0f, m_end);
     }
-    PlaneLine<F, kPaper> m_line;
-    float m_end, m_p0a = 0;
-    int m_count = 0, m_dir = 1, m_first = 0, m_next = 0;
-    KnotRing<PlaneLine<F, kPaper>> m_ring{0, 1, 0};
 };
 
 }  // namespace planecast::render::detail
