@@ -654,7 +654,8 @@ public:
             fill(line, n);
     }
     Value operator[](int n) const noexcept { return m_v[n & kMask]; }
-    const Value* data() const noexcept { return m_v; }
+    /// Knots n .. n + 7 side by side (the first 8 entries are mirrored past the end).
+    const Value* window(int n) const noexcept { return m_v + (n & kMask); }
     int hi() const noexcept { return m_hi; }  ///< knots [n, hi) are readable after need(n)
     /// Copies knots n .. n + min(8, max) − 1 to out, returns how many. A consumer that reads
     /// them from its own local array keeps its running state in registers.
@@ -672,7 +673,11 @@ private:
             const int cnt = std::min(kBatch, m_count - m_hi);
             alignas(32) Value buf[kBatch];
             line.knots8(m_first + m_dir * m_hi, m_dir, cnt, buf);
-            for (int i = 0; i < cnt; ++i) m_v[(m_hi + i) & kMask] = buf[i];
+            for (int i = 0; i < cnt; ++i) {
+                const int p = (m_hi + i) & kMask;
+                m_v[p] = buf[i];
+                if (p < kBatch) m_v[p + kSize] = buf[i];
+            }
             m_hi += cnt;
         }
         m_lo = std::max(m_lo, m_hi - kSize);
@@ -681,7 +686,7 @@ private:
     }
     int m_first, m_dir, m_count;
     int m_lo = 0, m_hi = 0, m_refill_at = std::numeric_limits<int>::min();
-    alignas(32) Value m_v[kSize];
+    alignas(32) Value m_v[kSize + kBatch];
 };
 
 /// Plane sampler at the regular step: every sample is the blend of its two knots, read from
@@ -743,9 +748,26 @@ private:
         return true;
     }
 #if PLANECAST_RENDER_X86
+    /// MIP/MinIP (a consumer that only folds, fold_kind) fold the blocks into a vector.
     template <class C>
     PLANECAST_AVX2 bool run_simd(int s, float end, C& consume) noexcept {
-        return steps<true>(s, end, consume);
+        constexpr int kFold = fold_kind<C>();
+        if constexpr (kFold < 0) {
+            return steps<true>(s, end, consume);
+        } else {
+            __m256 acc = _mm256_set1_ps(consume.m), v;
+            for (float tau = m_steps.tau(s); tau <= end; tau = m_steps.tau(s)) {
+                if (m_steps.tau(s + 7) <= end && samples8(s, v)) {
+                    acc = simd::fold8<kFold>(v, acc);
+                    consume.count += 8, s += 8;
+                } else {
+                    consume(tau, m_steps.step(), sample(m_pa0 + tau * m_da)), ++s;
+                }
+            }
+            consume.m = simd::fold_lanes<kFold>(acc, consume.m);
+            m_steps.m_next = s;
+            return true;
+        }
     }
 #endif
     /// Ring position of the nearer of knots k and k + 1 (the other is the next position).
@@ -765,8 +787,10 @@ private:
     }
 #if PLANECAST_RENDER_X86
     /// Samples s .. s + 7 in one AVX2 call (simd::plane_samples8), when all of them lie between
-    /// interior planes and their knots are in the ring; else false (the caller goes one by one).
-    PLANECAST_AVX2 bool samples8(int s, float* out) noexcept requires std::is_same_v<Value, float> {
+    /// interior planes and their knots are 8 consecutive ring entries; else false (the caller
+    /// goes one by one).
+    PLANECAST_AVX2 bool samples8(int s,
+                                 __m256& out) noexcept requires std::is_same_v<Value, float> {
         auto k_of = [&](int si) {
             const float xa = m_pa0 + m_steps.tau(si) * m_da;
             return static_cast<int>(std::clamp(xa, m_line.alo(), m_line.ahi()));
@@ -775,12 +799,18 @@ private:
         if (!(k0 >= lo && k0 < hi && k7 >= lo && k7 < hi)) return false;
         const int n0 = near(k0);
         m_ring.need(m_line, n0);
-        if (near(k7) + 1 >= m_ring.hi()) return false;
-        const simd::RingParams q{m_steps.tau(0), m_steps.step(),
-                                 m_pa0,          m_da,
-                                 m_line.alo(),   m_line.ahi(),
-                                 m_line.dir(),   m_line.dir() > 0 ? -m_line.jlo() : m_line.jhi()};
-        simd::plane_samples8(m_ring.data(), m_ring.kMask, q, s, out);
+        const int n7 = near(k7) + 1;
+        if (n7 >= m_ring.hi() || n7 - n0 >= 8) return false;
+        const int base = (m_line.dir() > 0 ? -m_line.jlo() : m_line.jhi()) - n0;
+        const simd::RingParams q{m_steps.tau(0), m_steps.step(), m_pa0,        m_da,
+                                 m_line.alo(),   m_line.ahi(),   m_line.dir(), base};
+        out = simd::plane_samples8(_mm256_loadu_ps(m_ring.window(n0)), q, s);
+        return true;
+    }
+    PLANECAST_AVX2 bool samples8(int s, float* out) noexcept requires std::is_same_v<Value, float> {
+        __m256 v;
+        if (!samples8(s, v)) return false;
+        _mm256_store_ps(out, v);
         return true;
     }
 #endif

@@ -325,14 +325,14 @@ PLANECAST_AVX2 inline void packet_fold_i16(const std::int16_t* p, const PacketPa
     _mm256_storeu_ps(m, acc);
 }
 
-/// The regular-step samples s0 .. s0 + 7 of the plane reconstruction (as PlaneLine::at_forward
-/// computes them), all between two interior planes, their knots read from the ring.
+/// The regular-step samples s0 .. s0 + 7 of the plane reconstruction (as PlaneCursor::sample
+/// computes them), all between two interior planes: their knots are among the 8 consecutive
+/// ring entries w, each lane's two picked by a permute (no gather).
 struct RingParams {
     float off, step, pa0, da, alo, ahi;
-    int dir, base;  ///< ring position of crossing k: dir·k + base
+    int dir, base;  ///< entry of w holding crossing k: dir·k + base (0 .. 7 for these samples)
 };
-PLANECAST_AVX2 inline void plane_samples8(const float* ring, int mask, const RingParams& q, int s0,
-                                          float* out) noexcept {
+PLANECAST_AVX2 inline __m256 plane_samples8(__m256 w, const RingParams& q, int s0) noexcept {
     const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     const __m256 s = _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(s0), lanes));
     const __m256 tau =
@@ -342,12 +342,11 @@ PLANECAST_AVX2 inline void plane_samples8(const float* ring, int mask, const Rin
     const __m256 xc =
         _mm256_min_ps(_mm256_max_ps(xa, _mm256_set1_ps(q.alo)), _mm256_set1_ps(q.ahi));
     const __m256i k = _mm256_cvttps_epi32(xc);
-    const __m256i dir = _mm256_set1_epi32(q.dir), m = _mm256_set1_epi32(mask);
+    const __m256i dir = _mm256_set1_epi32(q.dir);
     const __m256i ik = _mm256_add_epi32(_mm256_mullo_epi32(k, dir), _mm256_set1_epi32(q.base));
-    const __m256i ik1 = _mm256_add_epi32(ik, dir);
-    const __m256 vk = _mm256_i32gather_ps(ring, _mm256_and_si256(ik, m), 4);
-    const __m256 vk1 = _mm256_i32gather_ps(ring, _mm256_and_si256(ik1, m), 4);
-    _mm256_storeu_ps(out, lerp8(vk, vk1, _mm256_sub_ps(xa, _mm256_cvtepi32_ps(k))));
+    const __m256 vk = _mm256_permutevar8x32_ps(w, ik);
+    const __m256 vk1 = _mm256_permutevar8x32_ps(w, _mm256_add_epi32(ik, dir));
+    return lerp8(vk, vk1, _mm256_sub_ps(xa, _mm256_cvtepi32_ps(k)));
 }
 
 #endif  // PLANECAST_RENDER_X86
