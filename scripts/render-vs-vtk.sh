@@ -10,9 +10,9 @@
 # Needs Debian's libvtk9-dev and xvfb (VTK 9.1 needs an X display even off screen); they are not
 # planecast dependencies, so scripts/bootstrap.sh does not install them. Prints one Markdown
 # table: VTK's median frame time, planecast's median (trilinear and plane samplers; composite
-# with empty-space skipping + early termination at 0.99 like VTK's space leaping, MIP brute
-# force), and the plane/VTK time ratio. The planecast numbers come from one planecast-bench run
-# per workload and thread count: trilinear and plane at VTK's 0.3 mm, and the plane sampler's
+# with empty-space skipping + early termination at 0.99 like VTK's space leaping, MIP with
+# skipping by the macro cells' max like VTK's MIP space leaping), and the plane/VTK time ratio.
+# The planecast numbers come from one planecast-bench run per workload and thread count: trilinear and plane at VTK's 0.3 mm, and the plane sampler's
 # best configuration (knots and strides for MIP; steps, strides, knots and pre-integrated
 # segments where the renderer has them for composite): the fastest whose RMSE against the SPEC §7
 # reference (trilinear, post, 0.3/16 mm) is at most trilinear's at 0.3 mm ("equal or lower
@@ -68,7 +68,8 @@ scene() {  # volume preset -> scene file
   esac
   mode=composite
   effects='"effects": {"empty_space_skipping": true, "early_termination": 0.99}'
-  if [ "$preset" = mip ]; then mode=mip effects='"effects": {}'; fi
+  # MIP: skipping by the macro cells' max (exact), as VTK's MIP helper leaps with its min/max volume
+  if [ "$preset" = mip ]; then mode=mip effects='"effects": {"empty_space_skipping": true}'; fi
   cat >"$work/out/$vol-$preset.json" <<EOF
 {"volume": "$work/data/$vol.mhd", "transfer_function": $tf,
  "camera": {"view": "anterior", "azimuth": 30, "elevation": 20, "projection": "perspective"},
