@@ -8,17 +8,17 @@
 #   THREADS="2 1" FRAMES=5 bash scripts/render-vs-vtk.sh
 #
 # Needs Debian's libvtk9-dev and xvfb (VTK 9.1 needs an X display even off screen); they are not
-# planecast dependencies, so scripts/bootstrap.sh does not install them. Prints one Markdown
-# table: VTK's median frame time, planecast's median (trilinear and plane samplers; composite
-# with empty-space skipping + early termination at 0.99 like VTK's space leaping, MIP with
-# skipping by the macro cells' max like VTK's MIP space leaping), and the plane/VTK time ratio.
-# The planecast numbers come from one planecast-bench run per workload and thread count: trilinear and plane at VTK's 0.3 mm, and the plane sampler's
-# best configuration (knots and strides for MIP; steps, strides, knots and pre-integrated
-# segments where the renderer has them for composite): the fastest whose RMSE against the SPEC §7
-# reference (trilinear, post, 0.3/16 mm) is at most trilinear's at 0.3 mm ("equal or lower
-# error"; scripts/vtk_row.py). Its time over VTK's is printed against issue 12's targets
-# (<= 0.15x head MIP, <= 0.25x head bone and heart soft, 2 threads). Nothing is written outside
-# WORKDIR.
+# planecast dependencies, so scripts/bootstrap.sh does not install them. Prints one Markdown table:
+# VTK's median frame time, planecast's median (trilinear and plane samplers; composite with
+# empty-space skipping + early termination at 0.99 like VTK's space leaping, MIP with skipping by
+# the macro cells' max like VTK's MIP space leaping), and the plane/VTK time ratio. The planecast
+# numbers come from one planecast-bench run per workload and thread count: trilinear and plane at
+# VTK's 0.3 mm, and the plane sampler's best configuration (knots and strides for MIP; steps,
+# strides, knots and pre-integrated segments where the renderer has them for composite): the
+# fastest whose RMSE against the SPEC §7 reference (trilinear, post, 0.3/16 mm) is at most
+# trilinear's at 0.3 mm ("equal or lower error"; scripts/vtk_row.py). Its time over VTK's is
+# printed against issue 12's targets (<= 0.15x head MIP, <= 0.25x head bone and heart soft, 2
+# threads). Nothing is written outside WORKDIR.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 peer=$(cd "$root/../shared/peers/vtk-cpu" && pwd)
