@@ -29,4 +29,6 @@ target_link_libraries(planecast_imageio_oiio PRIVATE PkgConfig::OIIO planecast_o
 # The module uses only core's header-only error.hpp; no planecast code is linked into it twice.
 target_link_options(planecast_imageio_oiio PRIVATE LINKER:--no-undefined)
 add_dependencies(planecast_imageio planecast_imageio_oiio)
+target_compile_definitions(planecast_imageio PRIVATE
+  PLANECAST_IMAGEIO_MODULE_DIR="${PROJECT_BINARY_DIR}/lib")
 target_link_libraries(planecast_imageio INTERFACE "-Wl,-rpath,${PROJECT_BINARY_DIR}/lib")
