@@ -89,22 +89,18 @@ std::vector<SamplerConfig> skip_configs() {
 /// A bright rippled spot and a dark one in air, in int16: rays meet their max (min) somewhere along
 /// the way and cross many cells that cannot change it. Extents not multiples of 8 (partial cells).
 core::Volume int16_spots(std::array<std::int64_t, 3> ext) {
-    core::Geometry g;
-    g.extent = ext;
-    g.spacing = {0.8, 0.9, 1.3};
-    core::Volume v = core::Volume::make_int16(g);
-    for (std::int64_t k = 0; k < ext[2]; ++k)
-        for (std::int64_t j = 0; j < ext[1]; ++j)
-            for (std::int64_t i = 0; i < ext[0]; ++i) {
-                const double r1 = std::hypot(i - 0.3 * ext[0], j - 0.4 * ext[1], k - 0.5 * ext[2]);
-                const double r2 = std::hypot(i - 0.7 * ext[0], j - 0.6 * ext[1], k - 0.4 * ext[2]);
-                const double hu = -1000.0 + 2800.0 * std::exp(-r1 * r1 / 60.0) -
-                                  500.0 * std::exp(-r2 * r2 / 40.0) +
-                                  300.0 * std::sin(0.7 * i + 0.3 * j) * std::cos(0.5 * k) *
-                                      std::exp(-r1 * r1 / 200.0);
-                v.set(i, j, k, std::round(hu));
-            }
-    return v;
+    const double e0 = ext[0], e1 = ext[1], e2 = ext[2];
+    return make_field(
+        ext, {0.8, 0.9, 1.3},
+        [=](double i, double j, double k) {
+            const double r1 = std::hypot(i - 0.3 * e0, j - 0.4 * e1, k - 0.5 * e2);
+            const double r2 = std::hypot(i - 0.7 * e0, j - 0.6 * e1, k - 0.4 * e2);
+            return -1000.0 + 2800.0 * std::exp(-r1 * r1 / 60.0) -
+                   500.0 * std::exp(-r2 * r2 / 40.0) +
+                   300.0 * std::sin(0.7 * i + 0.3 * j) * std::cos(0.5 * k) *
+                       std::exp(-r1 * r1 / 200.0);
+        },
+        true);
 }
 
 const PatientView kSkipViews[] = {PatientView::Anterior, PatientView::Superior, PatientView::Left};

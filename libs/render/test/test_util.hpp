@@ -16,37 +16,36 @@
 
 namespace planecast::render::test {
 
-/// A float volume with value f(i, j, k) at every voxel.
+/// A float volume with value f(i, j, k) at every voxel (int16: f rounded to the nearest HU).
 inline core::Volume make_field(std::array<std::int64_t, 3> ext, core::Vec3 spacing,
-                               const std::function<double(double, double, double)>& f) {
+                               const std::function<double(double, double, double)>& f,
+                               bool int16 = false) {
     core::Geometry g;
     g.extent = ext;
     g.spacing = spacing;
-    core::Volume v = core::Volume::make_float(g);
+    core::Volume v = int16 ? core::Volume::make_int16(g) : core::Volume::make_float(g);
     for (std::int64_t k = 0; k < ext[2]; ++k)
         for (std::int64_t j = 0; j < ext[1]; ++j)
-            for (std::int64_t i = 0; i < ext[0]; ++i)
-                v.set(i, j, k,
-                      f(static_cast<double>(i), static_cast<double>(j), static_cast<double>(k)));
+            for (std::int64_t i = 0; i < ext[0]; ++i) {
+                const double x =
+                    f(static_cast<double>(i), static_cast<double>(j), static_cast<double>(k));
+                v.set(i, j, k, int16 ? std::round(x) : x);
+            }
     return v;
 }
 
 /// An int16 volume: a Gaussian blob on a -1000 HU background with a ±300 HU ripple (rounded),
 /// spacing 0.9 × 1.1 × 1.4 mm: the AVX2 int16 kernels' test volume.
 inline core::Volume int16_blob(std::array<std::int64_t, 3> ext) {
-    core::Geometry g;
-    g.extent = ext;
-    g.spacing = {0.9, 1.1, 1.4};
-    core::Volume v = core::Volume::make_int16(g);
-    for (std::int64_t k = 0; k < ext[2]; ++k)
-        for (std::int64_t j = 0; j < ext[1]; ++j)
-            for (std::int64_t i = 0; i < ext[0]; ++i) {
-                const double r = std::hypot(i - 0.45 * ext[0], j - 0.5 * ext[1], k - 0.55 * ext[2]);
-                const double hu = 1500.0 * std::exp(-r * r / 40.0) - 1000.0 +
-                                  300.0 * std::sin(0.9 * i + 0.4 * k) * std::cos(0.7 * j);
-                v.set(i, j, k, std::round(hu));
-            }
-    return v;
+    const double cx = 0.45 * ext[0], cy = 0.5 * ext[1], cz = 0.55 * ext[2];
+    return make_field(
+        ext, {0.9, 1.1, 1.4},
+        [=](double i, double j, double k) {
+            const double r = std::hypot(i - cx, j - cy, k - cz);
+            return 1500.0 * std::exp(-r * r / 40.0) - 1000.0 +
+                   300.0 * std::sin(0.9 * i + 0.4 * k) * std::cos(0.7 * j);
+        },
+        true);
 }
 
 /// Two renders with the same pixels to the bit.
