@@ -41,10 +41,15 @@ run_target() {
     scene | tf) dict=(-dict="$root/testing/fuzz/json.dict") ;;
     presets) dict=(-dict="$root/testing/fuzz/xml.dict") ;;
   esac
+  # One allocation may exceed the 2 GB RSS limit without using it: DCMTK reads a deflated file's
+  # values whole (the inflating stream cannot seek), allocating an element's declared length
+  # (a 32-bit field, so < 4 GiB, nothrow, untouched past the bytes that are there) before it finds
+  # the stream short (corpus/dicom/deflate-bogus-length.dcm: planecast-scan says "not readable as
+  # DICOM (Invalid stream)" at 10 MB peak RSS). The RSS limit still catches memory really used.
   local result=FAILED
   if ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
     "$build/bin/planecast_fuzz_$t" "$corpus" "${seeds[@]}" "${dict[@]}" \
-    -max_total_time="$(run_seconds "$t")" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+    -max_total_time="$(run_seconds "$t")" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=4100 -print_final_stats=1 \
     -artifact_prefix="$build/artifacts/$t-" >"$build/fuzz-$t.log" 2>&1; then
     result=ok
   fi
