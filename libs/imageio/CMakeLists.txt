@@ -29,6 +29,14 @@ target_link_libraries(planecast_imageio_oiio PRIVATE PkgConfig::OIIO planecast_o
 # The module uses only core's header-only error.hpp; no planecast code is linked into it twice.
 target_link_options(planecast_imageio_oiio PRIVATE LINKER:--no-undefined)
 add_dependencies(planecast_imageio planecast_imageio_oiio)
+# Under the sanitizers the codec is linked in instead: LeakSanitizer's exit-time scan crashed
+# ("Tracer caught signal 11") in processes that had dlopen'ed OpenImageIO (its libraries' dynamic
+# TLS), so the ASan tree checks the codec itself and the Release tree checks the loading.
+if(PLANECAST_SANITIZE)
+  target_sources(planecast_imageio PRIVATE src/oiio_codec.cpp)
+  target_link_libraries(planecast_imageio PRIVATE PkgConfig::OIIO)
+  target_compile_definitions(planecast_imageio PUBLIC PLANECAST_IMAGEIO_LINKED=1)
+endif()
 target_compile_definitions(planecast_imageio PRIVATE
   PLANECAST_IMAGEIO_MODULE_DIR="${PROJECT_BINARY_DIR}/lib")
 target_link_libraries(planecast_imageio INTERFACE "-Wl,-rpath,${PROJECT_BINARY_DIR}/lib")

@@ -7,6 +7,11 @@
 
 #include <dlfcn.h>
 
+#if PLANECAST_IMAGEIO_LINKED
+extern "C" const planecast::imageio::detail::Codec* planecast_imageio_codec();
+namespace planecast::imageio::detail {
+const Codec& codec(const std::string&) { return *planecast_imageio_codec(); }
+#else
 namespace planecast::imageio::detail {
 namespace {
 
@@ -71,5 +76,6 @@ const Codec& codec(const std::string& file) {
                     file + ": cannot load the image codec (OpenImageIO): " + loaded.error);
     return *loaded.codec;
 }
+#endif
 
 }  // namespace planecast::imageio::detail

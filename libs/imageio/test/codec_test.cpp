@@ -37,6 +37,9 @@ bool mapped(const char* name) {
 // The child is a fresh process of this binary (threadsafe style re-executes it), so no other
 // test of the binary has loaded the codec; each exit code names the step that failed.
 TEST(ImageCodec, OpenImageIoIsMappedOnlyByTheFirstImage) {
+#if PLANECAST_IMAGEIO_LINKED
+    GTEST_SKIP() << "the sanitizer build links the codec in (libs/imageio/CMakeLists.txt)";
+#endif
     GTEST_FLAG_SET(death_test_style, "threadsafe");
     const fs::path dir = planecast::testing::fresh_test_dir("planecast_imageio_codec_test");
     EXPECT_EXIT(
