@@ -751,30 +751,6 @@ PLANECAST_AVX2 void skip_fold_knots(const Job& job, const std::int16_t* p,
         [&](int k0) { prefetch_knots(p, q, k0, std::min(kmax, k0 + 3)); });
 }
 
-/// Trilinear packets, steps s0 .. s1 − 1 of lane l folded into m[l] where s < count[l]: the
-/// arithmetic of simd::tri_packet_fold_i16 (which folds from step 0) on a range of steps.
-template <int kKind>
-PLANECAST_AVX2 inline void tri_fold_range(const std::int16_t* p, const simd::TriPacket& q, int s0,
-                                          int s1, float* m) noexcept {
-    const __m256 p0x = _mm256_load_ps(q.p0x), p0y = _mm256_load_ps(q.p0y);
-    const __m256 p0z = _mm256_load_ps(q.p0z), dx = _mm256_load_ps(q.dx);
-    const __m256 dy = _mm256_load_ps(q.dy), dz = _mm256_load_ps(q.dz);
-    const __m256 off = _mm256_load_ps(q.off), step = _mm256_set1_ps(q.step);
-    const __m256i count = _mm256_load_si256(reinterpret_cast<const __m256i*>(q.count));
-    __m256 acc = _mm256_loadu_ps(m);
-    for (int s = s0; s < s1; ++s) {
-        const __m256i sv = _mm256_set1_epi32(s);
-        const __m256 tau = _mm256_add_ps(off, _mm256_mul_ps(_mm256_cvtepi32_ps(sv), step));
-        const __m256 x = _mm256_add_ps(p0x, _mm256_mul_ps(tau, dx));
-        const __m256 y = _mm256_add_ps(p0y, _mm256_mul_ps(tau, dy));
-        const __m256 z = _mm256_add_ps(p0z, _mm256_mul_ps(tau, dz));
-        const __m256 val = simd::trilinear_values8(p, q.geo, x, y, z);
-        const __m256i in = _mm256_cmpgt_epi32(count, sv);
-        acc = _mm256_blendv_ps(acc, simd::fold8<kKind>(val, acc), _mm256_castsi256_ps(in));
-    }
-    _mm256_storeu_ps(m, acc);
-}
-
 /// The voxel cells step s of the packet's lanes reads, as tri_packet_fold_i16 computes its
 /// position.
 PLANECAST_AVX2 inline void tri_cells8(const simd::TriPacket& q, int s, __m256i& i, __m256i& j,
@@ -822,7 +798,7 @@ PLANECAST_AVX2 void skip_fold_tri(const Job& job, const std::int16_t* p, const s
     fold_needed_chunks<kKind>(
         ch, m,
         [&](int s0, int s1) {
-            tri_fold_range<kKind>(p, q, s0, s1 + 1, m);
+            simd::tri_packet_fold_i16<kKind>(p, q, s1 + 1, m, s0);
             for (int l = 0; l < 8; ++l) taken[l] += std::max(0, std::min(s1 + 1, q.count[l]) - s0);
         },
         [&](int s0) { prefetch_steps(p, q, s0, std::min(smax - 1, s0 + 3)); });

@@ -238,14 +238,14 @@ template <bool kFill>
     if constexpr (kFill) return _mm256_permutevar8x32_ps(_mm256_load_ps(a), src);
     return _mm256_load_ps(a);
 }
-/// MIP (kKind 0) / MinIP (1) of the packet's samples 0 .. s1 − 1 folded into m[lane]: the eight
+/// MIP (kKind 0) / MinIP (1) of the packet's samples s0 .. s1 − 1 folded into m[lane]: the eight
 /// rays' samples of one step lie side by side, so they share their cache lines, as the plane
 /// packets (packet_fold_i16) do.
 /// kSpan: span loads (span8) where the 8 samples' cells lie within 16 words, plain loads
 /// elsewhere; same values either way.
 template <int kKind, bool kLoads = kPlainLoads, bool kSpan = kSpanLoads>
 PLANECAST_AVX2 inline void tri_packet_fold_i16(const std::int16_t* p, const TriPacket& q, int s1,
-                                               float* m) noexcept {
+                                               float* m, int s0 = 0) noexcept {
     const __m256i count = _mm256_load_si256(reinterpret_cast<const __m256i*>(q.count));
     const __m256i src = lane_sources(_mm256_cmpgt_epi32(count, _mm256_setzero_si256()));
     const __m256 p0x = lane_load<kSpan>(q.p0x, src), p0y = lane_load<kSpan>(q.p0y, src),
@@ -256,7 +256,7 @@ PLANECAST_AVX2 inline void tri_packet_fold_i16(const std::int16_t* p, const TriP
     const int last =
         kSpan && q.geo.oy >= 0 && q.geo.oz >= 0 ? span_last(q.n_vox, q.geo.oy + q.geo.oz) : -1;
     __m256 acc = _mm256_loadu_ps(m);
-    for (int s = 0; s < s1; ++s) {
+    for (int s = s0; s < s1; ++s) {
         const __m256i sv = _mm256_set1_epi32(s);
         const __m256 tau = _mm256_add_ps(off, _mm256_mul_ps(_mm256_cvtepi32_ps(sv), step));
         const __m256 x = _mm256_add_ps(p0x, _mm256_mul_ps(tau, dx));
