@@ -53,7 +53,8 @@ int main(int argc, char** argv) {
     cli.add_option("--bench-repeat", o.bench_repeat, "timed renders per bench point")
         ->capture_default_str();
     cli.add_flag("--no-bench", no_bench, "leave out the accuracy/time sweep");
-    cli.add_option("--chromium", o.chromium, "Chromium executable for the PDF")
+    cli.add_option("--chromium", o.chromium,
+                   "Chromium for the PDF: a name on PATH or a path (run directly, no shell)")
         ->capture_default_str();
     cli.add_option("--threads", o.threads, "threads (0 = all cores)")->capture_default_str();
     std::string send, send_aet = "PLANECAST", stow;

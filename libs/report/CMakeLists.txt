@@ -2,7 +2,7 @@
 # self-contained HTML page (string building only), printed to PDF by headless Chromium.
 planecast_add_module(report
   SOURCES src/html.cpp src/region.cpp src/page.cpp src/report.cpp src/output_folder.cpp
-          src/sidecar.cpp
+          src/sidecar.cpp src/pdf.cpp
           src/options.cpp
   DEPS planecast::core
   PRIVATE_DEPS planecast::dicom planecast::volume planecast::window planecast::imageio

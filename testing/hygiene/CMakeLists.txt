@@ -18,3 +18,9 @@ add_test(NAME hygiene.ArchitectureTableMatchesBuildGraph
                  -DDOC=${PROJECT_SOURCE_DIR}/docs/architecture.md
                  -P ${PROJECT_SOURCE_DIR}/cmake/check_module_graph.cmake)
 set_tests_properties(hygiene.ArchitectureTableMatchesBuildGraph PROPERTIES LABELS fast)
+
+# No shell between planecast and the programs it starts (issue 25): std::system, popen and
+# posix_spawn outside libs/core's process runner fail this test (testing/hygiene/no_shell.sh).
+add_test(NAME hygiene.NoShellOutsideTheProcessRunner
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/no_shell.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(hygiene.NoShellOutsideTheProcessRunner PROPERTIES LABELS fast)

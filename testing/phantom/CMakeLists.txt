@@ -4,5 +4,5 @@ planecast_add_test(planecast_phantom_cli_tests LABEL fast SOURCES phantom_cli_te
                    DEPS planecast::core nlohmann_json::nlohmann_json)
 add_dependencies(planecast_phantom_cli_tests planecast-phantom)
 planecast_add_test(planecast_phantom_tools_tests LABEL slow SOURCES phantom_tools_test.cpp
-                   DEPS planecast::phantom)
+                   DEPS planecast::phantom planecast::core)
 add_dependencies(planecast_phantom_tools_tests planecast-phantom)

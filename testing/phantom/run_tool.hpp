@@ -1,14 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0 — testing/phantom/run_tool.hpp: run a command line, capture
-// its output and exit status; find tools on PATH (tests skip when one is missing).
+// its output and exit status (core::run_capture); find tools on PATH (tests skip when one is
+// missing).
 #pragma once
 
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <sstream>
 #include <string>
 
-#include <sys/wait.h>
+#include <planecast/core/process.hpp>
 
 namespace planecast::test {
 
@@ -17,30 +15,34 @@ struct RunResult {
     std::string output;  ///< stdout (and stderr when merged)
 };
 
-/// Runs `command` through /bin/sh; `merge_stderr` appends 2>&1.
+/// Runs the test's command line `command` as `sh -c command` through the one process runner
+/// (core::run_capture); `merge_stderr` keeps stderr in the output (else it is discarded).
 inline RunResult run(const std::string& command, bool merge_stderr = true) {
     RunResult r;
-    FILE* pipe = ::popen((command + (merge_stderr ? " 2>&1" : "")).c_str(), "r");
-    if (!pipe) return r;
-    char buf[4096];
-    std::size_t n = 0;
-    while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) r.output.append(buf, n);
-    const int status = ::pclose(pipe);
-    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    core::ProcessSpec spec;
+    spec.argv = {"sh", "-c", command};
+    spec.stderr_to_stdout = merge_stderr;
+    const core::ProcessResult p = core::run_capture(spec, r.output);
+    r.status = p.signal == 0 ? p.exit_code : -1;
     return r;
 }
 
-/// The path in single quotes for /bin/sh (built by append: GCC 12 warns falsely, -Wrestrict,
-/// on "'" + std::string).
+/// The path in single quotes for /bin/sh, a single quote inside written as '\'' (built by
+/// append: GCC 12 warns falsely, -Wrestrict, on "'" + std::string).
 inline std::string quote(const std::filesystem::path& p) {
     std::string s(1, '\'');
-    s.append(p.string()).push_back('\'');
+    for (const char c : p.string()) {
+        if (c == '\'')
+            s.append("'\\''");
+        else
+            s.push_back(c);
+    }
+    s.push_back('\'');
     return s;
 }
 
-inline bool on_path(const std::string& tool) {
-    return run("command -v " + tool + " >/dev/null").status == 0;
-}
+/// True when `tool` is a program on the PATH (no shell).
+inline bool on_path(const std::string& tool) { return core::find_executable(tool).has_value(); }
 
 inline std::filesystem::path phantom_binary() {
     return std::filesystem::path(PLANECAST_BINARY_DIR) / "bin" / "planecast-phantom";

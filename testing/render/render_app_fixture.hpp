@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <planecast/core/process.hpp>
 #include <planecast/core/volume.hpp>
 #include <planecast/imageio/image.hpp>
 #include <planecast/testing/scene_files.hpp>
@@ -47,9 +48,14 @@ protected:
     }
     // Runs the app; returns the exit code, stderr in `err`, stdout in `out`
     int run(const std::string& args, std::string* err = nullptr, std::string* out = nullptr) {
-        const std::string cmd = kApp.string() + " " + args + " >" + (dir / "o.txt").string() +
-                                " 2>" + (dir / "e.txt").string();
-        const int rc = std::system(cmd.c_str());
+        // `args` is shell text the tests compose (quoted paths, globs): run as sh -c, through
+        // the one process runner, stdout and stderr to their own files
+        planecast::core::ProcessSpec spec;
+        spec.argv = {"sh", "-c", "exec \"$0\" " + args, kApp.string()};
+        spec.stdout_file = dir / "o.txt";
+        spec.stderr_to_stdout = false;
+        spec.stderr_file = dir / "e.txt";
+        const planecast::core::ProcessResult rc = planecast::core::run_process(spec);
         auto slurp = [](const fs::path& p) {
             std::ifstream in(p);
             std::stringstream ss;
@@ -58,7 +64,7 @@ protected:
         };
         if (err) *err = slurp(dir / "e.txt");
         if (out) *out = slurp(dir / "o.txt");
-        return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+        return rc.signal == 0 ? rc.exit_code : -1;
     }
     std::string scene(const std::string& extra = "") {
         return planecast::testing::scene_json("vol.nrrd", 48, 40, R"(, "step": 0.4)" + extra);

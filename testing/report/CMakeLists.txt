@@ -12,3 +12,10 @@ planecast_add_test(planecast_report_safety_tests LABEL slow
   SOURCES report_safety_test.cpp
   DEPS planecast::testing planecast::dicom planecast::dicom_write planecast::phantom planecast::core)
 add_dependencies(planecast_report_safety_tests planecast-report)
+
+# --pdf into hostile folder names runs nothing but Chromium; failing Chromium described; no
+# empty scenes/ (issue 25). Several report runs and headless Chromium: label slow.
+planecast_add_test(planecast_report_pdf_tests LABEL slow
+  SOURCES report_pdf_test.cpp
+  DEPS planecast::testing planecast::dicom planecast::dicom_write planecast::phantom planecast::core)
+add_dependencies(planecast_report_pdf_tests planecast-report)

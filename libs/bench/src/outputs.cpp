@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include <planecast/core/error.hpp>
+#include <planecast/core/process.hpp>
 
 namespace planecast::bench::detail {
 
@@ -49,18 +50,19 @@ std::string time_text(const std::optional<TimeAtError>& x) {
     return std::string(b) + " s (" + x->label + (x->at.empty() ? "" : " @ " + x->at) + ")";
 }
 
-std::string quote_shell(const std::string& s) {
-    std::string q = "'";
-    for (const char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-    return q + "'";
-}
-
 // Runs one gnuplot script in `dir`; outputs go to temporary names and are renamed on success
 bool run_gnuplot(const fs::path& dir, const std::string& script,
                  const std::vector<std::string>& outputs) {
-    const std::string cmd = "cd " + quote_shell(dir.string()) + " && gnuplot " +
-                            quote_shell(script) + " > " + quote_shell(script + ".log") + " 2>&1";
-    if (std::system(cmd.c_str()) != 0) return false;
+    core::ProcessSpec spec;
+    spec.argv = {"gnuplot", script};
+    spec.cwd = dir;
+    spec.stdout_file = dir / (script + ".log");
+    spec.time_limit_seconds = 120.0;
+    try {
+        if (!core::run_process(spec).ok()) return false;
+    } catch (const Error&) {
+        return false;  // gnuplot vanished from PATH, or the log cannot be written
+    }
     std::error_code ec_log;
     fs::remove(dir / (script + ".log"), ec_log);  // kept only when gnuplot failed
     for (const std::string& o : outputs) {
@@ -299,7 +301,7 @@ std::string results_json(const SweepConfig& c, const SweepResult& r) {
     return j.dump(1) + "\n";
 }
 
-bool gnuplot_available() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
+bool gnuplot_available() { return core::find_executable("gnuplot").has_value(); }
 
 namespace {
 

@@ -109,12 +109,6 @@ std::size_t max_array_size() {
     return v > 0 ? static_cast<std::size_t>(v) : 1001;
 }
 
-std::string quote(const fs::path& p) {
-    std::string q = "'";
-    for (const char c : p.string()) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return q + "'";
-}
-
 // A numbered folder per submission: the task list, the two job scripts, the logs
 fs::path submission_dir(const fs::path& out) {
     fs::path dir;
@@ -130,18 +124,19 @@ fs::path submission_dir(const fs::path& out) {
 }
 
 // The array task (line SLURM_ARRAY_TASK_ID+1 of its task list is the plan index) and the
-// group step, both calling this executable
-void write_job_scripts(const fs::path& dir, const fs::path& self_exe, const fs::path& abs_out) {
+// group step, both calling this executable; every path comes in as an argument of the script
+// (sbatch passes them on), so none is ever quoted into shell text
+void write_job_scripts(const fs::path& dir) {
     detail::write_atomic(dir / "task.sh",
                          "#!/bin/sh\n"
-                         "# planecast-cohort array task: line SLURM_ARRAY_TASK_ID+1 of the task "
-                         "list \"$1\" is its plan index\nset -eu\n"
-                         "i=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" \"$1\")\nexec " +
-                             quote(self_exe) + " task " + quote(abs_out) +
-                             " \"$i\" --engine slurm\n");
-    detail::write_atomic(dir / "summary.sh", "#!/bin/sh\n# planecast-cohort group step\nexec " +
-                                                 quote(self_exe) + " summary " + quote(abs_out) +
-                                                 "\n");
+                         "# planecast-cohort array task: \"$1\" the task list (line "
+                         "SLURM_ARRAY_TASK_ID+1 is the plan index),\n# \"$2\" planecast-cohort, "
+                         "\"$3\" the cohort folder\nset -eu\n"
+                         "i=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" \"$1\")\n"
+                         "exec \"$2\" task \"$3\" \"$i\" --engine slurm\n");
+    detail::write_atomic(dir / "summary.sh",
+                         "#!/bin/sh\n# planecast-cohort group step: \"$1\" planecast-cohort, "
+                         "\"$2\" the cohort folder\nexec \"$1\" summary \"$2\"\n");
 }
 
 // The arrays of at most `shard` tasks (the cluster's MaxArraySize), at most K tasks at once
@@ -174,6 +169,8 @@ std::vector<std::string> submit_arrays(const fs::path& dir, const fs::path& abs_
         }
         array.push_back((dir / "task.sh").string());
         array.push_back((dir / name).string());
+        array.push_back(o.self_exe.string());
+        array.push_back(abs_out.string());
         arrays.push_back(submit(array));
     }
     return arrays;
@@ -192,6 +189,8 @@ std::string submit_group(const fs::path& dir, const fs::path& abs_out,
                                    "--chdir=" + abs_out.string()};
     if (!o.partition.empty()) group.push_back("--partition=" + o.partition);
     group.push_back((dir / "summary.sh").string());
+    group.push_back(o.self_exe.string());
+    group.push_back(abs_out.string());
     return submit(group);
 }
 
@@ -225,7 +224,7 @@ RunResult run_slurm(const fs::path& out, const Plan& plan, const std::vector<int
     // SLURM_ARRAY_TASK_ID+1 of the array's task list is the plan index it runs
     const std::size_t shard = std::max<std::size_t>(1, max_array_size());
     const fs::path abs_out = fs::absolute(out);
-    write_job_scripts(dir, o.self_exe, abs_out);
+    write_job_scripts(dir);
     const std::vector<std::string> arrays = submit_arrays(dir, abs_out, todo, shard, o);
     r.array_job = arrays.front();
     r.group_job = submit_group(dir, abs_out, arrays, o);

@@ -56,7 +56,7 @@ std::vector<char*> pointers(std::vector<std::string>& strings) {
 struct SpawnSetup {
     posix_spawn_file_actions_t actions{};
     posix_spawnattr_t attr{};
-    int out_fd = -1;
+    int out_fd = -1, err_fd = -1;
     SpawnSetup() {
         posix_spawn_file_actions_init(&actions);
         posix_spawnattr_init(&attr);
@@ -65,28 +65,39 @@ struct SpawnSetup {
         posix_spawn_file_actions_destroy(&actions);
         posix_spawnattr_destroy(&attr);
         if (out_fd >= 0) ::close(out_fd);
+        if (err_fd >= 0) ::close(err_fd);
     }
     SpawnSetup(const SpawnSetup&) = delete;
     SpawnSetup& operator=(const SpawnSetup&) = delete;
 };
+
+// Opened here, so a bad output path is our clear error, not the child's silent one; `fd` keeps
+// it for the SpawnSetup to close
+int open_output(const fs::path& file, bool append, int& fd) {
+    const int flags = O_WRONLY | O_CREAT | O_CLOEXEC | (append ? O_APPEND : O_TRUNC);
+    fd = ::open(file.c_str(), flags, 0644);
+    if (fd < 0)
+        throw Error(Errc::WriteFailed, file.string() + ": cannot write: " + std::strerror(errno));
+    return fd;
+}
 
 void set_streams(const ProcessSpec& spec, SpawnSetup& s) {
     posix_spawn_file_actions_addopen(&s.actions, 0, "/dev/null", O_RDONLY, 0);
     if (spec.stdout_file.empty()) {
         posix_spawn_file_actions_addopen(&s.actions, 1, "/dev/null", O_WRONLY, 0);
     } else {
-        // Opened here, so a bad output path is our clear error, not the child's silent one
-        const int flags = O_WRONLY | O_CREAT | O_CLOEXEC | (spec.append ? O_APPEND : O_TRUNC);
-        s.out_fd = ::open(spec.stdout_file.c_str(), flags, 0644);
-        if (s.out_fd < 0)
-            throw Error(Errc::WriteFailed,
-                        spec.stdout_file.string() + ": cannot write: " + std::strerror(errno));
-        posix_spawn_file_actions_adddup2(&s.actions, s.out_fd, 1);
+        posix_spawn_file_actions_adddup2(&s.actions,
+                                         open_output(spec.stdout_file, spec.append, s.out_fd), 1);
     }
     if (spec.stderr_to_stdout)
         posix_spawn_file_actions_adddup2(&s.actions, 1, 2);
-    else
+    else if (spec.stderr_file.empty())
         posix_spawn_file_actions_addopen(&s.actions, 2, "/dev/null", O_WRONLY, 0);
+    else
+        posix_spawn_file_actions_adddup2(&s.actions,
+                                         open_output(spec.stderr_file, spec.append, s.err_fd), 2);
+    // No descriptor of ours but these three reaches the child, CLOEXEC or not (after the dup2s)
+    posix_spawn_file_actions_addclosefrom_np(&s.actions, 3);
     if (!spec.cwd.empty()) posix_spawn_file_actions_addchdir_np(&s.actions, spec.cwd.c_str());
 }
 

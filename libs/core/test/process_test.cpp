@@ -6,8 +6,10 @@
 #include <iterator>
 #include <thread>
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <planecast/core/error.hpp>
 #include <planecast/core/process.hpp>
@@ -94,6 +96,13 @@ TEST(Process, StdoutAndStderrGoToTheFile) {
                              .stderr_to_stdout = false})
                     .ok());
     EXPECT_EQ(read(log), "one\ntwo\nthree\n");
+    ASSERT_TRUE(run_process({.argv = {"sh", "-c", "echo o; echo e >&2"},
+                             .stdout_file = d / "o.txt",
+                             .stderr_to_stdout = false,
+                             .stderr_file = d / "e.txt"})
+                    .ok());
+    EXPECT_EQ(read(d / "o.txt"), "o\n");
+    EXPECT_EQ(read(d / "e.txt"), "e\n");
     std::string out;
     ASSERT_TRUE(run_capture({.argv = {"printf", "%s|", "x", "y z"}}, out).ok());
     EXPECT_EQ(out, "x|y z|");
@@ -110,6 +119,16 @@ TEST(Process, StdinIsDevNullAndEnvAndCwdApply) {
                             out)
                     .ok());
     EXPECT_EQ(out, fs::canonical(d).string() + "\n" + kOddName + "\n");
+}
+
+TEST(Process, NoDescriptorOfOursReachesTheChild) {
+    const fs::path d = fresh_dir("fds");
+    const int fd = ::open((d / "held").c_str(), O_WRONLY | O_CREAT, 0644);  // no O_CLOEXEC
+    ASSERT_GE(fd, 3);
+    const std::string probe = "[ ! -e /proc/$$/fd/" + std::to_string(fd) + " ]";
+    const ProcessResult r = run_process({.argv = {"sh", "-c", probe}});
+    ::close(fd);
+    EXPECT_TRUE(r.ok()) << "descriptor " << fd << " was inherited";
 }
 
 TEST(Process, OddPathsAndArgumentsPassVerbatim) {

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "output_folder.hpp"
+#include "pdf.hpp"
 #include "report_internal.hpp"
 #include <unistd.h>
 
@@ -146,6 +147,7 @@ imageio::Image diff_image(const render::RenderResult& a, const render::RenderRes
 }
 
 void write_text(const fs::path& file, const std::string& text) {
+    fs::create_directories(file.parent_path());  // scenes/ only once a scene is written
     std::ofstream f(file, std::ios::binary);
     f << text;
     if (!f) throw Error(Errc::WriteFailed, file.string() + ": cannot write");
@@ -203,18 +205,6 @@ std::vector<dicom::SeriesInfo> select_study(std::vector<dicom::SeriesInfo> serie
                                           "--study KEY|UID"
                                     : "--study " + wanted + ": no such study here") +
                     list);
-}
-
-std::string chromium_version(const std::string& exe) {
-    const std::string cmd = exe + " --version 2>/dev/null";
-    std::string out;
-    if (FILE* p = ::popen(cmd.c_str(), "r")) {
-        char buf[256];
-        while (std::fgets(buf, sizeof buf, p)) out += buf;
-        ::pclose(p);
-    }
-    while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
-    return out.empty() ? "not available" : out;
 }
 
 // Percentiles (0..100) of a volume's values, from at most ~2M voxels on a regular stride
@@ -406,28 +396,6 @@ void run_pipeline(const ReportOptions& o, dicom::ImportedSeries imported, const 
     d.timings.emplace_back("bench", clock.lap());
 }
 
-std::string run_pdf(const ReportOptions& o, const fs::path& out, const fs::path& scratch) {
-    // Headless Chromium prints the HTML; nothing may leave the machine (all hosts unresolvable)
-    const fs::path profile = scratch / "chromium-profile";
-    fs::create_directories(profile);
-    const fs::path html = fs::absolute(out / "report.html");
-    const fs::path pdf = out / "report.pdf";
-    const fs::path log = scratch / "chromium.log";
-    const std::string cmd =
-        "timeout 180 " + o.chromium +
-        " --headless --no-sandbox --disable-gpu --disable-background-networking"
-        " --disable-component-update --disable-sync --no-first-run --no-pdf-header-footer"
-        " '--host-resolver-rules=MAP * ~NOTFOUND' --user-data-dir='" +
-        profile.string() + "' '--print-to-pdf=" + fs::absolute(pdf).string() + "' 'file://" +
-        html.string() + "' > '" + log.string() + "' 2>&1 < /dev/null";
-    const int rc = std::system(cmd.c_str());
-    std::error_code ec;
-    if (rc != 0 || !fs::exists(pdf, ec) || fs::file_size(pdf, ec) == 0)
-        throw Error(Errc::WriteFailed,
-                    "report.pdf: headless Chromium failed (status " + std::to_string(rc) + ")");
-    return "report.pdf";
-}
-
 // Options first: nothing is created for a usage error; every flag before any work (issue 19):
 // the bench's own checks would name its flags
 void check_options(const ReportOptions& o, bool want_pdf) {
@@ -460,11 +428,7 @@ void check_options(const ReportOptions& o, bool want_pdf) {
             throw Error(Errc::Usage, m.str());
         }
     }
-    if (want_pdf && std::system(("command -v " + o.chromium + " > /dev/null 2>&1").c_str()) != 0)
-        throw Error(Errc::Unsupported,
-                    o.chromium +
-                        ": not found; --pdf and --dicom-out need headless Chromium "
-                        "(Debian package chromium)");
+    if (want_pdf) detail::require_chromium(o.chromium);
     std::error_code ec;
     if (!fs::is_directory(o.dicom_dir, ec))
         throw Error(Errc::InputMissing, o.dicom_dir.string() + ": no such folder");
@@ -493,7 +457,7 @@ std::vector<std::pair<std::string, std::string>> versions(const ReportOptions& o
         {"OpenImageIO", detail::kOiioVersion},
         {"compiler", detail::kCompiler},
     };
-    if (want_pdf) v.emplace_back("Chromium (PDF)", chromium_version(o.chromium));
+    if (want_pdf) v.emplace_back("Chromium (PDF)", detail::chromium_version(o.chromium));
     return v;
 }
 
@@ -608,7 +572,7 @@ void write_pages(const ReportOptions& o, const ReportData& d, bool want_pdf, con
     write_text(out / "report.json", detail::build_json(d));
     res.outputs.push_back("report.html");
     res.outputs.push_back("report.json");
-    if (want_pdf) res.outputs.push_back(run_pdf(o, out, scratch));
+    if (want_pdf) res.outputs.push_back(detail::print_pdf(o.chromium, out, scratch));
     for (const auto& f : d.montages) res.outputs.push_back(f.file);
     for (const auto& f : d.renders) res.outputs.push_back(f.file);
     if (d.bench_plot) res.outputs.push_back(d.bench_plot->file);
@@ -649,7 +613,6 @@ ReportResult make_report(const ReportOptions& o) {
     detail::OutputFolder out_dir(targets.out, detail::OutputKind::Html, o.force);
     on_signal.add(out_dir.temp_path());
     const fs::path out = out_dir.temp_path();
-    fs::create_directories(out / "scenes");
     ScratchDir scratch;
     on_signal.add(scratch.path());
     Stopwatch clock, total;

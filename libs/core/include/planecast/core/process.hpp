@@ -18,7 +18,8 @@ struct ProcessSpec {
     std::vector<std::string> argv{};
     std::filesystem::path stdout_file{};       ///< empty: discarded (/dev/null)
     bool append = false;                       ///< append to stdout_file instead of truncating it
-    bool stderr_to_stdout = true;              ///< stderr goes where stdout goes; else discarded
+    bool stderr_to_stdout = true;              ///< stderr goes where stdout goes, else:
+    std::filesystem::path stderr_file{};       ///< stderr's file (empty: discarded)
     std::filesystem::path cwd{};               ///< the child's working directory (empty: ours)
     std::map<std::string, std::string> env{};  ///< added to (or replacing in) our environment
     /// Wall-clock limit in seconds (0: none). When it passes, the child's process group (the

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <initializer_list>
 #include <string>
+#include <vector>
 
 namespace planecast::testing {
 
@@ -13,14 +14,21 @@ struct Outcome {
     std::string out;  ///< stdout and stderr together
 };
 
-/// Runs `command` through the shell, stdout and stderr captured together.
+/// Runs `argv` (core::run_process: no shell; argv[0] a path or a name on PATH), stdout and
+/// stderr captured together; code -1 (and the error in `out`) when it cannot be started.
+Outcome run_argv(const std::vector<std::string>& argv);
+/// Runs `argv`, stdout and stderr together into the file `log`; returns the exit code, -1 when
+/// the process did not exit normally or could not be started.
+int run_argv(const std::vector<std::string>& argv, const std::filesystem::path& log);
+/// Runs the test's own command line `command` as `sh -c command` (for pipelines and
+/// redirections the test composes), stdout and stderr captured together.
 Outcome run(const std::string& command);
-/// Runs `command` through the shell, stdout and stderr together into the file `log`; returns
-/// the exit code, -1 when the process did not exit normally.
+/// As above, stdout and stderr together into the file `log`; returns the exit code, -1 when
+/// the process did not exit normally.
 int run(const std::string& command, const std::filesystem::path& log);
-/// True when `tool` is a command on the PATH.
+/// True when `tool` is a program on the PATH (core::find_executable; no shell).
 bool have(const std::string& tool);
-/// `p` single-quoted for the shell (a path holding no single quote).
+/// `p` single-quoted for the shell (a single quote inside written as '\'').
 std::string q(const std::filesystem::path& p);
 /// The parts joined by single spaces.
 std::string cmd(std::initializer_list<std::string> parts);
