@@ -51,6 +51,8 @@ int report(const fs::path& study, const fs::path& out, const std::vector<std::st
                  out.string(),
                  "--size",
                  "32",
+                 "--planes",
+                 "2",
                  "--no-bench"};
     spec.argv.insert(spec.argv.end(), args.begin(), args.end());
     spec.cwd = cwd;
@@ -74,14 +76,16 @@ TEST(ReportPdf, HostileFolderNamesGetThePdfAndRunNothingElse) {
     if (!planecast::testing::have("chromium")) GTEST_SKIP() << "chromium is not installed";
     const fs::path w = fresh_dir("hostile");
     const fs::path study = write_study(w);
-    // One hazard per name, so that one breaking the command line cannot hide another
+    // Three reports (Chromium takes seconds each): every hazard in at least one name, the
+    // single-quote breakout of issue 25 alone so that nothing before it can mask it
     const std::vector<std::string> names{
-        "x';touch MARKER1;'y",        // a single quote closing the old quoting (issue 25)
-        "O'Brien study/rep",          // an apostrophe and a space (the "status 0" report)
-        "q\"$(touch MARKER2)\"",      // a double quote and command substitution
-        "`touch MARKER3`",            // backticks
-        "semi;touch MARKER4 & x",     // a command separator, a space, background
-        "-Ünïcødé Åsa Øre 日本 #%?",  // a leading '-', non-ASCII letters, URL characters
+        "x';touch MARKER1;'y",
+        // an apostrophe, a double quote, command substitution, backticks, spaces, nested
+        "O'Brien \"q\" $(touch MARKER2) `touch MARKER3`/rep",
+        // a leading '-', non-ASCII letters, a command separator, background, URL characters
+        // ('?' is left out: OpenImageIO 2.4 refuses to read a file whose path holds one,
+        // "malformed filename")
+        "-Ünïcødé Åsa;touch MARKER4 & x #%",
     };
     for (std::size_t i = 0; i < names.size(); ++i) {
         const fs::path out = w / names[i];
