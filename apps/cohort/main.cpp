@@ -50,6 +50,9 @@ int main(int argc, char** argv) {
     run->add_option("--mem", ro.mem, "slurm: sbatch --mem per task, e.g. 4G");
     run->add_flag("--wait", ro.wait, "slurm: wait (squeue) until the summary job has finished");
     run->add_option("--wait-timeout", ro.timeout_seconds, "slurm --wait: give up after S seconds");
+    run->add_option("--slurm-retry", ro.slurm_retry_seconds,
+                    "slurm: ask a failing squeue again for up to S seconds (controller restart)")
+        ->capture_default_str();
     run->add_option("--report-threads", ro.report_threads, "threads per report (0: share cores)");
     run->add_flag("--retry-failed", ro.retry_failed, "also rerun studies whose input failed");
     auto* summary = cli.add_subcommand("summary", "write OUT/cohort.html, cohort.csv, cohort.json");

@@ -1,6 +1,6 @@
 # planecast::cohort — a cohort as one task per study (issue 16, SPEC §11): plan, a bounded local
 # process pool or a Slurm job array (sbatch, squeue), resume by content key, the cohort summary.
 planecast_add_module(cohort
-  SOURCES src/plan.cpp src/task.cpp src/run.cpp src/summary.cpp src/util.cpp
+  SOURCES src/plan.cpp src/task.cpp src/run.cpp src/summary.cpp src/util.cpp src/slurm.cpp
   DEPS planecast::core
   PRIVATE_DEPS planecast::dicom planecast::report nlohmann_json::nlohmann_json)

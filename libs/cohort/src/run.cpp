@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -86,27 +87,18 @@ RunResult run_local(const fs::path& out, const Plan& plan, const std::vector<int
     return r;
 }
 
-// A job id from `sbatch --parsable` ("123" or "123;cluster")
+// A job id from `sbatch --parsable`
 std::string submit(const std::vector<std::string>& argv) {
     std::string output;
     const int rc = detail::capture(argv, output);
-    std::string id = output.substr(0, output.find_first_of(";\r\n"));
-    if (rc != 0 || id.empty() || id.find_first_not_of("0123456789") != std::string::npos) {
-        std::string line = output.substr(0, output.find('\n'));
-        throw Error(Errc::Unsupported, "sbatch failed (exit " + std::to_string(rc) + "): " + line);
-    }
-    return id;
+    return detail::parse_sbatch_id(rc, output);
 }
 
 // MaxArraySize of the cluster (`scontrol show config`; Slurm's default 1001 when unknown)
 std::size_t max_array_size() {
     std::string text;
-    if (detail::capture({"scontrol", "show", "config"}, text) != 0) return 1001;
-    const std::size_t at = text.find("MaxArraySize");
-    if (at == std::string::npos) return 1001;
-    const std::size_t eq = text.find('=', at);
-    const long v = eq == std::string::npos ? 0 : std::strtol(text.c_str() + eq + 1, nullptr, 10);
-    return v > 0 ? static_cast<std::size_t>(v) : 1001;
+    const int rc = detail::capture({"scontrol", "show", "config"}, text);
+    return detail::parse_max_array_size(rc, text);
 }
 
 // A numbered folder per submission: the task list, the two job scripts, the logs
@@ -139,26 +131,46 @@ void write_job_scripts(const fs::path& dir) {
                          "\"$2\" the cohort folder\nexec \"$1\" summary \"$2\"\n");
 }
 
+// What one submission holds: OUT/slurm/run-NNNN/jobs.json, rewritten after every sbatch, so
+// that a run that stops half-way (sbatch failing) leaves what it submitted for the next run
+struct Submission {
+    fs::path dir;
+    std::vector<int> tasks;                     ///< the plan indices this submission runs
+    std::vector<std::string> arrays;            ///< its arrays' job ids, in order
+    std::vector<std::vector<int>> array_tasks;  ///< each array's plan indices
+    std::vector<std::string> after;             ///< earlier arrays still queued, waited for
+    std::string group;                          ///< the summary job (empty until submitted)
+    void save() const {
+        detail::write_atomic(
+            dir / "jobs.json",
+            nlohmann::ordered_json{{"array_job", arrays.empty() ? "" : arrays.front()},
+                                   {"array_jobs", arrays},
+                                   {"array_tasks", array_tasks},
+                                   {"waits_for", after},
+                                   {"group_job", group},
+                                   {"complete", !group.empty()},
+                                   {"tasks", tasks}}
+                    .dump(2) +
+                "\n");
+    }
+};
+
 // The arrays of at most `shard` tasks (the cluster's MaxArraySize), at most K tasks at once
-// each; returns their job ids
-std::vector<std::string> submit_arrays(const fs::path& dir, const fs::path& abs_out,
-                                       const std::vector<int>& todo, std::size_t shard,
-                                       const RunOptions& o) {
+// each; jobs.json is saved after each
+void submit_arrays(Submission& sub, const fs::path& abs_out, std::size_t shard,
+                   const RunOptions& o) {
     const int k = std::max(1, o.jobs > 0 ? o.jobs : 64);
-    std::vector<std::string> arrays;
-    for (std::size_t first = 0, n = 0; first < todo.size(); first += shard, ++n) {
-        const std::size_t count = std::min(shard, todo.size() - first);
+    const std::vector<std::vector<int>> parts = detail::split_arrays(sub.tasks, shard);
+    for (std::size_t n = 0; n < parts.size(); ++n) {
         char name[32];
         std::snprintf(name, sizeof name, "tasks-%04zu.txt", n + 1);
-        std::ostringstream list;
-        for (std::size_t i = first; i < first + count; ++i) list << todo[i] << '\n';
-        detail::write_atomic(dir / name, list.str());
+        detail::write_atomic(sub.dir / name, detail::task_list(parts[n]));
         std::vector<std::string> array{
             "sbatch",
             "--parsable",
             "--job-name=planecast-cohort",
-            "--array=0-" + std::to_string(count - 1) + "%" + std::to_string(k),
-            "--output=" + (dir / ("task-" + std::to_string(n + 1) + "-%a.log")).string(),
+            "--array=0-" + std::to_string(parts[n].size() - 1) + "%" + std::to_string(k),
+            "--output=" + (sub.dir / ("task-" + std::to_string(n + 1) + "-%a.log")).string(),
             "--chdir=" + abs_out.string()};
         if (!o.partition.empty()) array.push_back("--partition=" + o.partition);
         if (!o.time.empty()) array.push_back("--time=" + o.time);
@@ -167,76 +179,120 @@ std::vector<std::string> submit_arrays(const fs::path& dir, const fs::path& abs_
             array.push_back("--cpus-per-task=" + std::to_string(o.report_threads));
             array.push_back("--export=ALL,PLANECAST_THREADS=" + std::to_string(o.report_threads));
         }
-        array.push_back((dir / "task.sh").string());
-        array.push_back((dir / name).string());
+        array.push_back((sub.dir / "task.sh").string());
+        array.push_back((sub.dir / name).string());
         array.push_back(o.self_exe.string());
         array.push_back(abs_out.string());
-        arrays.push_back(submit(array));
+        sub.arrays.push_back(submit(array));
+        sub.array_tasks.push_back(parts[n]);
+        sub.save();
     }
-    return arrays;
 }
 
-// The group job after every array, whatever their outcome
-std::string submit_group(const fs::path& dir, const fs::path& abs_out,
-                         const std::vector<std::string>& arrays, const RunOptions& o) {
+// The group job after every array (this submission's and the earlier ones still queued),
+// whatever their outcome
+std::string submit_group(const Submission& sub, const fs::path& abs_out, const RunOptions& o) {
     std::string dependency = "afterany";
-    for (const auto& a : arrays) dependency += ":" + a;
+    for (const auto& a : sub.after) dependency += ":" + a;
+    for (const auto& a : sub.arrays) dependency += ":" + a;
     std::vector<std::string> group{"sbatch",
                                    "--parsable",
                                    "--job-name=planecast-cohort-summary",
                                    "--dependency=" + dependency,
-                                   "--output=" + (dir / "summary.log").string(),
+                                   "--output=" + (sub.dir / "summary.log").string(),
                                    "--chdir=" + abs_out.string()};
     if (!o.partition.empty()) group.push_back("--partition=" + o.partition);
-    group.push_back((dir / "summary.sh").string());
+    group.push_back((sub.dir / "summary.sh").string());
     group.push_back(o.self_exe.string());
     group.push_back(abs_out.string());
     return submit(group);
 }
 
-// Wait: squeue lists the jobs until they leave the queue
-void wait_for_jobs(const RunResult& r, const std::vector<std::string>& arrays, const RunOptions& o,
+// Wait: squeue lists the jobs until they leave the queue. A failing squeue (controller
+// restarting, timing out) is asked again for --slurm-retry seconds, never read as "done"
+void wait_for_jobs(const RunResult& r, const std::vector<std::string>& jobs, const RunOptions& o,
                    Clock::time_point t0) {
-    std::string jobs = r.group_job;
-    for (const auto& a : arrays) jobs += "," + a;
     for (;;) {
-        std::string output;
-        const int rc = detail::capture({"squeue", "--noheader", "--jobs=" + jobs,
-                                        "--states=PENDING,RUNNING,SUSPENDED,COMPLETING,"
-                                        "CONFIGURING",
-                                        "--format=%i"},
-                                       output);
-        if (rc != 0 || output.find_first_not_of(" \r\n") == std::string::npos) break;
-        if (o.timeout_seconds > 0 && since(t0) > o.timeout_seconds)
-            throw Error(Errc::Internal, "jobs " + jobs + " still queued after " +
+        const detail::QueueAnswer a =
+            detail::query_queue(jobs, o.slurm_retry_seconds, o.poll_seconds);
+        if (a.active.empty()) return;
+        if (o.timeout_seconds > 0 && since(t0) > o.timeout_seconds) {
+            std::string list;
+            for (const auto& j : jobs) list += (list.empty() ? "" : ",") + j;
+            throw Error(Errc::Internal, "jobs " + list + " still queued after " +
                                             std::to_string(o.timeout_seconds) + " s");
+        }
         std::this_thread::sleep_for(std::chrono::duration<double>(o.poll_seconds));
         progress(r, 0, since(t0));
     }
 }
 
+// Arrays of earlier submissions (OUT/slurm/run-*/jobs.json, complete or cut short) that squeue
+// still lists, and their plan indices: those tasks are not submitted again, and the new
+// summary job waits for those arrays too
+struct InFlight {
+    std::vector<std::string> arrays;
+    std::set<int> tasks;
+};
+InFlight in_flight(const fs::path& out, const RunOptions& o) {
+    std::map<std::string, std::vector<int>> known;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(out / "slurm", ec)) {
+        try {
+            const auto j = nlohmann::json::parse(detail::slurp(e.path() / "jobs.json"));
+            const auto& ids = j.at("array_jobs");
+            for (std::size_t i = 0; i < ids.size(); ++i)
+                known[ids[i].get<std::string>()] = j.contains("array_tasks")
+                                                       ? j["array_tasks"][i].get<std::vector<int>>()
+                                                       : j.at("tasks").get<std::vector<int>>();
+        } catch (const nlohmann::json::exception&) {
+            // no jobs.json (nothing was submitted) or an unreadable one: nothing in flight
+        }
+    }
+    InFlight f;
+    if (known.empty()) return f;
+    std::vector<std::string> ids;
+    for (const auto& [id, tasks] : known) ids.push_back(id);
+    const detail::QueueAnswer a = detail::query_queue(ids, o.slurm_retry_seconds, o.poll_seconds);
+    for (const auto& [id, tasks] : known)
+        if (a.active.count(id)) {
+            f.arrays.push_back(id);
+            f.tasks.insert(tasks.begin(), tasks.end());
+        }
+    return f;
+}
+
 RunResult run_slurm(const fs::path& out, const Plan& plan, const std::vector<int>& todo,
-                    const RunOptions& o) {
+                    const InFlight& flying, const RunOptions& o) {
     RunResult r;
     const auto t0 = Clock::now();
-    const fs::path dir = submission_dir(out);
+    Submission sub;
+    sub.dir = submission_dir(out);
+    sub.tasks = todo;
+    sub.after = flying.arrays;
     // Arrays of at most MaxArraySize tasks (the cluster's limit, default 1001): line
     // SLURM_ARRAY_TASK_ID+1 of the array's task list is the plan index it runs
-    const std::size_t shard = std::max<std::size_t>(1, max_array_size());
+    const std::size_t shard = todo.empty() ? 1 : std::max<std::size_t>(1, max_array_size());
     const fs::path abs_out = fs::absolute(out);
-    write_job_scripts(dir);
-    const std::vector<std::string> arrays = submit_arrays(dir, abs_out, todo, shard, o);
-    r.array_job = arrays.front();
-    r.group_job = submit_group(dir, abs_out, arrays, o);
-    detail::write_atomic(dir / "jobs.json", nlohmann::ordered_json{{"array_job", r.array_job},
-                                                                   {"array_jobs", arrays},
-                                                                   {"group_job", r.group_job},
-                                                                   {"tasks", todo}}
-                                                    .dump(2) +
-                                                "\n");
+    write_job_scripts(sub.dir);
+    try {
+        submit_arrays(sub, abs_out, shard, o);
+        sub.group = submit_group(sub, abs_out, o);
+    } catch (const Error& e) {
+        sub.save();
+        throw Error(e.code(), std::string(e.what()) + "; " + std::to_string(sub.arrays.size()) +
+                                  " array(s) were submitted (" + (sub.dir / "jobs.json").string() +
+                                  "): the next run waits for them and submits the rest");
+    }
+    sub.save();
+    r.array_job = sub.arrays.empty() ? "" : sub.arrays.front();
+    r.group_job = sub.group;
     r.ran = static_cast<int>(todo.size());
     if (!o.wait) return r;
-    wait_for_jobs(r, arrays, o, t0);
+    std::vector<std::string> jobs = sub.after;
+    jobs.insert(jobs.end(), sub.arrays.begin(), sub.arrays.end());
+    jobs.push_back(sub.group);
+    wait_for_jobs(r, jobs, o, t0);
     for (const int i : todo) {
         count(r, out, plan.tasks[static_cast<std::size_t>(i)]);
         r.ran_keys.push_back(plan.tasks[static_cast<std::size_t>(i)].key);
@@ -263,16 +319,21 @@ RunResult run(const fs::path& out, const RunOptions& o) {
         t.content_key = key;
     }
     if (changed) write_plan(plan, out);
+    // Slurm: tasks of arrays still queued from an earlier run are not submitted twice
+    const InFlight flying = o.engine == "slurm" ? in_flight(out, o) : InFlight{};
     std::vector<int> todo;
     for (const auto& t : plan.tasks)
-        if (needs_run(out, t, o.retry_failed)) todo.push_back(t.index);
+        if (!flying.tasks.count(t.index) && needs_run(out, t, o.retry_failed))
+            todo.push_back(t.index);
     RunResult r;
-    if (!todo.empty())
-        r = o.engine == "local" ? run_local(out, plan, todo, o) : run_slurm(out, plan, todo, o);
+    if (o.engine == "local" && !todo.empty()) r = run_local(out, plan, todo, o);
+    // A summary job is submitted also when only earlier arrays are still queued
+    if (o.engine == "slurm" && (!todo.empty() || !flying.arrays.empty()))
+        r = run_slurm(out, plan, todo, flying, o);
     r.tasks = static_cast<int>(plan.tasks.size());
     r.skipped = r.tasks - static_cast<int>(todo.size());
-    // The group step: the local engine (and a Slurm run with nothing to do) writes it here
-    if (o.engine == "local" || todo.empty()) {
+    // The group step: the local engine (and a Slurm run with nothing queued) writes it here
+    if (o.engine == "local" || (todo.empty() && flying.arrays.empty())) {
         const SummaryResult s = write_summary(out);
         r.cohort_ok = s.ok;
         r.cohort_failed = s.failed;

@@ -80,6 +80,9 @@ struct RunOptions {
     int report_threads = 0;            ///< PLANECAST_THREADS of each task (0: unset)
     double poll_seconds = 2.0;         ///< slurm --wait: squeue polling interval
     double timeout_seconds = 0.0;      ///< slurm --wait: give up after (0: never)
+    /// slurm: how long squeue may keep failing (slurmctld restarting, a controller timeout)
+    /// before the run gives up with one line; it never takes a failure for "finished"
+    double slurm_retry_seconds = 600.0;
 };
 
 struct RunResult {
