@@ -3,4 +3,10 @@
 planecast_add_module(cohort
   SOURCES src/plan.cpp src/task.cpp src/run.cpp src/summary.cpp src/util.cpp src/slurm.cpp
   DEPS planecast::core
-  PRIVATE_DEPS planecast::dicom planecast::report nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS planecast::dicom planecast::report nlohmann_json::nlohmann_json
+  TEST_SOURCES test/slurm_output_test.cpp test/resume_summary_test.cpp
+  TEST_DEPS nlohmann_json::nlohmann_json)
+if(TARGET planecast_cohort_tests)
+  # The unit tests read the Slurm outputs through the library's internal header
+  target_include_directories(planecast_cohort_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+endif()
