@@ -27,7 +27,9 @@ int main(int argc, char** argv) {
     cli.add_option("--out", out, "output folder DIR")->required();
     cli.add_option("--bind", o.bind, "IPv4 address to listen on")->capture_default_str();
     cli.add_option("--allow", allow, "calling AE titles accepted, comma separated (default: any)");
-    cli.add_option("--on-study", o.on_study, "command run for each complete study; {study_dir}");
+    cli.add_option("--on-study", o.on_study,
+                   "shell command line (sh -c, by design) run for each complete study; "
+                   "{study_dir} becomes the study folder, already quoted: do not quote it");
     cli.add_option("--idle", o.idle_s, "seconds without instances that complete a study")
         ->capture_default_str();
     cli.add_option("--max-associations", o.max_associations, "simultaneous associations")

@@ -33,6 +33,8 @@ using detail::StoreOutcome;
 
 namespace {
 
+// --on-study is the user's shell command line by design (docs/net.md): the one shell planecast
+// starts. The study folder put into it is always single-quoted here, so its name is never code
 std::string shell_quote(const std::string& s) {
     std::string q = "'";
     for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
