@@ -36,10 +36,25 @@ TEST(TimedRender, RepeatsAndKeepsTheLastImage) {
         const TimedRender t = timed_render(renderer, cam, sc.tf, sc.settings, repeat);
         ASSERT_EQ(t.seconds_all.size(), static_cast<std::size_t>(repeat));
         EXPECT_EQ(t.seconds_all.back(), t.last.seconds);
-        for (double s : t.seconds_all) EXPECT_GE(s, 0.0);
+        // Each render was timed: a measured, positive and plausible wall time (issue 25: >= 0
+        // could not fail, a render that was never timed passed)
+        for (double s : t.seconds_all) {
+            EXPECT_GT(s, 0.0);
+            EXPECT_LT(s, 60.0);
+        }
         EXPECT_EQ(t.last.width, 16);
-        EXPECT_EQ(t.last.rgba, once.rgba);  // the same view renders the same bytes
-        EXPECT_GE(t.preint_build_seconds, 0.0);
+        EXPECT_EQ(t.last.rgba, once.rgba);       // the same view renders the same bytes
+        EXPECT_EQ(t.preint_build_seconds, 0.0);  // post-classified: no table is built
+    }
+    // Pre-integrated: the table is built by the first render of a fresh renderer and its time
+    // is reported, with and without the warm-up render
+    Scene pre = sc;
+    pre.settings.classification = render::Classification::Preintegrated;
+    for (int repeat : {1, 3}) {
+        render::Renderer fresh(v);
+        const TimedRender t = timed_render(fresh, cam, pre.tf, pre.settings, repeat);
+        EXPECT_GT(t.preint_build_seconds, 0.0) << "repeat " << repeat;
+        EXPECT_LT(t.preint_build_seconds, 60.0);
     }
     bool opaque = false;
     for (std::size_t p = 3; p < once.rgba.size(); p += 4) opaque |= once.rgba[p] > 0.5f;
