@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <planecast/bench/sweep.hpp>
+#include <planecast/core/process.hpp>
 #include <planecast/dicom/write.hpp>
 #include <planecast/phantom/phantom.hpp>
 #include <planecast/phantom/scene.hpp>
@@ -56,11 +57,15 @@ protected:
     int run(const std::string& args, std::string* err = nullptr) const {
         const fs::path bin = fs::path(PLANECAST_BINARY_DIR) / "bin" / "planecast-bench";
         const fs::path e = s_dir / "stderr.txt";
-        const std::string cmd = bin.string() + " " + args + " > " +
-                                (s_dir / "stdout.txt").string() + " 2> " + e.string();
-        const int rc = std::system(cmd.c_str());
+        // `args` is shell text the tests compose: sh -c through the one process runner
+        planecast::core::ProcessSpec spec;
+        spec.argv = {"sh", "-c", "exec \"$0\" " + args, bin.string()};
+        spec.stdout_file = s_dir / "stdout.txt";
+        spec.stderr_to_stdout = false;
+        spec.stderr_file = e;
+        const planecast::core::ProcessResult rc = planecast::core::run_process(spec);
         if (err) *err = slurp(e);
-        return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+        return rc.signal == 0 ? rc.exit_code : -1;
     }
     std::string base(const fs::path& out, int repeat = 1) const {
         return "--scene " + (s_dir / "scene.json").string() + " --out " + out.string() +
@@ -248,7 +253,7 @@ TEST_F(BenchApp, BadInputGivesOneLineAndNonZeroExit) {
 }
 
 TEST_F(BenchApp, PlotsAreWrittenWhenGnuplotIsInstalled) {
-    if (std::system("command -v gnuplot > /dev/null 2>&1") != 0)
+    if (!planecast::core::find_executable("gnuplot"))
         GTEST_SKIP() << "gnuplot is not installed (Debian gnuplot-nox)";
     const fs::path out = s_dir / "o-plots";
     ASSERT_EQ(run(base(out) + " --heatmap-step 2"), 0);

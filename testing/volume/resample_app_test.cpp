@@ -12,6 +12,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <planecast/core/process.hpp>
 #include <planecast/testing/test_dir.hpp>
 #include <planecast/volume/volume_io.hpp>
 
@@ -42,12 +43,16 @@ protected:
     void TearDown() override { fs::remove_all(m_dir); }
 
     AppRun run(const std::string& args, const std::string& prefix = "") {
-        const std::string cmd = prefix + std::string(PLANECAST_BINARY_DIR) +
-                                "/bin/planecast-resample " + args + " 2>" +
-                                (m_dir / "stderr.txt").string() + " >/dev/null";
-        const int status = std::system(cmd.c_str());
+        // `prefix` and `args` are shell text the tests compose: sh -c through the one process
+        // runner, stdout discarded
+        planecast::core::ProcessSpec spec;
+        spec.argv = {"sh", "-c", prefix + "\"$0\" " + args,
+                     std::string(PLANECAST_BINARY_DIR) + "/bin/planecast-resample"};
+        spec.stderr_to_stdout = false;
+        spec.stderr_file = m_dir / "stderr.txt";
+        const planecast::core::ProcessResult status = planecast::core::run_process(spec);
         AppRun r;
-        r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+        r.code = status.signal == 0 ? status.exit_code : -1;
         std::ifstream f(m_dir / "stderr.txt");
         std::stringstream ss;
         ss << f.rdbuf();

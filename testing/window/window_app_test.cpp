@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <planecast/core/process.hpp>
 #include <planecast/core/volume.hpp>
 #include <planecast/imageio/image.hpp>
 #include <planecast/volume/volume_io.hpp>
@@ -54,16 +55,20 @@ protected:
 
     static Result run(const std::string& args) {
         const fs::path err = s_dir / "stderr.txt", out = s_dir / "stdout.txt";
-        std::string cmd = q(kApp);
-        cmd.append(" ").append(args).append(" > ").append(q(out)).append(" 2> ").append(q(err));
-        const int rc = std::system(cmd.c_str());
+        // `args` is shell text the tests compose: sh -c through the one process runner
+        planecast::core::ProcessSpec spec;
+        spec.argv = {"sh", "-c", std::string("exec \"$0\" ").append(args), kApp.string()};
+        spec.stdout_file = out;
+        spec.stderr_to_stdout = false;
+        spec.stderr_file = err;
+        const planecast::core::ProcessResult rc = planecast::core::run_process(spec);
         const auto slurp = [](const fs::path& p) {
             std::ifstream f(p);
             std::stringstream s;
             s << f.rdbuf();
             return s.str();
         };
-        return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(err), slurp(out)};
+        return {rc.signal == 0 ? rc.exit_code : -1, slurp(err), slurp(out)};
     }
     static std::string vol() { return q(s_dir / "v.nrrd"); }
     static std::string png(const char* name) { return q(s_dir / name); }
