@@ -239,6 +239,43 @@ void read_identity(DcmDataset& ds, DcmMetaInfo& meta, FileHeader& h) {
     h.sop_class_name = sop_class_name(h.sop_class_uid);
 }
 
+// CT dose and exposure tags (issue 30): classic CT Image module tags, else the enhanced
+// objects' CT Exposure functional group (searched into sequences); absent stays absent
+void read_dose_tags(DcmDataset& ds, SeriesMetadata& m) {
+    // FD/DS values read as Float64; IS values (Exposure, XRayTubeCurrent ...) as Sint32
+    const auto deep = [&](const DcmTagKey& tag) -> std::optional<double> {
+        Float64 v = 0.0;
+        if (ds.findAndGetFloat64(tag, v, 0, true).good() && std::isfinite(v)) return v;
+        Sint32 n = 0;
+        if (ds.findAndGetSint32(tag, n, 0, true).good()) return static_cast<double>(n);
+        return std::nullopt;
+    };
+    m.ctdivol_mgy = deep(DCM_CTDIvol);
+    DcmItem* phantom = nullptr;
+    if (ds.findAndGetSequenceItem(DCM_CTDIPhantomTypeCodeSequence, phantom, 0, true).good() &&
+        phantom) {
+        m.ctdi_phantom_code = get_string(*phantom, DCM_CodeValue);
+        m.ctdi_phantom = get_string(*phantom, DCM_CodeMeaning);
+    }
+    m.exposure_mas = deep(DCM_Exposure);
+    if (!m.exposure_mas)
+        if (auto uas = deep(DCM_ExposureInuAs)) m.exposure_mas = *uas / 1000.0;
+    if (!m.exposure_mas) m.exposure_mas = deep(DCM_ExposureInmAs);
+    m.tube_current_ma = deep(DCM_XRayTubeCurrent);
+    if (!m.tube_current_ma) m.tube_current_ma = deep(DCM_XRayTubeCurrentInmA);
+    m.exposure_time_ms = deep(DCM_ExposureTime);
+    if (!m.exposure_time_ms) m.exposure_time_ms = deep(DCM_ExposureTimeInms);
+    OFString mod;
+    if (ds.findAndGetOFStringArray(DCM_ExposureModulationType, mod, true).good())
+        m.exposure_modulation = mod.c_str();
+    while (!m.exposure_modulation.empty() && m.exposure_modulation.back() == ' ')
+        m.exposure_modulation.pop_back();
+    m.contrast_agent = get_string(ds, DCM_ContrastBolusAgent);
+    m.irradiation_event_uid = get_string(ds, DCM_IrradiationEventUID);
+    m.reconstruction_diameter_mm = deep(DCM_ReconstructionDiameter);
+    m.table_height_mm = deep(DCM_TableHeight);
+}
+
 // Metadata (de-identified by construction: only these tags are read)
 // Every text value to UTF-8 per SpecificCharacterSet before it reaches any output
 void read_metadata(DcmDataset& ds, FileHeader& h) {
@@ -260,6 +297,7 @@ void read_metadata(DcmDataset& ds, FileHeader& h) {
     m.window_centers = get_doubles(ds, DCM_WindowCenter);
     m.window_widths = get_doubles(ds, DCM_WindowWidth);
     m.transfer_syntaxes = {h.transfer_syntax_uid};
+    read_dose_tags(ds, m);
 }
 
 [[noreturn]] void fail(const FileHeader& h, Errc code, const std::string& msg) {

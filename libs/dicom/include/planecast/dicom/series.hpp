@@ -83,6 +83,19 @@ struct SeriesMetadata {
     /// PixelPaddingRangeLimit: with it, every stored value between it and PixelPaddingValue
     /// (inclusive) is padding (PS3.3 C.7.5.1.1.2).
     std::optional<double> pixel_padding_range_limit;
+    /// CT dose and exposure attributes of the series' first file (issue 30, docs/report.md
+    /// "Dose"): nullopt / empty when the file does not carry them, never estimated.
+    std::optional<double> ctdivol_mgy;       ///< CTDIvol (0018,9345), mGy
+    std::string ctdi_phantom_code;           ///< CTDIPhantomTypeCodeSequence (0018,9346) value
+    std::string ctdi_phantom;                ///< its code meaning
+    std::optional<double> exposure_mas;      ///< Exposure (0018,1152) or ExposureInuAs / 1000
+    std::optional<double> tube_current_ma;   ///< XRayTubeCurrent (0018,1151), mA
+    std::optional<double> exposure_time_ms;  ///< ExposureTime (0018,1150), ms
+    std::string exposure_modulation;         ///< ExposureModulationType (0018,9323)
+    std::string contrast_agent;              ///< ContrastBolusAgent (0018,0010)
+    std::string irradiation_event_uid;       ///< IrradiationEventUID (0008,3010)
+    std::optional<double> reconstruction_diameter_mm;  ///< ReconstructionDiameter (0018,1100)
+    std::optional<double> table_height_mm;             ///< TableHeight (0018,1130)
 };
 
 /// One 2-D image of a series: a frame of a file, or a tile of a Siemens mosaic.
