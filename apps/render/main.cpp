@@ -7,6 +7,7 @@
 #include <planecast/core/output_paths.hpp>
 #include <planecast/imageio/image.hpp>
 #include <planecast/imageio/render_image.hpp>
+#include <planecast/qc/body_mask.hpp>
 #include <planecast/render/render.hpp>
 #include <planecast/scene/overrides.hpp>
 #include <planecast/scene/render_stats.hpp>
@@ -56,7 +57,12 @@ int main(int argc, char** argv) {
         so.threads = s.threads;
         planecast::volume::VolumeSource src = planecast::volume::load_volume_source(sc.volume, so);
         sc.notes.insert(sc.notes.end(), src.provenance.notes.begin(), src.provenance.notes.end());
-        const planecast::core::Volume& vol = src.volume;
+        // "mask": "body": a masked copy (table, headrest → air); the loaded volume stays as is
+        const planecast::core::Volume masked =
+            sc.mask == "body"
+                ? planecast::qc::masked_copy(src.volume, planecast::qc::body_mask(src.volume))
+                : planecast::core::Volume{};
+        const planecast::core::Volume& vol = sc.mask == "body" ? masked : src.volume;
         render::Renderer renderer(vol);
         const render::Camera cam = planecast::scene::resolve_camera(sc.camera, vol.geometry());
         // One warm-up when repeating, then the median of the timed renders

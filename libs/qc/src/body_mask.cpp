@@ -111,9 +111,14 @@ BodyMask body_mask(const core::Volume& v, const BodyMaskOptions& o) {
     m.inside.assign(v.size(), 0);
     for (std::int64_t k = 0; k < e[2]; ++k) {
         Plane p(body.begin() + k * plane, body.begin() + (k + 1) * plane);
-        // Grown back by the opening radius, but only into voxels above the threshold
-        p = box_filter(p, nx, ny, rx, ry, false);
-        for (std::int64_t r = 0; r < plane; ++r) p[r] = p[r] && above[k * plane + r];
+        // Grown back geodesically (one pixel per step, only into voxels above the threshold)
+        // for o.regrow_mm: thin parts of the body (skull, skin folds) come back, a table
+        // further than that along thin contacts does not
+        const auto steps = static_cast<int>(std::lround(o.regrow_mm / g.spacing.x));
+        for (int t = 0; t < steps; ++t) {
+            p = box_filter(p, nx, ny, 1, 1, false);
+            for (std::int64_t r = 0; r < plane; ++r) p[r] = p[r] && above[k * plane + r];
+        }
         fill_holes(p, nx, ny);
         std::copy(p.begin(), p.end(), m.inside.begin() + k * plane);
     }

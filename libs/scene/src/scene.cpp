@@ -275,7 +275,8 @@ Scene parse_scene(std::string_view text, std::string_view source,
     const json j = parse_json(text, source);
     const Node n(j, "", std::string(source));
     n.allow({"volume", "camera", "image", "transfer_function", "classification", "sampler",
-             "plane_interp", "plane_family", "plane_stride", "step", "mode", "effects", "threads"});
+             "plane_interp", "plane_family", "plane_stride", "step", "mode", "effects", "threads",
+             "mask"});
     Scene sc;
     // Volume: a gridded volume file, relative to the scene's directory
     if (!n.has("volume")) n.fail("missing key \"volume\"");
@@ -284,6 +285,12 @@ Scene parse_scene(std::string_view text, std::string_view source,
     sc.volume =
         std::filesystem::path(vol).is_absolute() ? std::filesystem::path(vol) : base_dir / vol;
     sc.tf = read_transfer_function(n, source);
+    if (n.has("mask")) {
+        sc.mask = n.string("mask", "");
+        if (sc.mask == "none") sc.mask.clear();
+        if (!sc.mask.empty() && sc.mask != "body")
+            n.fail("\"mask\" must be \"body\" or \"none\", got \"" + sc.mask + "\"");
+    }
     if (n.has("camera")) sc.camera = parse_camera(n.child("camera"));
     render::RenderSettings& s = sc.settings;
     if (n.has("image")) read_image(n, s, source);

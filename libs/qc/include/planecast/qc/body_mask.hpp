@@ -13,9 +13,10 @@ namespace planecast::qc {
 struct BodyMaskOptions {
     double air_threshold_hu = -500.0;  ///< above: not air (foam pads and blankets lie below)
     /// In-plane opening radius (mm): thinner structures (table top, headrest shell, straps)
-    /// are cut from the body before the largest component is taken, then the body is grown
-    /// back by the same radius inside the thresholded voxels.
-    double opening_mm = 4.0;
+    /// are cut from the body before the largest component is taken.
+    double opening_mm = 1.5;
+    /// The body is then grown back geodesically this far (mm) inside the thresholded voxels.
+    double regrow_mm = 6.0;
 };
 
 /// One byte per voxel (1 = body), in the volume's own index order; axial slices are the k

@@ -35,6 +35,9 @@ struct Scene {
     window::TransferFunction tf;
     render::RenderSettings settings;
     std::vector<std::string> notes;  ///< e.g. an effect the loader dropped as a no-op
+    /// "body": render a masked copy of the volume (qc::body_mask: table and headrest set to air,
+    /// the input never written; applied by the app, docs/scene.md); empty: the volume as is.
+    std::string mask;
 };
 
 /// Parses scene JSON. `source` names the file in messages; relative volume paths resolve
