@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
     report::ReportOptions o;
     std::string dicom_dir, out, dicom_out, region = "auto", steps = "1,0.5,0.25";
     int series = -1;
-    bool no_bench = false;
+    bool no_bench = false, no_mask = false;
     cli.add_option("DICOM_DIR", dicom_dir, "folder of DICOM files (searched recursively)")
         ->required();
     cli.add_option("--out", out, "output folder (written atomically)")->required();
@@ -53,6 +53,9 @@ int main(int argc, char** argv) {
     cli.add_option("--bench-repeat", o.bench_repeat, "timed renders per bench point")
         ->capture_default_str();
     cli.add_flag("--no-bench", no_bench, "leave out the accuracy/time sweep");
+    cli.add_flag("--no-mask", no_mask,
+                 "render the volume as is (default: without the table and headrest, the body "
+                 "mask of docs/report.md)");
     cli.add_option("--chromium", o.chromium, "Chromium executable for the PDF")
         ->capture_default_str();
     cli.add_option("--threads", o.threads, "threads (0 = all cores)")->capture_default_str();
@@ -67,6 +70,7 @@ int main(int argc, char** argv) {
         if (!dicom_out.empty()) o.dicom_out = dicom_out;
         if (cli.count("--series") > 0) o.series = series;
         o.bench = !no_bench;
+        o.body_mask = !no_mask;
         o.bench_steps = report::parse_bench_steps(steps);
         planecast::net::Peer peer;  // --send: checked before the (long) report is made
         if (!send.empty()) peer = planecast::net::parse_peer(send);

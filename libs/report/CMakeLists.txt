@@ -3,10 +3,10 @@
 planecast_add_module(report
   SOURCES src/html.cpp src/region.cpp src/page.cpp src/report.cpp src/output_folder.cpp
           src/sidecar.cpp
-          src/options.cpp
+          src/options.cpp src/qc_section.cpp
   DEPS planecast::core
   PRIVATE_DEPS planecast::dicom planecast::volume planecast::window planecast::imageio
-               planecast::render planecast::scene planecast::metrics planecast::bench
+               planecast::render planecast::scene planecast::metrics planecast::bench planecast::qc
                nlohmann_json::nlohmann_json
   TEST_SOURCES test/html_test.cpp test/region_test.cpp
                test/options_test.cpp)

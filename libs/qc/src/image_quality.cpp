@@ -173,18 +173,22 @@ ImageQuality measure_quality(const core::Volume& v, const BodyMask& m, const Qua
     };
     if (air) check(*air, -1010.0, -970.0);
     if (tis) check(*tis, o.head ? 20.0 : -130.0, o.head ? 45.0 : -70.0);
-    // NPS: the tissue region's position on up to 7 planes where it stays homogeneous
-    if (tis) {
-        const int npx = tis->size >= 32 ? 32 : 16;
+    // NPS: the tissue region's position (else the air region's, said so) on up to 7 planes
+    // where it stays homogeneous and on the same side of the body outline
+    const std::optional<Roi>& src = tis ? tis : air;
+    if (src) {
+        const bool in_body = src->name != "air";
+        const double wlo = in_body ? lo : -1100.0, whi = in_body ? hi : -900.0;
+        const int npx = src->size >= 32 ? 32 : 16;
         std::vector<std::vector<double>> patches;
         for (std::int64_t k = std::max<std::int64_t>(0, kbest - 3);
              k <= std::min(e[2] - 1, kbest + 3); ++k) {
             const Plane pk{v, m, k, e[0], e[1]};
-            const SquareStats st = square(pk, tis->i0, tis->j0, npx, lo, hi, vmin);
-            if (st.body != st.n || st.in_window < 0.95) continue;
+            const SquareStats st = square(pk, src->i0, src->j0, npx, wlo, whi, vmin);
+            if (st.body != (in_body ? st.n : 0) || st.in_window < 0.95) continue;
             std::vector<double> patch;
-            for (std::int64_t j = tis->j0; j < tis->j0 + npx; ++j)
-                for (std::int64_t i = tis->i0; i < tis->i0 + npx; ++i)
+            for (std::int64_t j = src->j0; j < src->j0 + npx; ++j)
+                for (std::int64_t i = src->i0; i < src->i0 + npx; ++i)
                     patch.push_back(v.at(i, j, k));
             patches.push_back(std::move(patch));
         }
@@ -197,7 +201,7 @@ ImageQuality measure_quality(const core::Volume& v, const BodyMask& m, const Qua
             }
             if (den > 0) q.nps_mean_per_mm = num / den;
             std::ostringstream d;
-            d << tissue << " region, " << patches.size() << " planes of " << npx << " x " << npx;
+            d << src->name << " region, " << patches.size() << " planes of " << npx << " x " << npx;
             q.nps_region = d.str();
         }
     }

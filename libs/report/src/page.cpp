@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "qc_section.hpp"
 #include "report_internal.hpp"
 
 #include <planecast/core/group.hpp>
@@ -423,6 +424,7 @@ std::string build_html(const ReportData& d) {
     study_summary(h, d);
     series_table(h, d);
     geometry_section(h, d);
+    qc_section(h, d);
     montage_section(h, d);
     render_section(h, d);
     bench_section(h, d);

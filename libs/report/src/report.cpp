@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "output_folder.hpp"
+#include "qc_section.hpp"
 #include "report_internal.hpp"
 #include <unistd.h>
 
@@ -311,8 +312,8 @@ void volume_renders(const ReportOptions& o, const core::Volume& vol, const std::
     render::Renderer renderer(vol);
     std::vector<render::RenderResult> results;
     for (const char* sampler : {"trilinear", "plane"}) {
-        const std::string text =
-            scene::scene_json("volume.nrrd", tf, sampler, o.render_size, 0.5, true);
+        std::string text = scene::scene_json("volume.nrrd", tf, sampler, o.render_size, 0.5, true);
+        if (d.qc && d.qc->masked) text.insert(2, "  \"mask\": \"body\",\n");  // as rendered
         const std::string file = std::string("render-") + sampler + ".json";
         write_text(out / "scenes" / file, text);
         d.scenes.emplace_back("scenes/" + file, text);
@@ -373,6 +374,9 @@ void run_pipeline(const ReportOptions& o, dicom::ImportedSeries imported, const 
                   const fs::path& scratch, ReportData& d, Stopwatch& clock) {
     const core::Volume vol = grid(o, std::move(imported), d);
     d.timings.emplace_back("resample", clock.lap());
+    // Quality control on the gridded volume; the renders use its masked copy (issue 30)
+    const std::optional<core::Volume> masked = detail::qc_gridded(o, vol, out, d);
+    d.timings.emplace_back("quality control", clock.lap());
 
     // The region's HU presets, or (not HU) windows and a TF from the series' own intensities
     const bool hu = d.unit == "HU";
@@ -398,7 +402,7 @@ void run_pipeline(const ReportOptions& o, dicom::ImportedSeries imported, const 
     const std::string tf = !hu                               ? own.tf_json
                            : d.region.region == Region::Head ? "CT-Bone"
                                                              : "CT-Cardiac";
-    volume_renders(o, vol, tf, hu ? tf : own.tf_label, out, d);
+    volume_renders(o, masked ? *masked : vol, tf, hu ? tf : own.tf_label, out, d);
     d.timings.emplace_back("volume renders", clock.lap());
 
     if (!o.bench) return;
@@ -592,6 +596,7 @@ void run_stages(const ReportOptions& o, const dicom::SeriesInfo& info, const fs:
         d.import_warnings = imported.warnings;
         d.input_geometry = imported.volume.geometry();
         d.timings.emplace_back("import", clock.lap());
+        detail::qc_acquired(o, info, imported.volume, d);  // dose, calcium (issue 30)
         run_pipeline(o, std::move(imported), out, scratch, d, clock);
     } catch (const Error& e) {
         // A usage error writes nothing (the flags were checked above; this is a backstop)

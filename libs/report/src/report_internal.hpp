@@ -2,6 +2,7 @@
 // collects for the HTML page, and the page builder.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -37,6 +38,8 @@ struct WindowRow {
 };
 
 /// Everything the page shows; filled stage by stage, so a failed stage leaves the rest empty.
+struct QcData;  // qc_section.hpp (issue 30)
+
 struct ReportData {
     bool show_phi = false;
     std::string key = "PC-unknown";
@@ -64,7 +67,8 @@ struct ReportData {
     std::vector<std::pair<std::string, std::string>> scenes;  ///< file, exact JSON text
     std::vector<std::pair<std::string, std::string>> versions;
     std::vector<std::pair<std::string, double>> timings;
-    std::string failure;  ///< non-empty: what stopped the pipeline
+    std::string failure;         ///< non-empty: what stopped the pipeline
+    std::shared_ptr<QcData> qc;  ///< CT only: dose, image quality, mask, calcium (issue 30)
 };
 
 /// The self-contained page (inline CSS, images as data URIs, one inline load-check script).

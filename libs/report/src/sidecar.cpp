@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 
+#include "qc_section.hpp"
 #include "report_internal.hpp"
 #include <nlohmann/json.hpp>
 
@@ -103,6 +104,7 @@ std::string build_json(const ReportData& d) {
     ordered_json timings = ordered_json::object();
     for (const auto& [stage, s] : d.timings) timings[stage] = number(s);
     j["timings"] = timings;
+    j["qc"] = qc_json(d);  // issue 30
     return j.dump(2) + "\n";
 }
 

@@ -55,6 +55,9 @@ struct ReportOptions {
     int bench_repeat = 3;
     std::string chromium = "chromium";  ///< executable used for the PDF
     int threads = 0;                    ///< 0 = core::default_thread_count()
+    /// Renders use a masked copy of the volume without the table and headrest (qc::body_mask,
+    /// docs/report.md "Body mask"); false renders the volume as is.
+    bool body_mask = true;
 };
 
 /// What was written (names relative to the output folders) and what the report says.
