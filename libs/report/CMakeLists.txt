@@ -3,7 +3,7 @@
 planecast_add_module(report
   SOURCES src/html.cpp src/region.cpp src/page.cpp src/report.cpp src/output_folder.cpp
           src/sidecar.cpp
-          src/options.cpp src/qc_section.cpp
+          src/options.cpp src/qc_section.cpp src/quality.cpp
   DEPS planecast::core
   PRIVATE_DEPS planecast::dicom planecast::volume planecast::window planecast::imageio
                planecast::render planecast::scene planecast::metrics planecast::bench planecast::qc

@@ -24,6 +24,7 @@ from ._steps import (  # noqa: F401
     bench,
     import_series,
     render,
+    quality,
     report,
     resample,
     scan,
@@ -34,5 +35,5 @@ from ._interop import from_nibabel, to_nibabel  # noqa: F401
 
 __all__ = [
     "Error", "Volume", "Series", "scan", "import_series", "read", "resample", "window",
-    "render", "write_image", "bench", "report", "window_presets", "to_nibabel", "from_nibabel",
+    "render", "write_image", "bench", "report", "quality", "window_presets", "to_nibabel", "from_nibabel",
 ]

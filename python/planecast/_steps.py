@@ -242,3 +242,16 @@ def report(folder, out, region="auto", pdf=False, dicom_out=None, show_phi=False
                        os.fspath(dicom_out) if dicom_out else "", bool(show_phi), series,
                        int(size), int(planes), bool(bench), int(bench_size),
                        [float(s) for s in bench_steps], int(bench_repeat), chromium, int(threads))
+
+
+def quality(folder, series=None, thumbnails=None, threads=0):
+    """The report's CT quality-control metrics of one series, as a dict from one call (issue
+    30, docs/report.md "Quality control"): ``key`` (pseudonymous), ``region``, ``series`` (scan
+    index), ``dose`` (each value with ``unit``, ``source`` header/RDSR/derived, or absent with a
+    ``note``), ``quality`` (regions' mean/SD HU, HU checks, NPS peak and mean frequency,
+    truncation, metal, table), ``body_mask`` and ``calcium`` (whether scored and why, scores).
+    ``series`` defaults to the CT stack with the most slices; ``thumbnails``, a folder, receives
+    images/qc-regions.png. Raises planecast.Error (Unsupported for a series that is not CT)."""
+    text = _pc._quality(os.fspath(folder), series, os.fspath(thumbnails) if thumbnails else "",
+                        int(threads))
+    return json.loads(text)

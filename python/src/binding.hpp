@@ -38,5 +38,6 @@ struct PyVolume {
 
 void bind_volume(py::module_& m);
 void bind_steps(py::module_& m);
+void bind_quality(py::module_& m);  ///< quality.cpp (issue 30)
 
 }  // namespace planecast::python

@@ -248,6 +248,13 @@ TEST_F(PhiCanary, NoCanaryInAnyOutputOfAnyApp) {
     const std::string scene = out("render/scene.json");
     run("render-png", {exe("render"), "--scene", scene, "--out", out("render/r.png"), "--json"});
     run("render-exr", {exe("render"), "--scene", scene, "--out", out("render/r.exr")});
+    // The body-masked render (issue 30): the scene key "mask": "body"
+    std::string masked_scene = planecast::testing::scene_json("../resample/iso.nrrd", 48, 48, {},
+                                                              planecast::testing::kAnteriorCamera);
+    masked_scene.insert(masked_scene.find('{') + 1, "\"mask\": \"body\", ");
+    std::ofstream(kRoot / "out" / "render" / "masked.json") << masked_scene;
+    run("render-masked", {exe("render"), "--scene", out("render/masked.json"), "--out",
+                          out("render/masked.png"), "--json"});
     run("bench",
         {exe("bench"), "--scene", scene, "--out", out("bench"), "--steps", "4,2", "--threads", "1",
          "--repeat", "1", "--reference-divisor", "4", "--truth", "head"});
@@ -292,6 +299,13 @@ TEST_F(PhiCanary, NoCanaryInAnyOutputOfAnyApp) {
         files.files, files.bytes, decoders.c_str(), logs.bytes, files.hits + logs.hits);
     EXPECT_EQ(files.hits + logs.hits, 0);
     EXPECT_GT(files.files, 40);
+    // The quality-control outputs (issue 30) were among the files searched: the regions'
+    // thumbnail, the masked render and report.json's "qc" object (dose, quality, calcium)
+    EXPECT_TRUE(fs::exists(kRoot / "out" / "report" / "images" / "qc-regions.png"));
+    EXPECT_TRUE(fs::exists(kRoot / "out" / "render" / "masked.png"));
+    const std::string sidecar = slurp(kRoot / "out" / "report" / "report.json");
+    EXPECT_NE(sidecar.find("\"ctdivol\""), std::string::npos);
+    EXPECT_NE(sidecar.find("\"calcium\""), std::string::npos);
     if (pdf) {
         EXPECT_TRUE(files.decoders.count("pdftotext"));
         EXPECT_TRUE(files.decoders.count("dcm2pdf+pdftotext"));

@@ -119,7 +119,7 @@ std::optional<core::Volume> qc_gridded(const ReportOptions& o, const core::Volum
     qo.head = d.region.region == Region::Head;
     q.quality = qc::measure_quality(vol, m, qo);
     const auto& t = *q.quality;
-    if (t.thumb_width > 0) {
+    if (t.thumb_width > 0 && !out.empty()) {
         imageio::Image im =
             imageio::Image::make(t.thumb_width, t.thumb_height, 3, imageio::PixelType::U8);
         im.u8 = t.thumb_rgb;

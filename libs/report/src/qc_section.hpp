@@ -34,7 +34,8 @@ struct QcData {
 void qc_acquired(const ReportOptions& o, const dicom::SeriesInfo& info,
                  const core::Volume& acquired, ReportData& d);
 
-/// After gridding (CT only): body mask, image quality and its thumbnail (images/qc-regions.png).
+/// After gridding (CT only): body mask, image quality and its thumbnail (OUT/images/
+/// qc-regions.png; not written when `out` is empty).
 /// Returns the masked copy the renders use (the input is never written), or nullopt.
 std::optional<core::Volume> qc_gridded(const ReportOptions& o, const core::Volume& vol,
                                        const std::filesystem::path& out, ReportData& d);

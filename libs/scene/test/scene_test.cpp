@@ -136,6 +136,17 @@ TEST(Scene, BadValuesAreRefused) {
     EXPECT_EQ(code_of(head + R"("camera": {"eye": [0,0,0]}})"), Errc::BadInput);
 }
 
+// "mask": "body" asks the app for the body-masked copy (issue 30); "none" or absent: as is
+TEST(Scene, MaskKey) {
+    const std::string head = R"({"volume": "v.nrrd", "transfer_function": "CT-Bone", )";
+    EXPECT_EQ(parse_scene(head + R"("mask": "body"})", "s.json", "/d").mask, "body");
+    EXPECT_EQ(parse_scene(head + R"("mask": "none"})", "s.json", "/d").mask, "");
+    EXPECT_EQ(parse_scene(kFull, "s.json", "/d").mask, "");
+    std::string msg;
+    EXPECT_EQ(code_of(head + R"("mask": "skin"})", &msg), Errc::BadInput);
+    EXPECT_NE(msg.find("mask"), std::string::npos);
+}
+
 TEST(Scene, LookAtCameraResolves) {
     const Scene s = parse_scene(
         R"({"volume": "v", "transfer_function": "CT-MIP", "mode": "mip", "step": "crossings",
