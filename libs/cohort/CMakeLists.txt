@@ -2,5 +2,6 @@
 # process pool or a Slurm job array (sbatch, squeue), resume by content key, the cohort summary.
 planecast_add_module(cohort
   SOURCES src/plan.cpp src/task.cpp src/run.cpp src/summary.cpp src/util.cpp
+          src/qc_columns.cpp
   DEPS planecast::core
   PRIVATE_DEPS planecast::dicom planecast::report nlohmann_json::nlohmann_json)

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "cohort_internal.hpp"
+#include "qc_columns.hpp"
 #include <nlohmann/json.hpp>
 
 #include <planecast/cohort/cohort.hpp>
@@ -30,6 +31,7 @@ struct Row {
     std::optional<double> seconds, tilt_deg, rmse, psnr, ssim;
     int gaps = 0;
     bool irregular = false;
+    detail::QcColumns qc;  ///< issue 30: dose, noise, flags, calcium
 };
 
 std::optional<double> opt_number(const json& j, const char* key) {
@@ -80,6 +82,7 @@ Row make_row(const fs::path& out, const Task& t) {
             r.rmse = opt_number(j["render_error"], "rmse");
             r.psnr = opt_number(j["render_error"], "psnr_db");
             r.ssim = opt_number(j["render_error"], "ssim");
+            r.qc = detail::read_qc_columns(j);
             for (const auto& [kind, n] : j["warning_counts"].items()) {
                 r.warning_kinds[kind] = n.get<int>();
                 r.warnings += n.get<int>();
@@ -196,7 +199,8 @@ std::string csv_text(const std::vector<Row>& rows) {
     std::ostringstream csv;
     csv << "key,status,exit_code,error,series_found,region,modality,orientation,slices,tilt_deg,"
            "gaps,irregular,warnings,warning_kinds,rmse_plane_vs_trilinear,psnr_db,ssim,seconds,"
-           "files,folders,report\n";
+           "files,folders,report"
+        << detail::qc_csv_header() << '\n';
     for (const auto& r : rows) {
         csv << r.key << ',' << r.status << ',' << r.exit_code << ',' << detail::csv_field(r.error)
             << ',' << r.series_found << ',' << r.region << ',' << r.modality << ',' << r.orientation
@@ -204,7 +208,7 @@ std::string csv_text(const std::vector<Row>& rows) {
             << (r.irregular ? "yes" : "no") << ',' << r.warnings << ','
             << detail::csv_field(kind_list(r, false)) << ',' << fmt(r.rmse, 6) << ','
             << fmt(r.psnr, 5) << ',' << fmt(r.ssim, 5) << ',' << fmt(r.seconds, 4) << ',' << r.files
-            << ',' << r.folders << ',' << r.link << '\n';
+            << ',' << r.folders << ',' << r.link << detail::qc_csv_fields(r.qc) << '\n';
     }
     return csv.str();
 }
@@ -243,6 +247,7 @@ ordered_json summary_json(const std::vector<Row>& rows, const SummaryResult& res
                              {"files", r.files},
                              {"folders", r.folders},
                              {"report", r.link}});
+        j["rows"].back()["qc"] = detail::qc_row_json(r.qc);
     }
     return j;
 }
@@ -321,7 +326,10 @@ std::string html_page(const std::vector<Row>& rows, const SummaryResult& res, st
          "<th>warnings</th><th>RMSE plane/tri</th><th>PSNR dB</th><th>SSIM</th><th>s</th>"
          "<th>files / folders</th><th>error</th></tr>";
     for (const auto& r : rows) h << html_row(r);
-    h << "</table><p class=\"notice\">Research use only — not for diagnosis.</p></body></html>\n";
+    std::vector<std::pair<std::string, detail::QcColumns>> qc;
+    for (const auto& r : rows) qc.emplace_back(r.key, r.qc);
+    h << "</table>" << detail::qc_html(qc);
+    h << "<p class=\"notice\">Research use only — not for diagnosis.</p></body></html>\n";
     return h.str();
 }
 
