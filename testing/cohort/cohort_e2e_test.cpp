@@ -113,6 +113,10 @@ TEST(CohortLocal, PlanRunResumeTouchSummaryAndNoPhi) {
     EXPECT_EQ(rows[key["s01"]]["slices"], 10);
     EXPECT_EQ(rows[key["s01"]]["region"], "head");
     EXPECT_TRUE(rows[key["s01"]]["rmse_plane_vs_trilinear"].is_number());
+    // The QC columns (issue 30): the phantom head is CT, so its dose/quality/calcium are there
+    ASSERT_TRUE(rows[key["s01"]]["qc"].is_object());
+    EXPECT_EQ(rows[key["s01"]]["qc"]["calcium"], "not scored");
+    EXPECT_EQ(rows[key["corrupt"]]["qc"]["calcium"], "");
     const std::string csv = slurp(out / "cohort.csv");
     EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 15);
     const std::string html = slurp(out / "cohort.html");

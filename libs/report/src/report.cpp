@@ -617,6 +617,7 @@ void write_pages(const ReportOptions& o, const ReportData& d, bool want_pdf, con
     for (const auto& f : d.montages) res.outputs.push_back(f.file);
     for (const auto& f : d.renders) res.outputs.push_back(f.file);
     if (d.bench_plot) res.outputs.push_back(d.bench_plot->file);
+    if (d.qc && !d.qc->thumb_file.empty()) res.outputs.push_back(d.qc->thumb_file);
     for (const auto& s : d.scenes) res.outputs.push_back(s.first);
 }
 
