@@ -597,6 +597,7 @@ void run_stages(const ReportOptions& o, const dicom::SeriesInfo& info, const fs:
         d.input_geometry = imported.volume.geometry();
         d.timings.emplace_back("import", clock.lap());
         detail::qc_acquired(o, info, imported.volume, d);  // dose, calcium (issue 30)
+        d.timings.emplace_back("quality control (acquired slices)", clock.lap());
         run_pipeline(o, std::move(imported), out, scratch, d, clock);
     } catch (const Error& e) {
         // A usage error writes nothing (the flags were checked above; this is a backstop)
