@@ -96,15 +96,22 @@ void qc_acquired(const ReportOptions& o, const dicom::SeriesInfo& info,
         }
     }
     q.dose = dicom::summarize_dose(info, srs);
+    const auto& meta = info.meta;
+    qc::CalciumInputs in{meta.modality,
+                         meta.body_part.empty() ? d.source.body_part : meta.body_part,
+                         meta.description.empty() ? d.source.series_description : meta.description,
+                         meta.contrast_agent,
+                         meta.slice_thickness_mm,
+                         std::nullopt};
+    q.calcium_decision = qc::decide_calcium(in);
+    if (!q.calcium_decision.score) return;  // the headers decided: no mask needed
+    // A cardiac scan without a contrast agent in its header: the blood pool decides
     const qc::BodyMask m = qc::body_mask(acquired);
     qc::CalciumOptions co;
     co.heart_box = heart_box(acquired, m);
     q.blood_pool_hu = blood_pool(acquired, *co.heart_box);
-    const auto& meta = info.meta;
-    q.calcium_decision = qc::decide_calcium(
-        {meta.modality, meta.body_part.empty() ? d.source.body_part : meta.body_part,
-         meta.description.empty() ? d.source.series_description : meta.description,
-         meta.contrast_agent, meta.slice_thickness_mm, q.blood_pool_hu});
+    in.blood_pool_hu = q.blood_pool_hu;
+    q.calcium_decision = qc::decide_calcium(in);
     if (q.calcium_decision.score) q.calcium = qc::score_calcium(acquired, co);
 }
 

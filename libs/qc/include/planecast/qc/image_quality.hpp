@@ -52,7 +52,7 @@ struct QualityOptions {
     bool head = true;          ///< head: brain region; otherwise fat (chest / body)
     double metal_hu = 3000.0;  ///< above dense cortical bone
     double metal_min_mm3 = 50.0;
-    double roi_mm = 15.0;  ///< region side
+    double roi_mm = 16.0;  ///< region side (≥ 32 pixels at 0.5 mm: a 32 x 32 NPS patch)
 };
 
 /// Measures a gridded CT volume (HU, axial k planes) with its body mask.
