@@ -374,6 +374,24 @@ TEST(ReportEndToEnd, EveryCtSeriesOfTheSharedSetGetsAReport) {
             << name << ":\n"
             << slurp(dir / "log.txt");
         EXPECT_TRUE(fs::exists(dir / "out" / "images" / "render-plane.png")) << name;
+        // Issue 30: the QC section's kVp is the reported series' header value, every dose value
+        // states a unit and a source or why it is absent, and the regions' thumbnail is written
+        const auto j = nlohmann::json::parse(slurp(dir / "out" / "report.json"));
+        planecast::dicom::ScanReport sr;
+        const auto all = planecast::dicom::scan(e.path(), sr);
+        const auto& chosen = all.at(j["series"]["index"].get<std::size_t>());
+        ASSERT_TRUE(j["qc"].is_object()) << name;
+        if (chosen.meta.kvp) {
+            EXPECT_EQ(j["qc"]["dose"]["kvp"]["value"].get<double>(), *chosen.meta.kvp) << name;
+        }
+        for (const char* q : {"ctdivol", "dlp", "kvp", "mas", "scan_length"}) {
+            const auto& v = j["qc"]["dose"][q];
+            EXPECT_FALSE(v["unit"].get<std::string>().empty()) << name << " " << q;
+            EXPECT_TRUE(v["value"].is_null() ? v["note"].get<std::string>().find("absent") == 0
+                                             : !v["source"].get<std::string>().empty())
+                << name << " " << q;
+        }
+        EXPECT_TRUE(fs::exists(dir / "out" / "images" / "qc-regions.png")) << name;
         check_in_chromium(dir / "out");
         ++done;
     }
