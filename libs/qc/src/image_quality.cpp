@@ -176,10 +176,11 @@ ImageQuality measure_quality(const core::Volume& v, const BodyMask& m, const Qua
     // NPS: the tissue region's position (else the air region's, said so) on up to 7 planes
     // where it stays homogeneous and on the same side of the body outline
     const std::optional<Roi>& src = tis ? tis : air;
-    if (src) {
+    // The patch must fit the region and the plane (a region is ≥ 8 voxels, a patch 16 or 32)
+    if (src && src->size >= 16 && src->i0 + 16 <= e[0] && src->j0 + 16 <= e[1]) {
         const bool in_body = src->name != "air";
         const double wlo = in_body ? lo : -1100.0, whi = in_body ? hi : -900.0;
-        const int npx = src->size >= 32 ? 32 : 16;
+        const int npx = src->size >= 32 && src->i0 + 32 <= e[0] && src->j0 + 32 <= e[1] ? 32 : 16;
         std::vector<std::vector<double>> patches;
         for (std::int64_t k = std::max<std::int64_t>(0, kbest - 3);
              k <= std::min(e[2] - 1, kbest + 3); ++k) {

@@ -87,3 +87,18 @@ TEST(ImageQuality, CorrelatedNoisePeaksLowerThanWhite) {
 }
 
 }  // namespace
+
+// A coarse, tiny volume (regions of 8 voxels): no NPS patch fits, nothing is read outside
+TEST(ImageQuality, TinyCoarseVolumeHasNoNps) {
+    core::Geometry g;
+    g.extent = {16, 12, 3};
+    g.spacing = {6.0, 7.0, 5.0};
+    g.direction = core::Mat3::from_columns({1, 0, 0}, {0, 1, 0}, {0, 0, 1});
+    core::Volume v = core::Volume::make_int16(g, -1000);
+    for (std::int64_t k = 0; k < 3; ++k)
+        for (std::int64_t j = 2; j < 10; ++j)
+            for (std::int64_t i = 3; i < 13; ++i) v.set(i, j, k, 30.0);
+    const auto q = qc::measure_quality(v, qc::body_mask(v));
+    EXPECT_FALSE(q.nps_peak_per_mm);
+    EXPECT_GT(q.thumb_width, 0);
+}
