@@ -55,10 +55,10 @@ chain() {
   step "$study: scan, import, resample, window, render, bench done ($((SECONDS - start)) s)"
 }
 
-chain head-small brain CT-Bone head 1,0.5,0.3,0.15 256
-chain heart-small cardiac CT-Cardiac heart 1,0.5,0.3,0.15 256
-chain head-paper brain CT-Bone head "" 512
-chain heart-paper cardiac CT-Cardiac heart "" 512
+chain head-small brain CT-Bone head-ct 1,0.5,0.3,0.15 256
+chain heart-small cardiac CT-Cardiac chest-cta 1,0.5,0.3,0.15 256
+chain head-paper brain CT-Bone head-ct "" 512
+chain heart-paper cardiac CT-Cardiac chest-cta "" 512
 
 # 3. Research reports (HTML, self-contained) for the small studies
 for study in head-small heart-small; do

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0 — apps/phantom/main.cpp: planecast-phantom writes the
 // synthetic DICOM CT study a scene declares. Flags and exit codes: docs/phantom.md.
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -47,9 +48,14 @@ void print_text(const planecast::phantom::Scene& scene, const fs::path& out,
 }
 
 void print_json(const planecast::phantom::Scene& scene, const fs::path& out,
-                const planecast::dicom::WriteSummary& s) {
+                const planecast::dicom::WriteSummary& s, double seconds) {
+    const auto& e = scene.geometry.extent;
+    const double voxels = double(e[0]) * double(e[1]) * double(e[2]);
     nlohmann::json j{{"scene", scene.name},
+                     {"phantom", to_string(scene.anatomy)},
                      {"out", out.string()},
+                     {"seconds", seconds},
+                     {"ns_per_voxel", seconds * 1e9 / voxels},
                      {"files", s.files.size()},
                      {"bytes", s.bytes},
                      {"transfer_syntax", to_string(scene.storage.syntax)}};
@@ -63,6 +69,14 @@ void print_json(const planecast::phantom::Scene& scene, const fs::path& out,
     for (const auto& f : s.files)
         j["file_list"].push_back(
             {{"name", f.name}, {"bytes", f.bytes}, {"series", f.series_number}});
+    for (const auto& p : planecast::phantom::plaques(scene.anatomy))
+        j["plaques"].push_back({{"vessel", p.vessel},
+                                {"calcified", p.calcified},
+                                {"centre_lps_mm", {p.centre.x, p.centre.y, p.centre.z}},
+                                {"radius_mm", p.radius_mm},
+                                {"hu", p.hu},
+                                {"volume_mm3", p.volume_mm3},
+                                {"calcium_mass_mg", p.calcium_mass_mg}});
     std::printf("%s\n", j.dump(2).c_str());
 }
 
@@ -86,10 +100,13 @@ int main(int argc, char** argv) {
         planecast::core::check_output_paths({o.scene}, {{out, "--out", true}});
         check_target(out, o.force);
         planecast::core::AtomicDirectory dir(out);
+        const auto t0 = std::chrono::steady_clock::now();
         const auto summary = planecast::dicom::write_study(scene, dir.temp_path(), o.threads);
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         dir.commit();
         if (o.json)
-            print_json(scene, out, summary);
+            print_json(scene, out, summary, seconds);
         else
             print_text(scene, out, summary);
         return 0;

@@ -115,7 +115,7 @@ void put_shared_groups(DcmDataset& ds, const phantom::Scene& scene, const Plane&
     DcmItem& anatomy = new_item(shared, DCM_FrameAnatomySequence);
     put(anatomy, DCM_FrameLaterality, "U");
     DcmItem& region = new_item(anatomy, DCM_AnatomicRegionSequence);
-    const bool head = scene.anatomy == phantom::Anatomy::Head;
+    const bool head = phantom::is_head(scene.anatomy);
     put(region, DCM_CodeValue, head ? "69536005" : "51185008");
     put(region, DCM_CodingSchemeDesignator, "SCT");
     put(region, DCM_CodeMeaning, head ? "Head" : "Thorax");
@@ -161,7 +161,7 @@ WrittenSeries write_enhanced(const phantom::Scene& scene, const std::filesystem:
     put_common(ds, scene, series, UID_EnhancedCTImageStorage, derive_uid(scene, "sop:enhanced"));
     put(ds, DCM_Modality, "CT");
     put(ds, DCM_PatientPosition, "HFS");
-    put(ds, DCM_BodyPartExamined, scene.anatomy == phantom::Anatomy::Head ? "HEAD" : "CHEST");
+    put(ds, DCM_BodyPartExamined, phantom::is_head(scene.anatomy) ? "HEAD" : "CHEST");
     put(ds, DCM_FrameOfReferenceUID, derive_uid(scene, "frame-of-reference"));
     put(ds, DCM_PositionReferenceIndicator, "");
     put_enhanced_image(ds, scene, rows, columns, planes.size());

@@ -30,7 +30,7 @@ void put_ct_image(DcmItem& ds, const phantom::Scene& scene, const Plane& plane, 
     put(ds, DCM_Modality, "CT");
     put(ds, DCM_PatientPosition, "HFS");
     // Unpaired body parts: BodyPartExamined instead of an empty Laterality (type 2C)
-    put(ds, DCM_BodyPartExamined, scene.anatomy == phantom::Anatomy::Head ? "HEAD" : "CHEST");
+    put(ds, DCM_BodyPartExamined, phantom::is_head(scene.anatomy) ? "HEAD" : "CHEST");
     put(ds, DCM_FrameOfReferenceUID, derive_uid(scene, "frame-of-reference"));
     put(ds, DCM_PositionReferenceIndicator, "");
     // General Image (C.7.6.1)

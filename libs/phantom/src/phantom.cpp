@@ -6,8 +6,11 @@
 #include <numbers>
 #include <vector>
 
+#include "anatomy.hpp"
+
 #include <planecast/core/check.hpp>
 #include <planecast/core/parallel.hpp>
+#include <planecast/phantom/model.hpp>
 #include <planecast/phantom/phantom.hpp>
 
 namespace planecast::phantom {
@@ -258,7 +261,7 @@ std::vector<Shape> make_heart() {
 const std::vector<Shape>& shapes(Anatomy a) {
     static const std::vector<Shape> head = make_head();
     static const std::vector<Shape> heart = make_heart();
-    return a == Anatomy::Head ? head : heart;
+    return a == Anatomy::Heart ? heart : head;
 }
 
 // Gauss–Legendre nodes and weights on [-1, 1] for n = 1..8 points (Newton on P_n).
@@ -301,12 +304,69 @@ const Quadrature& gauss_legendre(int n) {
 }  // namespace
 
 std::optional<Anatomy> parse_anatomy(std::string_view name) noexcept {
-    if (name == "head") return Anatomy::Head;
-    if (name == "heart") return Anatomy::Heart;
+    for (Anatomy a :
+         {Anatomy::Head, Anatomy::Heart, Anatomy::HeadCt, Anatomy::ChestCt, Anatomy::ChestCta})
+        if (name == to_string(a)) return a;
     return std::nullopt;
 }
 
-const char* to_string(Anatomy a) noexcept { return a == Anatomy::Head ? "head" : "heart"; }
+const char* to_string(Anatomy a) noexcept {
+    switch (a) {
+        case Anatomy::Head:
+            return "head";
+        case Anatomy::Heart:
+            return "heart";
+        case Anatomy::HeadCt:
+            return "head-ct";
+        case Anatomy::ChestCt:
+            return "chest-ct";
+        case Anatomy::ChestCta:
+            return "chest-cta";
+    }
+    return "?";
+}
+
+bool is_head(Anatomy a) noexcept { return a == Anatomy::Head || a == Anatomy::HeadCt; }
+
+namespace {
+struct Anatomical {
+    Model model;
+    std::vector<Plaque> plaques;
+};
+const Anatomical* anatomical(Anatomy a) {
+    static const Anatomical head{anatomy::make_head_ct(), {}};
+    static const Anatomical chest = [] {
+        Anatomical x;
+        x.model = anatomy::make_chest(false, x.plaques);
+        return x;
+    }();
+    static const Anatomical chest_cta = [] {
+        Anatomical x;
+        x.model = anatomy::make_chest(true, x.plaques);
+        return x;
+    }();
+    switch (a) {
+        case Anatomy::HeadCt:
+            return &head;
+        case Anatomy::ChestCt:
+            return &chest;
+        case Anatomy::ChestCta:
+            return &chest_cta;
+        default:
+            return nullptr;
+    }
+}
+}  // namespace
+
+const Model* model(Anatomy a) {
+    const Anatomical* x = anatomical(a);
+    return x ? &x->model : nullptr;
+}
+
+std::span<const Plaque> plaques(Anatomy a) {
+    const Anatomical* x = anatomical(a);
+    return x ? std::span<const Plaque>(x->plaques) : std::span<const Plaque>();
+}
 
 namespace {
 
@@ -348,11 +408,15 @@ std::vector<const Shape*> cull(Anatomy a, std::span<const core::Vec3> points) {
 
 }  // namespace
 
-double hu_at(Anatomy a, core::Vec3 p) noexcept { return composite(shapes(a), p); }
+double hu_at(Anatomy a, core::Vec3 p) noexcept {
+    if (const Model* m = model(a)) return m->hu_at(p, kAirHu);
+    return composite(shapes(a), p);
+}
 
 void hu_at(Anatomy a, std::span<const core::Vec3> points, std::span<double> out) {
     PLANECAST_CHECK(out.size() == points.size());
     if (points.empty()) return;
+    if (const Model* m = model(a)) return m->hu_at(points, kAirHu, out);
     const std::vector<const Shape*> list = cull(a, points);
     for (std::size_t i = 0; i < points.size(); ++i) out[i] = composite(list, points[i]);
 }

@@ -189,7 +189,7 @@ void check_date(const Node& node, const char* key, const std::string& v) {
 
 // Identity: patient, study (dates checked), series number and description
 void read_identity(const Node& root, Scene& scene) {
-    const std::string upper = scene.anatomy == Anatomy::Head ? "HEAD" : "HEART";
+    const std::string upper = is_head(scene.anatomy) ? "HEAD" : "HEART";
     Identity& id = scene.identity;
     id.patient_name = "PHANTOM^" + upper;
     id.patient_id = "PC-" + upper;
@@ -226,7 +226,7 @@ void read_identity(const Node& root, Scene& scene) {
 
 // Storage: signedness, bits, rescale, transfer syntax, window
 void read_storage(const Node& root, Storage& st, Anatomy anatomy) {
-    if (anatomy == Anatomy::Head) st.window_width = 80.0;
+    if (is_head(anatomy)) st.window_width = 80.0;
     if (root.has("storage")) {
         const Node s = root.child("storage");
         s.allow({"signed", "bits_stored", "rescale_slope", "rescale_intercept", "transfer_syntax",
@@ -295,7 +295,9 @@ Scene parse_scene(std::string_view json_text, const std::string& what, std::stri
     // Anatomy and seed
     const std::string phantom = root.string("phantom", "");
     const auto anatomy = parse_anatomy(phantom);
-    if (!anatomy) root.fail("\"phantom\" must be \"head\" or \"heart\"");
+    if (!anatomy)
+        root.fail(
+            "\"phantom\" must be \"head\", \"heart\", \"head-ct\", \"chest-ct\" or \"chest-cta\"");
     scene.anatomy = *anatomy;
     const std::int64_t seed = root.integer("seed", 1);
     if (seed < 0) root.fail("\"seed\" must be a non-negative integer");

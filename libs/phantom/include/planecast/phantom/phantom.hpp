@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <span>
+#include <string>
 #include <string_view>
 
 #include <planecast/core/geometry.hpp>
@@ -11,9 +12,39 @@
 
 namespace planecast::phantom {
 
-enum class Anatomy { Head, Heart };
-std::optional<Anatomy> parse_anatomy(std::string_view name) noexcept;  ///< "head", "heart"
+/// Head and Heart: the simple phantoms (ellipsoids, cylinders, capsules) that the goldens and
+/// accuracy tests were built on. HeadCt, ChestCt and ChestCta: the anatomical phantoms
+/// (docs/phantom.md) built from model.hpp's primitives; ChestCta has contrast-filled chambers,
+/// aorta, pulmonary and coronary arteries, ChestCt none.
+enum class Anatomy { Head, Heart, HeadCt, ChestCt, ChestCta };
+/// "head", "heart", "head-ct", "chest-ct", "chest-cta"
+std::optional<Anatomy> parse_anatomy(std::string_view name) noexcept;
 const char* to_string(Anatomy a) noexcept;
+/// True for the head phantoms (body part HEAD, brain window by default).
+bool is_head(Anatomy a) noexcept;
+
+/// Calcium mass per plaque volume and HU (mg / (mm³·HU)): the hydroxyapatite calibration the
+/// declared calcium masses use, mass = kCalciumMgPerMm3Hu · HU · volume (an Agatston-style mass
+/// score with c_HA = 0.8 mg/cm³ per HU).
+inline constexpr double kCalciumMgPerMm3Hu = 0.0008;
+
+/// A coronary plaque of the chest phantoms: a sphere painted on top of its vessel with the
+/// smooth-edge rule. volume_mm3 is ∫ weight dV of that sphere (the smooth edge included), so the
+/// truth holds exactly this volume; calcium_mass_mg = kCalciumMgPerMm3Hu · hu · volume_mm3 for
+/// calcified plaques, 0 for soft ones. `structure` is its index in the phantom's model.
+struct Plaque {
+    std::string vessel;  ///< "left main", "LAD", "LCx", "RCA", ...
+    bool calcified = true;
+    core::Vec3 centre;  ///< LPS mm
+    double radius_mm = 0.0, hu = 0.0, volume_mm3 = 0.0, calcium_mass_mg = 0.0;
+    std::size_t structure = 0;
+};
+/// The plaques of a phantom (empty for all but ChestCt and ChestCta), identical in both.
+std::span<const Plaque> plaques(Anatomy a);
+
+class Model;
+/// The painted model of an anatomical phantom (HeadCt, ChestCt, ChestCta); nullptr otherwise.
+const Model* model(Anatomy a);
 
 /// Half-width (mm) of every shape's smooth edge: the profile rises from 0 to 1 over
 /// [-kEdgeHalfWidthMm, +kEdgeHalfWidthMm] across the surface (a C2 quintic smoothstep).

@@ -1,0 +1,274 @@
+// SPDX-License-Identifier: Apache-2.0 — libs/phantom/src/model.cpp: the analytic primitives of
+// planecast::phantom::Model, their signed distances and bounds, CSG and smooth blends.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "model_node.hpp"
+
+#include <planecast/core/check.hpp>
+#include <planecast/core/error.hpp>
+#include <planecast/phantom/model.hpp>
+#include <planecast/phantom/phantom.hpp>
+
+namespace planecast::phantom {
+
+using core::Mat3;
+using core::Vec3;
+
+void Aabb::add(Vec3 p) noexcept {
+    for (int k = 0; k < 3; ++k) {
+        lo[k] = std::min(lo[k], p[k]);
+        hi[k] = std::max(hi[k], p[k]);
+    }
+}
+void Aabb::add(const Aabb& b) noexcept {
+    add(b.lo);
+    add(b.hi);
+}
+Aabb Aabb::grown(double mm) const noexcept {
+    return {lo - Vec3{mm, mm, mm}, hi + Vec3{mm, mm, mm}};
+}
+
+double edge_weight(double d) noexcept {
+    const double t = std::clamp((kEdgeHalfWidthMm - d) / (2.0 * kEdgeHalfWidthMm), 0.0, 1.0);
+    return t * t * t * (t * (t * 6.0 - 15.0) + 10.0);
+}
+
+Mat3 rotation_zyx(double z_deg, double y_deg, double x_deg) noexcept {
+    const double k = std::numbers::pi / 180.0;
+    const double cz = std::cos(z_deg * k), sz = std::sin(z_deg * k);
+    const double cy = std::cos(y_deg * k), sy = std::sin(y_deg * k);
+    const double cx = std::cos(x_deg * k), sx = std::sin(x_deg * k);
+    const Mat3 rz{{cz, sz, 0, -sz, cz, 0, 0, 0, 1}};
+    const Mat3 ry{{cy, 0, -sy, 0, 1, 0, sy, 0, cy}};
+    const Mat3 rx{{1, 0, 0, 0, cx, sx, 0, -sx, cx}};
+    return rx * ry * rz;  // world → local
+}
+
+namespace {
+
+// World box of a local box [-half, half] under the rotation rows `rot`, about `centre`.
+Aabb rotated_box(Vec3 centre, Vec3 half, const Mat3& rot) {
+    Vec3 h;
+    for (int k = 0; k < 3; ++k)
+        h[k] = std::abs(rot(0, k)) * half.x + std::abs(rot(1, k)) * half.y +
+               std::abs(rot(2, k)) * half.z;
+    return {centre - h, centre + h};
+}
+
+double ellipsoid_distance(Vec3 q, Vec3 inv) noexcept {
+    double f2 = 0.0, g2 = 0.0;
+    for (int i = 0; i < 3; ++i) {
+        const double u = q[i] * inv[i];
+        f2 += u * u;
+        g2 += u * u * inv[i] * inv[i];
+    }
+    if (f2 < 1e-24) return -1e9;
+    const double f = std::sqrt(f2);
+    return (f - 1.0) * f / std::sqrt(g2);
+}
+
+double superquadric_distance(Vec3 q, Vec3 inv, double e) noexcept {
+    double s = 0.0;
+    Vec3 t;
+    for (int i = 0; i < 3; ++i) {
+        t[i] = std::abs(q[i]) * inv[i];
+        s += std::pow(t[i], e);
+    }
+    if (s < 1e-300) return -1e9;
+    const double f = std::pow(s, 1.0 / e);
+    // ∂f/∂q_i = f^(1−e) · t_i^(e−1) · inv_i
+    double g2 = 0.0;
+    for (int i = 0; i < 3; ++i) {
+        const double gi = std::pow(f, 1.0 - e) * std::pow(t[i], e - 1.0) * inv[i];
+        g2 += gi * gi;
+    }
+    return (f - 1.0) / std::sqrt(g2);
+}
+
+double box_distance(Vec3 q, Vec3 half) noexcept {
+    const Vec3 d{std::abs(q.x) - half.x, std::abs(q.y) - half.y, std::abs(q.z) - half.z};
+    const Vec3 o{std::max(d.x, 0.0), std::max(d.y, 0.0), std::max(d.z, 0.0)};
+    return norm(o) + std::min(std::max(d.x, std::max(d.y, d.z)), 0.0);
+}
+
+double torus_distance(Vec3 q, double major, double minor) noexcept {
+    const double ring = std::hypot(q.x, q.y) - major;
+    return std::hypot(ring, q.z) - minor;
+}
+
+double cylinder_distance(Vec3 q, Vec3 inv, double hz) noexcept {
+    const double r = ellipsoid_distance({q.x, q.y, 0.0}, {inv.x, inv.y, 0.0});
+    const double z = std::abs(q.z) - hz;
+    return std::min(std::max(r, z), 0.0) + std::hypot(std::max(r, 0.0), std::max(z, 0.0));
+}
+
+// Polynomial smooth minimum (radius k): min(a, b) − h²k/4, h = max(k − |a − b|, 0) / k.
+double smooth_min(double a, double b, double k) noexcept {
+    const double h = std::max(k - std::abs(a - b), 0.0) / k;
+    return std::min(a, b) - h * h * k * 0.25;
+}
+
+}  // namespace
+
+Model::Model() = default;
+Model::~Model() = default;
+Model::Model(Model&&) noexcept = default;
+Model& Model::operator=(Model&&) noexcept = default;
+
+Model::Id Model::add(Node n) {
+    PLANECAST_CHECK(!finished_);
+    nodes_.push_back(n);
+    return static_cast<Id>(nodes_.size() - 1);
+}
+
+Model::Id Model::ellipsoid(Vec3 c, Vec3 semi, const Mat3& rot) {
+    Node n;
+    n.op = Op::Ellipsoid;
+    n.centre = c;
+    n.rot = rot;
+    n.size = semi;
+    n.inv = {1.0 / semi.x, 1.0 / semi.y, 1.0 / semi.z};
+    n.box = rotated_box(c, semi, rot).grown(kEdgeHalfWidthMm);
+    return add(n);
+}
+
+Model::Id Model::superquadric(Vec3 c, Vec3 semi, double exponent, const Mat3& rot) {
+    PLANECAST_CHECK(exponent >= 1.0);
+    Node n = nodes_[static_cast<std::size_t>(ellipsoid(c, semi, rot))];
+    nodes_.pop_back();
+    n.op = Op::Superquadric;
+    n.param = exponent;
+    // |q_i| ≤ s_i·f, and d < w needs f < 1 + w·|∇f| with |∇f| ≤ √3·max(1/s_i).
+    const double grow =
+        1.0 + kEdgeHalfWidthMm * std::sqrt(3.0) * std::max({n.inv.x, n.inv.y, n.inv.z});
+    n.box = rotated_box(c, grow * semi, rot);
+    return add(n);
+}
+
+Model::Id Model::box(Vec3 c, Vec3 half, const Mat3& rot) {
+    Node n;
+    n.op = Op::Box;
+    n.centre = c;
+    n.rot = rot;
+    n.size = half;
+    n.box = rotated_box(c, half, rot).grown(kEdgeHalfWidthMm);
+    return add(n);
+}
+
+Model::Id Model::torus(Vec3 c, double major, double minor, const Mat3& rot) {
+    Node n;
+    n.op = Op::Torus;
+    n.centre = c;
+    n.rot = rot;
+    n.size = {major, minor, 0.0};
+    n.box = rotated_box(c, {major + minor, major + minor, minor}, rot).grown(kEdgeHalfWidthMm);
+    return add(n);
+}
+
+Model::Id Model::cylinder(Vec3 c, double sx, double sy, double hz, const Mat3& rot) {
+    Node n;
+    n.op = Op::Cylinder;
+    n.centre = c;
+    n.rot = rot;
+    n.size = {sx, sy, hz};
+    n.inv = {1.0 / sx, 1.0 / sy, 0.0};
+    n.box = rotated_box(c, {sx, sy, hz}, rot).grown(kEdgeHalfWidthMm);
+    return add(n);
+}
+
+Model::Id Model::unite(Id a, Id b) {
+    Node n;
+    n.op = Op::Union;
+    n.a = a;
+    n.b = b;
+    n.box = nodes_[std::size_t(a)].box;
+    n.box.add(nodes_[std::size_t(b)].box);
+    return add(n);
+}
+
+Model::Id Model::intersect(Id a, Id b) {
+    Node n;
+    n.op = Op::Intersection;
+    n.a = a;
+    n.b = b;
+    const Aabb& x = nodes_[std::size_t(a)].box;
+    const Aabb& y = nodes_[std::size_t(b)].box;
+    for (int k = 0; k < 3; ++k) {
+        n.box.lo[k] = std::max(x.lo[k], y.lo[k]);
+        n.box.hi[k] = std::max(n.box.lo[k], std::min(x.hi[k], y.hi[k]));
+    }
+    return add(n);
+}
+
+Model::Id Model::subtract(Id a, Id b) {
+    Node n;
+    n.op = Op::Difference;
+    n.a = a;
+    n.b = b;
+    n.box = nodes_[std::size_t(a)].box;
+    return add(n);
+}
+
+Model::Id Model::blend(Id a, Id b, double radius) {
+    if (!(radius > 0.0 && radius <= kMaxBlendMm))
+        throw Error(Errc::BadInput, "phantom model: blend radius must lie in (0, " +
+                                        std::to_string(kMaxBlendMm) + "] mm");
+    Node n = nodes_[std::size_t(unite(a, b))];
+    nodes_.pop_back();
+    n.op = Op::Blend;
+    n.param = radius;
+    n.box = n.box.grown(0.25 * radius);  // smooth-min lowers the distance by at most k/4
+    return add(n);
+}
+
+Model::Id Model::fold(Id a, double amplitude, double wavelength) {
+    Node n;
+    n.op = Op::Fold;
+    n.a = a;
+    n.param = amplitude;
+    n.inv = {1.0 / wavelength, 0.0, 0.0};
+    n.box = nodes_[std::size_t(a)].box.grown(std::abs(amplitude));
+    return add(n);
+}
+
+Aabb Model::bounds(Id node) const noexcept { return nodes_[std::size_t(node)].box; }
+
+double Model::distance(Id id, Vec3 p) const noexcept {
+    const Node& n = nodes_[std::size_t(id)];
+    switch (n.op) {
+        case Op::Ellipsoid:
+            return ellipsoid_distance(n.rot * (p - n.centre), n.inv);
+        case Op::Superquadric:
+            return superquadric_distance(n.rot * (p - n.centre), n.inv, n.param);
+        case Op::Box:
+            return box_distance(n.rot * (p - n.centre), n.size);
+        case Op::Torus:
+            return torus_distance(n.rot * (p - n.centre), n.size.x, n.size.y);
+        case Op::Cylinder:
+            return cylinder_distance(n.rot * (p - n.centre), n.inv, n.size.z);
+        case Op::Tube:
+            return tube_distance(splines_[std::size_t(n.a)], p);
+        case Op::Union:
+            return std::min(distance(n.a, p), distance(n.b, p));
+        case Op::Intersection:
+            return std::max(distance(n.a, p), distance(n.b, p));
+        case Op::Difference:
+            return std::max(distance(n.a, p), -distance(n.b, p));
+        case Op::Blend:
+            return smooth_min(distance(n.a, p), distance(n.b, p), n.param);
+        case Op::Fold: {
+            const double w = n.inv.x;
+            return distance(n.a, p) +
+                   n.param * std::sin(p.x * w) * std::sin(p.y * w) * std::sin(p.z * w);
+        }
+    }
+    return 1e9;
+}
+
+double Model::weight(std::size_t s, Vec3 p) const noexcept {
+    return edge_weight(distance(paints_[s].root, p));
+}
+
+}  // namespace planecast::phantom
