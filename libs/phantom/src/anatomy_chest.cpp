@@ -194,8 +194,8 @@ void add_plaques(Model& m, const std::vector<Vessel>& v, std::vector<Plaque>& ou
         double radius, hu;
     };
     const Spec specs[] = {{0, 2, true, 1.6, 800.0}, {1, 1, true, 1.8, 650.0},
-                          {1, 3, false, 1.4, 45.0}, {4, 2, true, 1.2, 900.0},
-                          {7, 3, true, 2.0, 700.0}, {7, 4, false, 1.6, 50.0}};
+                          {1, 3, false, 1.4, 30.0}, {4, 2, true, 1.2, 900.0},
+                          {7, 3, true, 2.0, 700.0}, {7, 4, false, 1.6, 25.0}};
     for (const Spec& s : specs) {
         const Vessel& ves = v[s.vessel];
         const Vec3 c = ves.points[s.point];

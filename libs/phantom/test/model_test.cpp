@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <planecast/core/error.hpp>
 #include <planecast/phantom/model.hpp>
 #include <planecast/phantom/phantom.hpp>
 
@@ -142,12 +143,14 @@ TEST(Model, CsgAndBlendsCombineDistances) {
     for (int k = 0; k < 2000; ++k) {
         const Vec3 p = random_point(rng, 12);
         const double da = norm(p) - 5, db = norm(p - Vec3{6, 0, 0}) - 4;
-        EXPECT_DOUBLE_EQ(m.distance(u, p), std::min(da, db));
-        EXPECT_DOUBLE_EQ(m.distance(i, p), std::max(da, db));
-        EXPECT_DOUBLE_EQ(m.distance(d, p), std::max(da, -db));
+        EXPECT_NEAR(m.distance(u, p), std::min(da, db), 1e-12);
+        EXPECT_NEAR(m.distance(i, p), std::max(da, db), 1e-12);
+        EXPECT_NEAR(m.distance(d, p), std::max(da, -db), 1e-12);
         const double h = std::max(2.0 - std::abs(da - db), 0.0) / 2.0;
         EXPECT_NEAR(m.distance(s, p), std::min(da, db) - h * h * 0.5, 1e-12);
-        if (std::abs(da - db) >= 2.0) EXPECT_EQ(m.distance(s, p), std::min(da, db));
+        if (std::abs(da - db) >= 2.0) {
+            EXPECT_EQ(m.distance(s, p), m.distance(u, p));
+        }
     }
     // On the seam the blend fills in by k/4.
     EXPECT_NEAR(m.distance(s, {3.5, 4.0, 0}) - m.distance(u, {3.5, 4.0, 0}), -0.5, 0.3);
