@@ -147,7 +147,7 @@ void spine(Model& m) {
     for (int i = 0; i < 3; ++i) {
         const double z = -74.0 - 14.0 * i;
         const auto body = m.cylinder({0, 14, z}, 10, 8.5, 5.5);
-        shelled(m, body, m.cylinder({0, 14, z}, 8.5, 7, 4.5), 1300.0, 320.0, "vertebral body");
+        shelled(m, body, m.cylinder({0, 14, z}, 8, 6.5, 4.2), 1400.0, 420.0, "vertebral body");
         m.paint(m.cylinder({0, 14, z - 7}, 9.5, 8, 1.5), 90.0, "intervertebral disc");
         m.paint(m.torus({0, 32, z}, 10, 3.5), 1300.0, "vertebral arch");
         m.paint(m.box({0, 48, z - 3}, {2.5, 8, 3}, rotation_zyx(0, 0, 20)), 1200.0,
@@ -159,9 +159,9 @@ void spine(Model& m) {
 
 void brain(Model& m) {
     const auto cavity = m.intersect(m.ellipsoid({0, 4, 18}, {64, 82, 77}), above(m, kBaseZ + 11));
-    m.paint(m.fold(cavity, 2.0, 3.0), kGrey, "cortex (grey matter)");
+    m.paint(m.fold(cavity, 2.5, 2.5), kGrey, "cortex (grey matter)");
     const auto white = m.ellipsoid({0, 2, 24}, {52, 68, 58});
-    m.paint(m.fold(white, 4.0, 4.5), kWhite, "white matter");
+    m.paint(m.fold(white, 3.0, 2.5), kWhite, "white matter");
     for (double s : {-1.0, 1.0}) {
         m.paint(m.fold(m.ellipsoid({38 * s, -8, -22}, {18, 24, 9}), 1.5, 3.0), kGrey,
                 "temporal lobe");
@@ -180,7 +180,7 @@ void brain(Model& m) {
     m.paint(m.tube({{0, 16, -6}, {0, 24, -28}, {0, 30, -50}}, {11, 9, 8}), 32.0, "brainstem");
     m.paint(m.ellipsoid({0, 6, 10}, {2.2, 12, 7}), kCsf, "third ventricle");
     m.paint(m.intersect(m.box({0, 4, 50}, {0.9, 80, 42}), m.ellipsoid({0, 4, 18}, {66, 84, 79})),
-            70.0, "falx");
+            50.0, "falx");
     m.paint(m.ellipsoid({0, 22, 12}, {2.5, 2.5, 2.5}), 350.0, "pineal calcification");
 }
 

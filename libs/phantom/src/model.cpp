@@ -104,6 +104,13 @@ double cylinder_distance(Vec3 q, Vec3 inv, double hz) noexcept {
     return std::min(std::max(r, z), 0.0) + std::hypot(std::max(r, 0.0), std::max(z, 0.0));
 }
 
+// 4v(1 − |v|) with v = t/π wrapped to [−1, 1): a C1 periodic stand-in for sin(t).
+inline double parabolic_sine(double t) noexcept {
+    const double u = t * (0.5 / std::numbers::pi);
+    const double v = 2.0 * (u - std::floor(u + 0.5));
+    return 4.0 * v * (1.0 - std::abs(v));
+}
+
 // Polynomial smooth minimum (radius k): min(a, b) − h²k/4, h = max(k − |a − b|, 0) / k.
 double smooth_min(double a, double b, double k) noexcept {
     const double h = std::max(k - std::abs(a - b), 0.0) / k;
@@ -220,6 +227,8 @@ Model::Id Model::blend(Id a, Id b, double radius) {
     n.op = Op::Blend;
     n.param = radius;
     n.box = n.box.grown(0.25 * radius);  // smooth-min lowers the distance by at most k/4
+    require_band(a, kEdgeHalfWidthMm + 1.25 * radius);
+    require_band(b, kEdgeHalfWidthMm + 1.25 * radius);
     return add(n);
 }
 
@@ -230,7 +239,35 @@ Model::Id Model::fold(Id a, double amplitude, double wavelength) {
     n.param = amplitude;
     n.inv = {1.0 / wavelength, 0.0, 0.0};
     n.box = nodes_[std::size_t(a)].box.grown(std::abs(amplitude));
+    require_band(a, kEdgeHalfWidthMm + std::abs(amplitude));
     return add(n);
+}
+
+// Tubes below `id` must be exact within `band` of their surface (blends and folds above need it).
+void Model::require_band(Id id, double band) {
+    Node& n = nodes_[std::size_t(id)];
+    switch (n.op) {
+        case Op::Tube: {
+            Spline& s = splines_[std::size_t(n.a)];
+            if (band > s.band) s.set_band(band);
+            return;
+        }
+        case Op::Union:
+        case Op::Intersection:
+        case Op::Difference:
+            require_band(n.a, band);
+            require_band(n.b, band);
+            return;
+        case Op::Blend:
+            require_band(n.a, band + 1.25 * n.param);
+            require_band(n.b, band + 1.25 * n.param);
+            return;
+        case Op::Fold:
+            require_band(n.a, band + std::abs(n.param));
+            return;
+        default:
+            return;
+    }
 }
 
 Aabb Model::bounds(Id node) const noexcept { return nodes_[std::size_t(node)].box; }
@@ -260,8 +297,8 @@ double Model::distance(Id id, Vec3 p) const noexcept {
             return smooth_min(distance(n.a, p), distance(n.b, p), n.param);
         case Op::Fold: {
             const double w = n.inv.x;
-            return distance(n.a, p) +
-                   n.param * std::sin(p.x * w) * std::sin(p.y * w) * std::sin(p.z * w);
+            return distance(n.a, p) + n.param * parabolic_sine(p.x * w) * parabolic_sine(p.y * w) *
+                                          parabolic_sine(p.z * w);
         }
     }
     return 1e9;

@@ -34,15 +34,18 @@ struct Model::Node {
 };
 
 // One span of a Catmull–Rom tube as a cubic c0 + c1 u + c2 u² + c3 u³ (u in [0, 1]) with a
-// linear radius, and the box where it lies within kModelBandMm of the surface.
+// linear radius, and the box where it lies within the spline's band of the surface.
 struct TubeSpan {
     core::Vec3 c0, c1, c2, c3;
     double r0 = 0.0, r1 = 0.0;
-    Aabb box;
+    Aabb hull;  // of the Bézier points
+    Aabb box;   // hull grown by max(r0, r1) + band
 };
 
 struct Model::Spline {
     std::vector<TubeSpan> spans;
+    double band = 0.0;
+    void set_band(double b) noexcept;
 };
 
 double tube_distance(const Model::Spline& s, core::Vec3 p) noexcept;

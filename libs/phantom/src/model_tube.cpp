@@ -39,11 +39,11 @@ Model::Id Model::tube(std::vector<Vec3> pts, std::vector<double> radii) {
         t.r0 = radii[i];
         t.r1 = radii[i + 1];
         // The span lies in the hull of its Bézier points.
-        for (const Vec3& b : {p1, p1 + (p2 - p0) / 6.0, p2 - (p3 - p1) / 6.0, p2}) t.box.add(b);
-        t.box = t.box.grown(std::max(t.r0, t.r1) + kModelBandMm);
-        node.box.add(t.box.grown(kEdgeHalfWidthMm - kModelBandMm));
+        for (const Vec3& b : {p1, p1 + (p2 - p0) / 6.0, p2 - (p3 - p1) / 6.0, p2}) t.hull.add(b);
+        node.box.add(t.hull.grown(std::max(t.r0, t.r1) + kEdgeHalfWidthMm));
         s.spans.push_back(t);
     }
+    s.set_band(kEdgeHalfWidthMm);
     splines_.push_back(std::move(s));
     node.a = static_cast<Id>(splines_.size() - 1);
     return add(node);
@@ -93,8 +93,13 @@ double span_distance(const TubeSpan& t, Vec3 p) noexcept {
 
 }  // namespace
 
+void Model::Spline::set_band(double b) noexcept {
+    band = b;
+    for (TubeSpan& t : spans) t.box = t.hull.grown(std::max(t.r0, t.r1) + b);
+}
+
 double tube_distance(const Model::Spline& s, Vec3 p) noexcept {
-    double best = kModelBandMm;
+    double best = s.band;
     for (const TubeSpan& t : s.spans)
         if (t.box.contains(p)) best = std::min(best, span_distance(t, p));
     return best;

@@ -113,18 +113,29 @@ TEST(Model, TubeFollowsItsSplineWithVaryingRadius) {
     Model m;
     // Evenly spaced collinear points: a straight tube, so the distance is radial minus radius.
     const auto straight = m.tube({{0, 0, -20}, {0, 0, 0}, {0, 0, 20}}, {3, 3, 3});
-    EXPECT_NEAR(m.distance(straight, {5, 0, 7}), 2.0, 1e-9);
+    EXPECT_NEAR(m.distance(straight, {3.5, 0, 7}), 0.5, 1e-9);
+    EXPECT_EQ(m.distance(straight, {9, 0, 7}), planecast::phantom::kEdgeHalfWidthMm);  // beyond
     EXPECT_NEAR(m.distance(straight, {0, 1, -13}), -2.0, 1e-9);
     const std::vector<Vec3> pts{{0, 0, 0}, {10, 5, 2}, {18, -3, 8}, {25, 4, 15}};
     const std::vector<double> r{3.0, 2.5, 1.5, 1.0};
     const auto curved = m.tube(pts, r);
+    const auto alone = m.tube(pts, r);
+    // Under a 4 mm blend the tube must be exact within 0.75 + 1.25·4 = 5.75 mm of its surface.
+    m.blend(curved, m.ellipsoid({200, 0, 0}, {1, 1, 1}), 4.0);
+    const double band = planecast::phantom::kEdgeHalfWidthMm + 5.0;
     std::mt19937 rng(4);
     int near = 0;
     for (int i = 0; i < 300; ++i) {
         const Vec3 p = Vec3{12, 1, 7} + random_point(rng, 14);
         const double ref = tube_reference(pts, r, p);
-        if (ref >= planecast::phantom::kModelBandMm) {
-            EXPECT_GE(m.distance(curved, p), std::min(ref, planecast::phantom::kModelBandMm));
+        // Alone, only the edge band matters: exact inside it, the band beyond.
+        if (ref < planecast::phantom::kEdgeHalfWidthMm) {
+            EXPECT_NEAR(m.distance(alone, p), ref, 2e-5);
+        } else {
+            EXPECT_GE(m.distance(alone, p), planecast::phantom::kEdgeHalfWidthMm - 2e-5);
+        }
+        if (ref >= band) {
+            EXPECT_GE(m.distance(curved, p), band - 2e-5);
             continue;
         }
         ++near;

@@ -33,10 +33,11 @@ struct Aabb {
 /// d = −kEdgeHalfWidthMm to 0 at d = +kEdgeHalfWidthMm (d: signed distance, negative inside).
 double edge_weight(double signed_distance_mm) noexcept;
 
-/// Largest smooth-blend radius a Model accepts (mm). Tubes evaluate their distance exactly within
-/// kModelBandMm of their surface and report at least kModelBandMm farther away.
+/// Largest smooth-blend radius a Model accepts (mm). A tube evaluates its distance exactly within
+/// its band of the surface and reports the band farther away: the band is kEdgeHalfWidthMm, plus
+/// 1.25·radius for every blend and |amplitude| for every fold above it (enough for the blend or
+/// fold to be exact wherever the final weight is not 0).
 inline constexpr double kMaxBlendMm = 4.0;
-inline constexpr double kModelBandMm = 6.0;
 
 /// A rotation from Euler angles in degrees (about z, then y, then x), as the rows of the
 /// world → local matrix the primitives take.
@@ -69,8 +70,8 @@ public:
     Id intersect(Id a, Id b);
     Id subtract(Id a, Id b);                 ///< a without b
     Id blend(Id a, Id b, double radius_mm);  ///< smooth union, radius ≤ kMaxBlendMm
-    /// Adds amplitude·sin(x/λ)·sin(y/λ)·sin(z/λ) (local frame of the world) to a's distance:
-    /// procedural folds (the grey/white boundary).
+    /// Adds amplitude·s(x/λ)·s(y/λ)·s(z/λ) (world coordinates) to a's distance, s the parabolic
+    /// sine 4v(1 − |v|), v = t/π wrapped to [−1, 1) (C1, within 0.06 of sin): procedural folds.
     Id fold(Id a, double amplitude_mm, double wavelength_mm);
 
     /// Paints `root` with value `hu` on top of everything painted before; returns its index.
@@ -118,6 +119,7 @@ public:
 
 private:
     Id add(Node n);
+    void require_band(Id node, double band);
     void query(core::Vec3 p, std::vector<std::uint32_t>& out) const;
     void query(const Aabb& box, std::vector<std::uint32_t>& out) const;
     double composite(const std::uint32_t* idx, std::size_t n, core::Vec3 p, double bg) const;
