@@ -20,10 +20,14 @@ struct Contrast {
 };
 
 void body_wall(Model& m) {
-    m.paint(m.cylinder({0, 10, 0}, 165, 105, 400), 30.0, "skin");
-    m.paint(m.cylinder({0, 10, 0}, 162, 102, 401), -100.0, "subcutaneous fat");
+    const auto skin = m.cylinder({0, 14, 0}, 165, 112, 400);
+    m.paint(skin, 30.0, "skin");
+    m.set_envelope(skin);
+    m.paint(m.cylinder({0, 14, 0}, 162, 109, 401), -100.0, "subcutaneous fat");
     m.paint(m.cylinder({0, 12, 0}, 150, 90, 402), 50.0, "chest-wall muscle");
     m.paint(m.cylinder({0, 12, 0}, 140, 82, 403), -90.0, "extrapleural fat");
+    for (double s : {-1.0, 1.0})
+        m.paint(m.cylinder({27 * s, 106, 0}, 24, 15, 404), 50.0, "paraspinal muscle");
     for (double s : {-1.0, 1.0}) {  // scapulae on the posterior wall
         const Mat3 r = rotation_zyx(-32 * s);
         m.paint(m.superquadric({100 * s, 72, 20}, {45, 5, 70}, 4.0, r), 1000.0, "scapula");
@@ -65,7 +69,7 @@ void spine(Model& m) {
         m.paint(m.cylinder({0, 78, z}, 17, 14, 9.5), 230.0, "vertebral cancellous");
         m.paint(m.cylinder({0, 78, z - 13}, 18, 15, 2), 90.0, "intervertebral disc");
         m.paint(m.torus({0, 104, z}, 11, 4.0), 900.0, "vertebral arch");
-        m.paint(m.box({0, 124, z - 6}, {3, 12, 5}, rotation_zyx(0, 0, 25)), 900.0,
+        m.paint(m.box({0, 116, z - 5}, {3, 7, 4}, rotation_zyx(0, 0, 25)), 900.0,
                 "spinous process");
         for (double s : {-1.0, 1.0})
             m.paint(m.box({22 * s, 104, z}, {12, 4, 5}, rotation_zyx(20 * s)), 900.0,

@@ -29,34 +29,39 @@ void shelled(Model& m, Model::Id outer, Model::Id inner, double cortex, double m
 }
 
 void scalp_and_neck(Model& m) {
-    const auto cranium = m.ellipsoid({0, 2, 18}, {79, 99, 93});
-    const auto face = m.ellipsoid({0, -22, -48}, {62, 78, 62});
-    const auto neck = m.cylinder({0, 18, -95}, 56, 58, 45);
-    m.paint(m.blend(m.blend(cranium, face, 4.0), neck, 4.0), kSoft, "skin");
-    const auto f_cr = m.ellipsoid({0, 2, 18}, {76.5, 96.5, 90.5});
-    const auto f_face = m.ellipsoid({0, -22, -48}, {59, 75, 59});
-    const auto f_neck = m.cylinder({0, 18, -95}, 52, 54, 46);
-    m.paint(m.blend(m.blend(f_cr, f_face, 4.0), f_neck, 4.0), kFat, "subcutaneous fat");
+    // Skin: cranium, face, nape and neck blended; fat and muscle the same shapes shrunk.
+    auto body = [&](double in) {
+        const auto cranium = m.ellipsoid({0, 2, 18}, {79 - in, 99 - in, 93 - in});
+        const auto face = m.ellipsoid({0, -22, -48}, {68 - in, 78 - in, 62 - in});
+        const auto nape = m.ellipsoid({0, 34, -46}, {66 - in, 52 - in, 44 - in});
+        const auto neck = m.cylinder({0, 18, -95}, 58 - in, 60 - in, 45 + in);
+        return m.blend(m.blend(m.blend(cranium, face, 4.0), nape, 4.0), neck, 4.0);
+    };
+    const auto skin = body(0.0);
+    m.paint(skin, kSoft, "skin");
+    m.set_envelope(skin);
+    m.paint(body(2.5), kFat, "subcutaneous fat");
     const auto mu_face = m.ellipsoid({0, -18, -50}, {52, 64, 50});
-    const auto mu_neck = m.cylinder({0, 18, -95}, 44, 46, 47);
-    m.paint(m.blend(mu_face, mu_neck, 4.0), kMuscle, "face and neck muscle");
+    const auto mu_neck = m.cylinder({0, 20, -95}, 46, 48, 47);
+    const auto mu_nape = m.ellipsoid({0, 34, -52}, {54, 36, 34});
+    m.paint(m.blend(m.blend(mu_face, mu_neck, 4.0), mu_nape, 4.0), kMuscle, "face and neck muscle");
     m.paint(m.tube({{0, -8, -40}, {0, -6, -70}, {0, -2, -104}}, {9, 8, 8}), kAir, "pharynx");
 }
 
 // Vault: outer table, diploë, inner table, each an ellipsoid with its own centre (thickness
 // varies: thin temporal squama, thick occiput), cut above the skull-base plate.
 void skull(Model& m) {
-    const auto occ = m.ellipsoid({0, 40, -34}, {52, 44, 24});  // posterior fossa floor
+    const auto occ = m.ellipsoid({0, 38, -34}, {50, 40, 22});  // posterior fossa floor
     const auto vault = m.intersect(m.ellipsoid({0, 2, 20}, {72, 92, 86}), above(m, kBaseZ));
     m.paint(m.blend(vault, occ, 4.0), kCortical, "skull outer table");
     const auto dip = m.intersect(m.ellipsoid({0, 3.5, 19}, {69.5, 88, 83}), above(m, kBaseZ + 3));
-    m.paint(m.blend(dip, m.ellipsoid({0, 40, -33}, {49, 41, 21}), 4.0), kDiploe, "diploe");
+    m.paint(m.blend(dip, m.ellipsoid({0, 38, -33}, {47, 37, 19}), 4.0), kDiploe, "diploe");
     const auto inner = m.intersect(m.ellipsoid({0, 4, 18.5}, {68, 86, 81}), above(m, kBaseZ + 6));
-    m.paint(m.blend(inner, m.ellipsoid({0, 40, -32}, {47.5, 39.5, 19.5}), 4.0), kInnerTable,
+    m.paint(m.blend(inner, m.ellipsoid({0, 38, -32}, {45.5, 35.5, 17.5}), 4.0), kInnerTable,
             "skull inner table");
     // Cranial cavity with its anterior, middle and posterior fossae.
     auto cav = m.intersect(m.ellipsoid({0, 4, 18}, {66, 84, 79}), above(m, kBaseZ + 9));
-    cav = m.blend(cav, m.ellipsoid({0, 41, -30}, {45.5, 37.5, 17.5}), 4.0);
+    cav = m.blend(cav, m.ellipsoid({0, 39, -30}, {43.5, 33.5, 15.5}), 4.0);
     for (double s : {-1.0, 1.0})
         cav = m.blend(cav, m.ellipsoid({38 * s, -8, -27}, {20, 26, 10}), 4.0);
     m.paint(cav, kCsf, "cerebrospinal fluid");
@@ -64,10 +69,10 @@ void skull(Model& m) {
     for (double s : {-1.0, 1.0}) {
         m.paint(m.ellipsoid({9 * s, -86, 6}, {8, 4.5, 10}, rotation_zyx(18 * s)), kAir,
                 "frontal sinus");
-        m.paint(m.ellipsoid({56 * s, 18, -40}, {12, 13, 15}), 1300.0, "mastoid");
+        m.paint(m.ellipsoid({50 * s, 18, -40}, {10, 12, 13}), 1300.0, "mastoid");
         for (int i = 0; i < 9; ++i) {
             const double a = 2.0 * std::numbers::pi * i / 9.0;
-            const Vec3 c{(56 + 5 * std::cos(a)) * s, 18 + 6 * std::sin(a),
+            const Vec3 c{(50 + 4 * std::cos(a)) * s, 18 + 6 * std::sin(a),
                          -40 + 7 * std::sin(2 * a)};
             m.paint(m.ellipsoid(c, {2.0 + 0.3 * (i % 3), 2.2, 2.0}), kAir, "mastoid air cell");
         }
@@ -84,17 +89,17 @@ void face(Model& m) {
     shelled(m, fb, fi, 1500.0, 450.0, "facial bone");
     for (double s : {-1.0, 1.0}) {
         m.paint(m.ellipsoid({25 * s, -58, -50}, {13, 17, 15}), kAir, "maxillary sinus");
-        const auto orbit = m.ellipsoid({33 * s, -68, -20}, {19, 24, 17}, rotation_zyx(-12 * s));
+        const auto orbit = m.ellipsoid({30 * s, -60, -20}, {18, 20, 16}, rotation_zyx(-12 * s));
         m.paint(orbit, -80.0, "orbital fat");
-        m.paint(m.ellipsoid({33 * s, -74, -20}, {12, 12, 12}), 15.0, "globe");
-        m.paint(m.ellipsoid({33 * s, -85, -20}, {4.5, 2.0, 4.5}), 120.0, "lens");
+        m.paint(m.ellipsoid({30 * s, -66, -20}, {11.5, 11.5, 11.5}), 15.0, "globe");
+        m.paint(m.ellipsoid({30 * s, -76.5, -20}, {4.5, 2.0, 4.5}), 120.0, "lens");
         m.paint(
-            m.tube({{33 * s, -62, -20}, {24 * s, -45, -19}, {12 * s, -28, -17}, {5 * s, -18, -15}},
+            m.tube({{30 * s, -56, -20}, {22 * s, -42, -19}, {12 * s, -28, -17}, {5 * s, -18, -15}},
                    {2.4, 2.2, 2.0, 1.8}),
             35.0, "optic nerve");
         for (int k = 0; k < 3; ++k)
             m.paint(
-                m.ellipsoid({40 * s, -60.0 + 5.0 * k, -20}, {2.2, 11, 3}, rotation_zyx(0, 0, 10)),
+                m.ellipsoid({37 * s, -55.0 + 5.0 * k, -20}, {2.2, 10, 3}, rotation_zyx(0, 0, 10)),
                 kMuscle, "rectus muscle");
     }
     m.paint(m.superquadric({0, -66, -42}, {11, 22, 18}, 3.0), kAir, "nasal cavity");

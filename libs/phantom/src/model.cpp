@@ -69,19 +69,36 @@ double ellipsoid_distance(Vec3 q, Vec3 inv) noexcept {
     return (f - 1.0) * f / std::sqrt(g2);
 }
 
+// t^(e−1) for the exponent e, with integer exponents multiplied out (the common case).
+inline double power_m1(double t, double e, int ie) noexcept {
+    switch (ie) {
+        case 2:
+            return t;
+        case 3:
+            return t * t;
+        case 4:
+            return t * t * t;
+        default:
+            return std::pow(t, e - 1.0);
+    }
+}
+
 double superquadric_distance(Vec3 q, Vec3 inv, double e) noexcept {
+    const int ie = e == std::floor(e) && e >= 2.0 && e <= 4.0 ? int(e) : 0;
     double s = 0.0;
-    Vec3 t;
+    Vec3 t, tm;
     for (int i = 0; i < 3; ++i) {
         t[i] = std::abs(q[i]) * inv[i];
-        s += std::pow(t[i], e);
+        tm[i] = power_m1(t[i], e, ie);
+        s += tm[i] * t[i];
     }
     if (s < 1e-300) return -1e9;
-    const double f = std::pow(s, 1.0 / e);
-    // ∂f/∂q_i = f^(1−e) · t_i^(e−1) · inv_i
+    const double f = ie == 2 ? std::sqrt(s) : (ie == 3 ? std::cbrt(s) : std::pow(s, 1.0 / e));
+    // ∂f/∂q_i = (t_i / f)^(e−1) · inv_i = t_i^(e−1) · inv_i / f^(e−1), f^(e−1) = s / f
+    const double scale = f / s;
     double g2 = 0.0;
     for (int i = 0; i < 3; ++i) {
-        const double gi = std::pow(f, 1.0 - e) * std::pow(t[i], e - 1.0) * inv[i];
+        const double gi = tm[i] * scale * inv[i];
         g2 += gi * gi;
     }
     return (f - 1.0) / std::sqrt(g2);
@@ -94,14 +111,15 @@ double box_distance(Vec3 q, Vec3 half) noexcept {
 }
 
 double torus_distance(Vec3 q, double major, double minor) noexcept {
-    const double ring = std::hypot(q.x, q.y) - major;
-    return std::hypot(ring, q.z) - minor;
+    const double ring = std::sqrt(q.x * q.x + q.y * q.y) - major;
+    return std::sqrt(ring * ring + q.z * q.z) - minor;
 }
 
 double cylinder_distance(Vec3 q, Vec3 inv, double hz) noexcept {
     const double r = ellipsoid_distance({q.x, q.y, 0.0}, {inv.x, inv.y, 0.0});
     const double z = std::abs(q.z) - hz;
-    return std::min(std::max(r, z), 0.0) + std::hypot(std::max(r, 0.0), std::max(z, 0.0));
+    return std::min(std::max(r, z), 0.0) +
+           std::sqrt(std::max(r, 0.0) * std::max(r, 0.0) + std::max(z, 0.0) * std::max(z, 0.0));
 }
 
 // 4v(1 − |v|) with v = t/π wrapped to [−1, 1): a C1 periodic stand-in for sin(t).
@@ -126,6 +144,7 @@ Model& Model::operator=(Model&&) noexcept = default;
 
 Model::Id Model::add(Node n) {
     PLANECAST_CHECK(!finished_);
+    n.aligned = n.rot == Mat3{};
     nodes_.push_back(n);
     return static_cast<Id>(nodes_.size() - 1);
 }
@@ -272,19 +291,25 @@ void Model::require_band(Id id, double band) {
 
 Aabb Model::bounds(Id node) const noexcept { return nodes_[std::size_t(node)].box; }
 
+namespace {
+inline Vec3 local(const Model::Node& n, Vec3 p) noexcept {
+    return n.aligned ? p - n.centre : n.rot * (p - n.centre);
+}
+}  // namespace
+
 double Model::distance(Id id, Vec3 p) const noexcept {
     const Node& n = nodes_[std::size_t(id)];
     switch (n.op) {
         case Op::Ellipsoid:
-            return ellipsoid_distance(n.rot * (p - n.centre), n.inv);
+            return ellipsoid_distance(local(n, p), n.inv);
         case Op::Superquadric:
-            return superquadric_distance(n.rot * (p - n.centre), n.inv, n.param);
+            return superquadric_distance(local(n, p), n.inv, n.param);
         case Op::Box:
-            return box_distance(n.rot * (p - n.centre), n.size);
+            return box_distance(local(n, p), n.size);
         case Op::Torus:
-            return torus_distance(n.rot * (p - n.centre), n.size.x, n.size.y);
+            return torus_distance(local(n, p), n.size.x, n.size.y);
         case Op::Cylinder:
-            return cylinder_distance(n.rot * (p - n.centre), n.inv, n.size.z);
+            return cylinder_distance(local(n, p), n.inv, n.size.z);
         case Op::Tube:
             return tube_distance(splines_[std::size_t(n.a)], p);
         case Op::Union:

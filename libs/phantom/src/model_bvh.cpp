@@ -27,9 +27,15 @@ void Model::clip(std::size_t first, Id with) {
     }
 }
 
+void Model::set_envelope(Id envelope) {
+    PLANECAST_CHECK(!finished_ && envelope >= 0 && std::size_t(envelope) < nodes_.size());
+    envelope_ = envelope;
+}
+
 void Model::finish() {
     PLANECAST_CHECK(!finished_);
     finished_ = true;
+    for (const Paint& s : paints_) boxes_.push_back(s.box);
     order_.resize(paints_.size());
     std::iota(order_.begin(), order_.end(), 0u);
     if (paints_.empty()) return;
@@ -95,8 +101,8 @@ void Model::query(Vec3 p, std::vector<std::uint32_t>& out) const { query(Aabb{p,
 double Model::composite(const std::uint32_t* idx, std::size_t n, Vec3 p, double bg) const {
     double value = 0.0, transmit = 1.0;
     for (std::size_t i = 0; i < n; ++i) {
+        if (!boxes_[idx[i]].contains(p)) continue;
         const Paint& s = paints_[idx[i]];
-        if (!s.box.contains(p)) continue;
         const double w = edge_weight(distance(s.root, p));
         if (w == 0.0) continue;
         value += transmit * w * s.hu;
@@ -106,8 +112,15 @@ double Model::composite(const std::uint32_t* idx, std::size_t n, Vec3 p, double 
     return value + transmit * bg;
 }
 
+bool Model::outside_envelope(Vec3 p) const noexcept {
+    if (envelope_ < 0) return false;
+    return !nodes_[std::size_t(envelope_)].box.contains(p) ||
+           distance(envelope_, p) >= kEdgeHalfWidthMm;
+}
+
 double Model::hu_at(Vec3 p, double bg) const noexcept {
     PLANECAST_DCHECK(finished_);
+    if (outside_envelope(p)) return bg;
     // A small fixed buffer keeps the single-point path allocation-free.
     std::uint32_t found[256];
     std::size_t count = 0;
@@ -169,7 +182,9 @@ void Model::hu_at(std::span<const Vec3> points, double bg, std::span<double> out
         for (std::size_t i = first; i < last; ++i) box.add(points[i]);
         query(box, list);
         for (std::size_t i = first; i < last; ++i)
-            out[i] = composite(list.data(), list.size(), points[i], bg);
+            out[i] = outside_envelope(points[i])
+                         ? bg
+                         : composite(list.data(), list.size(), points[i], bg);
     }
 }
 

@@ -24,6 +24,7 @@ enum class Op : std::uint8_t {
 
 struct Model::Node {
     Op op = Op::Ellipsoid;
+    bool aligned = true;  // rot is the identity: local = p − centre
     core::Vec3 centre;
     core::Mat3 rot;      // rows: local axes (world → local)
     core::Vec3 size;     // semi-axes, half extents, (major, minor) or (sx, sy, hz)

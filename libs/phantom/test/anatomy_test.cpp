@@ -33,7 +33,7 @@ TEST(Anatomy, HeadHasTablesDiploeTeethAndAir) {
     EXPECT_GE(enamel, 2500.0);
     EXPECT_LE(enamel, 3000.0);
     EXPECT_EQ(hu_at(Anatomy::HeadCt, {25, -58, -50}), -1000.0);  // maxillary sinus
-    EXPECT_EQ(hu_at(Anatomy::HeadCt, {33, -85, -20}), 120.0);    // lens
+    EXPECT_EQ(hu_at(Anatomy::HeadCt, {30, -76.5, -20}), 120.0);  // lens
     EXPECT_EQ(hu_at(Anatomy::HeadCt, {0, 22, 12}), 350.0);       // pineal calcification
     const double brain = hu_at(Anatomy::HeadCt, {30, 20, 40});
     EXPECT_GE(brain, 8.0);
@@ -50,13 +50,14 @@ TEST(Anatomy, ChestHasContrastOnlyWhenDeclared) {
 
 TEST(Anatomy, HierarchyMatchesBruteForceBitForBit) {
     std::mt19937 rng(7);
-    std::uniform_real_distribution<double> u(-125, 125);
+    std::uniform_real_distribution<double> u(-150, 150);
     for (Anatomy a : {Anatomy::HeadCt, Anatomy::ChestCta}) {
         const planecast::phantom::Model& m = *planecast::phantom::model(a);
         EXPECT_GT(m.structures(), 150u);
-        for (int i = 0; i < 4000; ++i) {
+        for (int i = 0; i < 6000; ++i) {
             const Vec3 p{u(rng), u(rng), 0.8 * u(rng)};
-            ASSERT_EQ(m.hu_at(p, -1000.0), m.hu_at_brute_force(p, -1000.0)) << to_string(a);
+            ASSERT_EQ(m.hu_at(p, -1000.0), m.hu_at_brute_force(p, -1000.0))
+                << to_string(a) << " " << p.x << " " << p.y << " " << p.z;
         }
     }
 }

@@ -78,6 +78,10 @@ public:
     std::size_t paint(Id root, double hu, std::string name);
     /// Replaces the root of every structure from `first` on by its intersection with `with`.
     void clip(std::size_t first, Id with);
+    /// Declares that every painted structure lies inside `envelope` (its distance below
+    /// kEdgeHalfWidthMm only there): hu_at returns the background at once outside it. The
+    /// hierarchy test against brute force (which ignores the envelope) checks the claim.
+    void set_envelope(Id envelope);
     /// Builds the bounding-volume hierarchy; painting after finish() is an error.
     void finish();
 
@@ -122,13 +126,16 @@ private:
     void require_band(Id node, double band);
     void query(core::Vec3 p, std::vector<std::uint32_t>& out) const;
     void query(const Aabb& box, std::vector<std::uint32_t>& out) const;
+    bool outside_envelope(core::Vec3 p) const noexcept;
     double composite(const std::uint32_t* idx, std::size_t n, core::Vec3 p, double bg) const;
 
     std::vector<Node> nodes_;
     std::vector<Spline> splines_;
     std::vector<Paint> paints_;
     std::vector<BvhNode> bvh_;
+    std::vector<Aabb> boxes_;           // paints_[i].box, contiguous
     std::vector<std::uint32_t> order_;  // structure indices, grouped by BVH leaf
+    Id envelope_ = -1;
     bool finished_ = false;
 };
 
