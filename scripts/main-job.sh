@@ -56,9 +56,9 @@ chain() {
 }
 
 chain head-small brain CT-Bone head-ct 1,0.5,0.3,0.15 256
-chain heart-small cardiac CT-Cardiac chest-cta 1,0.5,0.3,0.15 256
+chain heart-small cardiac CT-Coronary-Arteries-3 chest-cta 1,0.5,0.3,0.15 256
 chain head-paper brain CT-Bone head-ct "" 512
-chain heart-paper cardiac CT-Cardiac chest-cta "" 512
+chain heart-paper cardiac CT-Coronary-Arteries-3 chest-cta "" 512
 
 # 3. Research reports (HTML, self-contained) for the small studies
 for study in head-small heart-small; do

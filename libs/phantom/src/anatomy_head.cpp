@@ -32,7 +32,7 @@ void scalp_and_neck(Model& m) {
     // Skin: cranium, face, nape and neck blended; fat and muscle the same shapes shrunk.
     auto body = [&](double in) {
         const auto cranium = m.ellipsoid({0, 2, 18}, {79 - in, 99 - in, 93 - in});
-        const auto face = m.ellipsoid({0, -22, -48}, {68 - in, 78 - in, 62 - in});
+        const auto face = m.ellipsoid({0, -22, -48}, {68 - in, 82 - in, 62 - in});
         const auto nape = m.ellipsoid({0, 34, -46}, {66 - in, 52 - in, 44 - in});
         const auto neck = m.cylinder({0, 18, -95}, 58 - in, 60 - in, 45 + in);
         return m.blend(m.blend(m.blend(cranium, face, 4.0), nape, 4.0), neck, 4.0);
@@ -84,12 +84,12 @@ void skull(Model& m) {
 
 void face(Model& m) {
     // Facial skeleton: a cortical block with cancellous core, then the cavities carved in it.
-    const auto fb = m.superquadric({0, -58, -45}, {46, 30, 28}, 3.0);
-    const auto fi = m.superquadric({0, -58, -45}, {43, 27, 25}, 3.0);
+    const auto fb = m.superquadric({0, -52, -45}, {46, 26, 28}, 3.0);
+    const auto fi = m.superquadric({0, -52, -45}, {43, 23, 25}, 3.0);
     shelled(m, fb, fi, 1500.0, 450.0, "facial bone");
     for (double s : {-1.0, 1.0}) {
         m.paint(m.ellipsoid({25 * s, -58, -50}, {13, 17, 15}), kAir, "maxillary sinus");
-        const auto orbit = m.ellipsoid({30 * s, -60, -20}, {18, 20, 16}, rotation_zyx(-12 * s));
+        const auto orbit = m.ellipsoid({30 * s, -61, -19}, {20, 23, 18}, rotation_zyx(-12 * s));
         m.paint(orbit, -80.0, "orbital fat");
         m.paint(m.ellipsoid({30 * s, -66, -20}, {11.5, 11.5, 11.5}), 15.0, "globe");
         m.paint(m.ellipsoid({30 * s, -76.5, -20}, {4.5, 2.0, 4.5}), 120.0, "lens");
@@ -102,10 +102,15 @@ void face(Model& m) {
                 m.ellipsoid({37 * s, -55.0 + 5.0 * k, -20}, {2.2, 10, 3}, rotation_zyx(0, 0, 10)),
                 kMuscle, "rectus muscle");
     }
-    m.paint(m.superquadric({0, -66, -42}, {11, 22, 18}, 3.0), kAir, "nasal cavity");
-    m.paint(m.box({0, -66, -42}, {1.1, 20, 16}), 700.0, "nasal septum");
-    for (double s : {-1.0, 1.0})
-        m.paint(m.ellipsoid({8 * s, -64, -50}, {3, 18, 4}), kSoft, "inferior turbinate");
+    m.paint(m.superquadric({0, -62, -42}, {11, 18, 18}, 3.0), kAir, "nasal cavity");
+    m.paint(m.box({0, -62, -42}, {1.1, 16, 16}), 700.0, "nasal septum");
+    for (double s : {-1.0, 1.0}) {
+        m.paint(m.ellipsoid({8 * s, -62, -50}, {3, 15, 4}), kSoft, "inferior turbinate");
+        m.paint(
+            m.tube({{42 * s, -62, -28}, {52 * s, -42, -30}, {55 * s, -18, -32}, {52 * s, 2, -34}},
+                   {4.0, 3.5, 3.5, 4.0}),
+            1500.0, "zygomatic arch");
+    }
 }
 
 // One dental arch: `n` teeth on a circle of `radius` about `c` (front half), crowns at cz.
