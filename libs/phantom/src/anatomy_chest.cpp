@@ -22,7 +22,7 @@ struct Contrast {
 void body_wall(Model& m) {
     const auto skin = m.cylinder({0, 14, 0}, 165, 112, 400);
     m.paint(skin, 30.0, "skin");
-    m.set_envelope(skin);
+    m.set_envelope(skin, 0.0, m.cylinder({0, 12, 0}, 138, 80, 380));
     m.paint(m.cylinder({0, 14, 0}, 162, 109, 401), -100.0, "subcutaneous fat");
     m.paint(m.cylinder({0, 12, 0}, 150, 90, 402), 50.0, "chest-wall muscle");
     m.paint(m.cylinder({0, 12, 0}, 140, 82, 403), -90.0, "extrapleural fat");

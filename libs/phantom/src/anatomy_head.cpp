@@ -39,7 +39,12 @@ void scalp_and_neck(Model& m) {
     };
     const auto skin = body(0.0);
     m.paint(skin, kSoft, "skin");
-    m.set_envelope(skin);
+    // The envelope: the skin's parts united without blends (three nested 4 mm blends lower the
+    // distance by at most 3 mm: the slack), the cranial cavity as the core inside it.
+    const auto hull = m.unite(
+        m.unite(m.ellipsoid({0, 2, 18}, {79, 99, 93}), m.ellipsoid({0, -22, -48}, {68, 82, 62})),
+        m.unite(m.ellipsoid({0, 34, -46}, {66, 52, 44}), m.cylinder({0, 18, -95}, 58, 60, 45)));
+    m.set_envelope(hull, 3.0, m.ellipsoid({0, 4, 18}, {62, 80, 75}));
     m.paint(body(2.5), kFat, "subcutaneous fat");
     const auto mu_face = m.ellipsoid({0, -18, -50}, {52, 64, 50});
     const auto mu_neck = m.cylinder({0, 20, -95}, 46, 48, 47);

@@ -27,9 +27,12 @@ void Model::clip(std::size_t first, Id with) {
     }
 }
 
-void Model::set_envelope(Id envelope) {
+void Model::set_envelope(Id envelope, double slack_mm, Id core) {
     PLANECAST_CHECK(!finished_ && envelope >= 0 && std::size_t(envelope) < nodes_.size());
+    PLANECAST_CHECK(core < 0 || std::size_t(core) < nodes_.size());
     envelope_ = envelope;
+    core_ = core;
+    envelope_limit_ = kEdgeHalfWidthMm + slack_mm;
 }
 
 void Model::finish() {
@@ -114,8 +117,12 @@ double Model::composite(const std::uint32_t* idx, std::size_t n, Vec3 p, double 
 
 bool Model::outside_envelope(Vec3 p) const noexcept {
     if (envelope_ < 0) return false;
-    return !nodes_[std::size_t(envelope_)].box.contains(p) ||
-           distance(envelope_, p) >= kEdgeHalfWidthMm;
+    if (core_ >= 0 && nodes_[std::size_t(core_)].box.contains(p) && distance(core_, p) < 0.0)
+        return false;
+    return !nodes_[std::size_t(envelope_)]
+                .box.grown(envelope_limit_ - kEdgeHalfWidthMm)
+                .contains(p) ||
+           distance(envelope_, p) >= envelope_limit_;
 }
 
 double Model::hu_at(Vec3 p, double bg) const noexcept {

@@ -81,7 +81,9 @@ public:
     /// Declares that every painted structure lies inside `envelope` (its distance below
     /// kEdgeHalfWidthMm only there): hu_at returns the background at once outside it. The
     /// hierarchy test against brute force (which ignores the envelope) checks the claim.
-    void set_envelope(Id envelope);
+    /// Outside means distance ≥ kEdgeHalfWidthMm + slack_mm. Points inside `core` (distance < 0;
+    /// −1 = none) are inside the envelope without testing it.
+    void set_envelope(Id envelope, double slack_mm = 0.0, Id core = -1);
     /// Builds the bounding-volume hierarchy; painting after finish() is an error.
     void finish();
 
@@ -135,7 +137,8 @@ private:
     std::vector<BvhNode> bvh_;
     std::vector<Aabb> boxes_;           // paints_[i].box, contiguous
     std::vector<std::uint32_t> order_;  // structure indices, grouped by BVH leaf
-    Id envelope_ = -1;
+    Id envelope_ = -1, core_ = -1;
+    double envelope_limit_ = 0.0;
     bool finished_ = false;
 };
 
