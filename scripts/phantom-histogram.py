@@ -7,7 +7,8 @@ Classes by HU: air < -200, fat [-200, -10), soft tissue [-10, 150), cancellous b
 [150, 1000), cortical bone >= 1000. Air is a fraction of all voxels (it depends on the field
 of view); the four tissues are fractions of the non-air voxels. With --tolerance, the first
 volume is the reference and the script exits 1 when a tissue fraction of another differs by
-more than PP percentage points.
+more than PP percentage points. Volumes over 2 M voxels are read in full and classified on an
+even subsample (every n-th voxel).
 """
 import array
 import gzip
@@ -45,12 +46,13 @@ def read_nrrd(path):
 
 def fractions(values):
     counts = [0] * len(CLASSES)
-    for v in values:
+    stride = max(1, len(values) // 2_000_000)  # an even subsample of at most ~2 M voxels
+    for v in values[::stride]:
         for i, (_, lo, hi) in enumerate(CLASSES):
             if lo <= v < hi:
                 counts[i] += 1
                 break
-    total = len(values)
+    total = sum(counts)
     body = max(1, total - counts[0])
     return [counts[0] / total] + [c / body for c in counts[1:]]
 
