@@ -204,21 +204,23 @@ Model::Id Model::cylinder(Vec3 c, double sx, double sy, double hz, const Mat3& r
     return add(n);
 }
 
-Model::Id Model::unite(Id a, Id b) {
+Model::Node Model::pair(std::uint8_t op, Id a, Id b) const {
     Node n;
-    n.op = Op::Union;
+    n.op = static_cast<Op>(op);
     n.a = a;
     n.b = b;
     n.box = nodes_[std::size_t(a)].box;
+    return n;
+}
+
+Model::Id Model::unite(Id a, Id b) {
+    Node n = pair(std::uint8_t(Op::Union), a, b);
     n.box.add(nodes_[std::size_t(b)].box);
     return add(n);
 }
 
 Model::Id Model::intersect(Id a, Id b) {
-    Node n;
-    n.op = Op::Intersection;
-    n.a = a;
-    n.b = b;
+    Node n = pair(std::uint8_t(Op::Intersection), a, b);
     const Aabb& x = nodes_[std::size_t(a)].box;
     const Aabb& y = nodes_[std::size_t(b)].box;
     for (int k = 0; k < 3; ++k) {
@@ -228,14 +230,7 @@ Model::Id Model::intersect(Id a, Id b) {
     return add(n);
 }
 
-Model::Id Model::subtract(Id a, Id b) {
-    Node n;
-    n.op = Op::Difference;
-    n.a = a;
-    n.b = b;
-    n.box = nodes_[std::size_t(a)].box;
-    return add(n);
-}
+Model::Id Model::subtract(Id a, Id b) { return add(pair(std::uint8_t(Op::Difference), a, b)); }
 
 Model::Id Model::blend(Id a, Id b, double radius) {
     if (!(radius > 0.0 && radius <= kMaxBlendMm))

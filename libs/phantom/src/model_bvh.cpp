@@ -154,21 +154,18 @@ double Model::hu_at(Vec3 p, double bg) const noexcept {
 }
 
 double Model::hu_at_brute_force(Vec3 p, double bg) const noexcept {
-    double value = 0.0, transmit = 1.0;
-    for (std::size_t i = paints_.size(); i-- > 0;) {
-        const double w = weight(i, p);
-        if (w == 0.0) continue;
-        value += transmit * w * paints_[i].hu;
-        transmit *= 1.0 - w;
-        if (transmit == 0.0) return value;
-    }
-    return value + transmit * bg;
+    return linear(p, bg, paints_.size(), false);
 }
 
 double Model::hu_at_without(Vec3 p, double bg, std::size_t skip) const noexcept {
+    return linear(p, bg, skip, true);
+}
+
+// Every structure but `skip`, front to back, with or without the box test.
+double Model::linear(Vec3 p, double bg, std::size_t skip, bool boxes) const noexcept {
     double value = 0.0, transmit = 1.0;
     for (std::size_t i = paints_.size(); i-- > 0;) {
-        if (i == skip || !paints_[i].box.contains(p)) continue;
+        if (i == skip || (boxes && !paints_[i].box.contains(p))) continue;
         const double w = weight(i, p);
         if (w == 0.0) continue;
         value += transmit * w * paints_[i].hu;

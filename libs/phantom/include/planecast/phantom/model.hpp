@@ -129,6 +129,8 @@ private:
     void query(core::Vec3 p, std::vector<std::uint32_t>& out) const;
     void query(const Aabb& box, std::vector<std::uint32_t>& out) const;
     bool outside_envelope(core::Vec3 p) const noexcept;
+    double linear(core::Vec3 p, double bg, std::size_t skip, bool boxes) const noexcept;
+    Node pair(std::uint8_t op, Id a, Id b) const;
     double composite(const std::uint32_t* idx, std::size_t n, core::Vec3 p, double bg) const;
 
     std::vector<Node> nodes_;
