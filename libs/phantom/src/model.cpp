@@ -324,6 +324,100 @@ double Model::distance(Id id, Vec3 p) const noexcept {
     return 1e9;
 }
 
+namespace {
+// min over the box of Σ (q_i · inv_i)² for q = p − centre (separable: clamp 0 into the box).
+double min_f2(const Aabb& box, Vec3 c, Vec3 inv, int dims) noexcept {
+    double f2 = 0.0;
+    for (int i = 0; i < dims; ++i) {
+        const double lo = box.lo[i] - c[i], hi = box.hi[i] - c[i];
+        const double q = lo > 0.0 ? lo : (hi < 0.0 ? hi : 0.0);
+        f2 += q * q * inv[i] * inv[i];
+    }
+    return f2;
+}
+}  // namespace
+
+// For f ≥ 1 the ellipsoid rule gives d = (f − 1)·f/|∇f| ≥ (f − 1)·min(semi), as |∇f| ≤ f·max(inv).
+double Model::lower_bound(Id id, const Aabb& box) const noexcept {
+    constexpr double kNone = -1e300;
+    const Node& n = nodes_[std::size_t(id)];
+    switch (n.op) {
+        case Op::Ellipsoid: {
+            if (!n.aligned) return kNone;
+            const double f = std::sqrt(min_f2(box, n.centre, n.inv, 3));
+            return f >= 1.0 ? (f - 1.0) * std::min({n.size.x, n.size.y, n.size.z}) : kNone;
+        }
+        case Op::Cylinder: {
+            if (!n.aligned) return kNone;
+            const double f = std::sqrt(min_f2(box, n.centre, n.inv, 2));
+            const double r = f >= 1.0 ? (f - 1.0) * std::min(n.size.x, n.size.y) : kNone;
+            const double lo = box.lo.z - n.centre.z, hi = box.hi.z - n.centre.z;
+            const double z = (lo > 0.0 ? lo : (hi < 0.0 ? -hi : 0.0)) - n.size.z;
+            return std::max(r, z);  // the cylinder's distance is at least max(r, z)
+        }
+        case Op::Box: {
+            if (!n.aligned) return kNone;
+            double g2 = 0.0;  // squared gap between the boxes: the distance is at least that
+            for (int i = 0; i < 3; ++i) {
+                const double gap = std::max({box.lo[i] - (n.centre[i] + n.size[i]),
+                                             (n.centre[i] - n.size[i]) - box.hi[i], 0.0});
+                g2 += gap * gap;
+            }
+            return g2 > 0.0 ? std::sqrt(g2) : kNone;
+        }
+        case Op::Union:
+            return std::min(lower_bound(n.a, box), lower_bound(n.b, box));
+        case Op::Intersection:
+            return std::max(lower_bound(n.a, box), lower_bound(n.b, box));
+        case Op::Difference:  // max(a, −b) ≥ a
+            return lower_bound(n.a, box);
+        case Op::Blend:  // smooth-min ≥ min − k/4
+            return std::min(lower_bound(n.a, box), lower_bound(n.b, box)) - 0.25 * n.param;
+        case Op::Fold:
+            return lower_bound(n.a, box) - std::abs(n.param);
+        default:
+            return kNone;
+    }
+}
+
+namespace {
+// max over the box of Σ (q_i · inv_i)² (at a corner, separably).
+double max_f2(const Aabb& box, Vec3 c, Vec3 inv, int dims) noexcept {
+    double f2 = 0.0;
+    for (int i = 0; i < dims; ++i) {
+        const double q = std::max(std::abs(box.lo[i] - c[i]), std::abs(box.hi[i] - c[i]));
+        f2 += q * q * inv[i] * inv[i];
+    }
+    return f2;
+}
+}  // namespace
+
+// Inside (f < 1): d = (f − 1)·f/|∇f| ≤ (f − 1)·min(semi), as f/|∇f| ≥ min(semi).
+double Model::upper_bound(Id id, const Aabb& box) const noexcept {
+    constexpr double kNone = 1e300;
+    const Node& n = nodes_[std::size_t(id)];
+    switch (n.op) {
+        case Op::Ellipsoid: {
+            if (!n.aligned) return kNone;
+            const double f = std::sqrt(max_f2(box, n.centre, n.inv, 3));
+            return f < 1.0 ? (f - 1.0) * std::min({n.size.x, n.size.y, n.size.z}) : kNone;
+        }
+        case Op::Cylinder: {
+            if (!n.aligned) return kNone;
+            const double f = std::sqrt(max_f2(box, n.centre, n.inv, 2));
+            const double z =
+                std::max(std::abs(box.lo.z - n.centre.z), std::abs(box.hi.z - n.centre.z)) -
+                n.size.z;
+            if (!(f < 1.0) || !(z < 0.0)) return kNone;
+            return std::max((f - 1.0) * std::min(n.size.x, n.size.y), z);
+        }
+        case Op::Union:
+            return std::min(upper_bound(n.a, box), upper_bound(n.b, box));
+        default:
+            return kNone;
+    }
+}
+
 double Model::weight(std::size_t s, Vec3 p) const noexcept {
     return edge_weight(distance(paints_[s].root, p));
 }

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0 — libs/phantom/src/model_bvh.cpp: painting structures, the
 // bounding-volume hierarchy over their boxes, and front-to-back compositing of a Model.
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <numeric>
 
@@ -35,9 +36,36 @@ void Model::set_envelope(Id envelope, double slack_mm, Id core) {
     envelope_limit_ = kEdgeHalfWidthMm + slack_mm;
 }
 
+namespace {
+constexpr double kCellMm = 4.0;
+}
+
+void Model::build_envelope_grid() {
+    if (envelope_ < 0) return;
+    grid_box_ = nodes_[std::size_t(envelope_)].box.grown(envelope_limit_ - kEdgeHalfWidthMm);
+    std::int64_t cells = 1;
+    for (int k = 0; k < 3; ++k) {
+        grid_n_[k] =
+            static_cast<std::int64_t>(std::ceil((grid_box_.hi[k] - grid_box_.lo[k]) / kCellMm)) + 1;
+        cells *= grid_n_[k];
+    }
+    grid_outside_.assign(static_cast<std::size_t>(cells), 0);
+    std::size_t i = 0;
+    for (std::int64_t z = 0; z < grid_n_[2]; ++z)
+        for (std::int64_t y = 0; y < grid_n_[1]; ++y)
+            for (std::int64_t x = 0; x < grid_n_[0]; ++x, ++i) {
+                const Vec3 lo = grid_box_.lo + kCellMm * Vec3{double(x), double(y), double(z)};
+                const Aabb cell{lo, lo + Vec3{kCellMm, kCellMm, kCellMm}};
+                grid_outside_[i] = lower_bound(envelope_, cell) >= envelope_limit_  ? 1
+                                   : upper_bound(envelope_, cell) < envelope_limit_ ? 2
+                                                                                    : 0;
+            }
+}
+
 void Model::finish() {
     PLANECAST_CHECK(!finished_);
     finished_ = true;
+    build_envelope_grid();
     for (const Paint& s : paints_) boxes_.push_back(s.box);
     order_.resize(paints_.size());
     std::iota(order_.begin(), order_.end(), 0u);
@@ -117,12 +145,17 @@ double Model::composite(const std::uint32_t* idx, std::size_t n, Vec3 p, double 
 
 bool Model::outside_envelope(Vec3 p) const noexcept {
     if (envelope_ < 0) return false;
+    if (!grid_box_.contains(p)) return true;
+    std::int64_t c[3];
+    for (int k = 0; k < 3; ++k)
+        c[k] =
+            std::min(grid_n_[k] - 1, static_cast<std::int64_t>((p[k] - grid_box_.lo[k]) / kCellMm));
+    const std::uint8_t cell =
+        grid_outside_[std::size_t((c[2] * grid_n_[1] + c[1]) * grid_n_[0] + c[0])];
+    if (cell != 0) return cell == 1;
     if (core_ >= 0 && nodes_[std::size_t(core_)].box.contains(p) && distance(core_, p) < 0.0)
         return false;
-    return !nodes_[std::size_t(envelope_)]
-                .box.grown(envelope_limit_ - kEdgeHalfWidthMm)
-                .contains(p) ||
-           distance(envelope_, p) >= envelope_limit_;
+    return distance(envelope_, p) >= envelope_limit_;
 }
 
 double Model::hu_at(Vec3 p, double bg) const noexcept {
@@ -185,6 +218,10 @@ void Model::hu_at(std::span<const Vec3> points, double bg, std::span<double> out
         Aabb box;
         for (std::size_t i = first; i < last; ++i) box.add(points[i]);
         query(box, list);
+        // Structures certainly at weight 0 over the whole chunk drop out (bit-identical).
+        std::erase_if(list, [&](std::uint32_t s) {
+            return lower_bound(paints_[s].root, box) >= kEdgeHalfWidthMm;
+        });
         for (std::size_t i = first; i < last; ++i)
             out[i] = outside_envelope(points[i])
                          ? bg

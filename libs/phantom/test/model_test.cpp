@@ -225,3 +225,37 @@ TEST(Model, HierarchyReturnsWhatBruteForceReturnsBitForBit) {
 }
 
 }  // namespace
+
+namespace {
+
+// The envelope grid rests on lower_bound: never above the distance anywhere in the box.
+TEST(Model, LowerBoundNeverExceedsTheDistanceInTheBox) {
+    Model m;
+    const auto e = m.ellipsoid({3, -2, 5}, {20, 35, 28});
+    const auto c = m.cylinder({0, 10, -40}, 25, 30, 20);
+    const auto u = m.unite(e, c);
+    const auto b = m.box({-10, 20, 0}, {8, 5, 30});
+    const auto csg = m.fold(m.blend(m.subtract(m.intersect(u, b), e), c, 3.0), 2.0, 2.5);
+    std::mt19937 rng(8);
+    std::uniform_real_distribution<double> pos(-90, 90), size(0.5, 12), t(0, 1);
+    int informative = 0;
+    for (int i = 0; i < 3000; ++i) {
+        const Vec3 lo{pos(rng), pos(rng), pos(rng)};
+        const planecast::phantom::Aabb box{lo, lo + Vec3{size(rng), size(rng), size(rng)}};
+        for (const auto id : {e, c, u, b, csg}) {
+            const double bound = m.lower_bound(id, box);
+            informative += bound > 0.0;
+            for (int k = 0; k < 8; ++k) {
+                const Vec3 p =
+                    box.lo + Vec3{t(rng) * (box.hi.x - box.lo.x), t(rng) * (box.hi.y - box.lo.y),
+                                  t(rng) * (box.hi.z - box.lo.z)};
+                ASSERT_LE(bound, m.distance(id, p) + 1e-9);
+                ASSERT_GE(m.upper_bound(id, box), m.distance(id, p) - 1e-9);
+            }
+        }
+    }
+    EXPECT_GT(informative, 3000);
+    EXPECT_EQ(m.lower_bound(m.ellipsoid({0, 0, 0}, {5, 5, 5}, rotation_zyx(10)), {}), -1e300);
+}
+
+}  // namespace

@@ -88,6 +88,12 @@ public:
     void finish();
 
     double distance(Id node, core::Vec3 p) const noexcept;  ///< signed, mm
+    /// A lower bound of distance(node, p) over the box (rigorous; −1e300 when unknown): aligned
+    /// ellipsoids, cylinders and boxes, and CSG, blends and folds of them.
+    double lower_bound(Id node, const Aabb& box) const noexcept;
+    /// An upper bound of distance(node, p) over the box when the box lies inside the node
+    /// (aligned ellipsoids and cylinders and their unions), else +1e300.
+    double upper_bound(Id node, const Aabb& box) const noexcept;
     Aabb bounds(Id node) const noexcept;  ///< where distance < kEdgeHalfWidthMm can hold
     std::size_t structures() const noexcept { return paints_.size(); }
     const std::string& name(std::size_t structure) const { return paints_[structure].name; }
@@ -141,6 +147,12 @@ private:
     std::vector<std::uint32_t> order_;  // structure indices, grouped by BVH leaf
     Id envelope_ = -1, core_ = -1;
     double envelope_limit_ = 0.0;
+    // Cells of kCellMm over the envelope's box: 1 where lower_bound says "outside" for the whole
+    // cell, 2 where upper_bound says "inside", 0 where the point must be tested.
+    Aabb grid_box_;
+    std::int64_t grid_n_[3] = {0, 0, 0};
+    std::vector<std::uint8_t> grid_outside_;
+    void build_envelope_grid();
     bool finished_ = false;
 };
 
