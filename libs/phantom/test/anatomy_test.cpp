@@ -3,6 +3,7 @@
 // and their plaques hold the declared volume and calcium mass.
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -54,6 +55,16 @@ TEST(Anatomy, HierarchyMatchesBruteForceBitForBit) {
     for (Anatomy a : {Anatomy::HeadCt, Anatomy::ChestCta}) {
         const planecast::phantom::Model& m = *planecast::phantom::model(a);
         EXPECT_GT(m.structures(), 150u);
+        // Rows as the sampler evaluates them (chunks culled by distance bounds).
+        for (double z = -100; z <= 100; z += 29.3)
+            for (double y = -120; y <= 120; y += 14.9) {
+                std::vector<Vec3> row;
+                for (int i = 0; i < 256; ++i) row.push_back({-124.5 + 0.973 * i, y, z});
+                std::vector<double> out(row.size());
+                m.hu_at(row, -1000.0, out);
+                for (std::size_t i = 0; i < row.size(); ++i)
+                    ASSERT_EQ(out[i], m.hu_at_brute_force(row[i], -1000.0)) << to_string(a);
+            }
         for (int i = 0; i < 6000; ++i) {
             const Vec3 p{u(rng), u(rng), 0.8 * u(rng)};
             ASSERT_EQ(m.hu_at(p, -1000.0), m.hu_at_brute_force(p, -1000.0))
