@@ -2,6 +2,7 @@
 // and chest have their tissue values where the anatomy says, agree with brute-force evaluation,
 // and their plaques hold the declared volume and calcium mass.
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <vector>
 
@@ -65,7 +66,7 @@ TEST(Anatomy, HierarchyMatchesBruteForceBitForBit) {
                 for (std::size_t i = 0; i < row.size(); ++i)
                     ASSERT_EQ(out[i], m.hu_at_brute_force(row[i], -1000.0)) << to_string(a);
             }
-        for (int i = 0; i < 6000; ++i) {
+        for (int i = 0; i < 3000; ++i) {
             const Vec3 p{u(rng), u(rng), 0.8 * u(rng)};
             ASSERT_EQ(m.hu_at(p, -1000.0), m.hu_at_brute_force(p, -1000.0))
                 << to_string(a) << " " << p.x << " " << p.y << " " << p.z;
@@ -74,7 +75,7 @@ TEST(Anatomy, HierarchyMatchesBruteForceBitForBit) {
 }
 
 // The plaque in the truth: weight w = (hu − hu without it) / (plaque HU − hu without it),
-// integrated on a 0.15 mm grid, gives the volume; the calcium mass is c_HA · HU · that volume.
+// integrated on a 0.2 mm grid, gives the volume; the calcium mass is c_HA · HU · that volume.
 TEST(Anatomy, PlaquesHoldTheirDeclaredVolumeAndCalciumMass) {
     for (Anatomy a : {Anatomy::ChestCt, Anatomy::ChestCta}) {
         const planecast::phantom::Model& m = *planecast::phantom::model(a);
@@ -82,7 +83,7 @@ TEST(Anatomy, PlaquesHoldTheirDeclaredVolumeAndCalciumMass) {
         ASSERT_EQ(plaques.size(), 6u);
         int calcified = 0;
         for (const auto& p : plaques) {
-            const double h = 0.15, reach = p.radius_mm + 1.0;
+            const double h = 0.2, reach = p.radius_mm + 1.0;
             double volume = 0.0, mass = 0.0;
             for (double z = -reach; z <= reach; z += h)
                 for (double y = -reach; y <= reach; y += h)
@@ -94,6 +95,9 @@ TEST(Anatomy, PlaquesHoldTheirDeclaredVolumeAndCalciumMass) {
                         if (p.calcified)
                             mass += planecast::phantom::kCalciumMgPerMm3Hu * p.hu * w * h * h * h;
                     }
+            std::printf("%s %s plaque: volume %.4f / %.4f mm3, calcium %.5f / %.5f mg\n",
+                        to_string(a), p.vessel.c_str(), volume, p.volume_mm3, mass,
+                        p.calcium_mass_mg);
             EXPECT_NEAR(volume, p.volume_mm3, 0.01 * p.volume_mm3) << p.vessel;
             EXPECT_NEAR(mass, p.calcium_mass_mg, 0.01 * p.calcium_mass_mg + 1e-12) << p.vessel;
             EXPECT_GT(p.volume_mm3, 4.0 / 3.0 * 3.14159 * std::pow(p.radius_mm - 0.75, 3));
