@@ -94,15 +94,15 @@ bench heart-paper heart-paper-1t --samplers trilinear,plane,plane-paper --steps 
 # renderer has it for the mode (a refused configuration is listed as skipped)
 sweep="--samplers trilinear,plane,plane-crossings --threads 0"
 bench head-paper-mip head-paper-mip $sweep --steps 1,0.5,0.3,0.15,0.075,knots \
-  --plane-strides 1,2,4,8 --truth head
+  --plane-strides 1,2,4,8 --truth head-ct
 bench heart-paper-mip heart-paper-mip $sweep --steps 1,0.5,0.3,0.15,0.075,knots \
-  --plane-strides 1,2,4,8 --truth heart
+  --plane-strides 1,2,4,8 --truth chest-cta
 bench head-paper head-paper $sweep --steps 2,1,0.5,0.3,0.15,knots --plane-strides 1,2,4 \
-  --classification "post$pi" --truth head
+  --classification "post$pi" --truth head-ct
 bench heart-paper heart-paper $sweep --steps 2,1,0.5,0.3,0.15,knots --plane-strides 1,2,4 \
-  --classification "post,pre$pi" --truth heart
+  --classification "post,pre$pi" --truth chest-cta
 bench heart-coronary heart-coronary $sweep --steps 2,1,0.5,0.3,knots --plane-strides 1,2 \
-  --classification "post$pi" --truth heart
+  --classification "post$pi" --truth chest-cta
 if [ "$have_real" = 1 ]; then
   bench real-head real-head --samplers trilinear,plane,plane-paper,plane-crossings --threads 0 \
     --steps 2,1,0.5,0.3,knots --plane-strides 1,2 --classification "post$pi"
