@@ -8,6 +8,7 @@
 
 #include <planecast/core/check.hpp>
 #include <planecast/core/parallel.hpp>
+#include <planecast/phantom/model.hpp>
 #include <planecast/phantom/phantom.hpp>
 
 namespace planecast::phantom {
@@ -258,7 +259,7 @@ std::vector<Shape> make_heart() {
 const std::vector<Shape>& shapes(Anatomy a) {
     static const std::vector<Shape> head = make_head();
     static const std::vector<Shape> heart = make_heart();
-    return a == Anatomy::Head ? head : heart;
+    return a == Anatomy::Heart ? heart : head;
 }
 
 // Gauss–Legendre nodes and weights on [-1, 1] for n = 1..8 points (Newton on P_n).
@@ -298,18 +299,6 @@ const Quadrature& gauss_legendre(int n) {
     return table[static_cast<std::size_t>(n)];
 }
 
-}  // namespace
-
-std::optional<Anatomy> parse_anatomy(std::string_view name) noexcept {
-    if (name == "head") return Anatomy::Head;
-    if (name == "heart") return Anatomy::Heart;
-    return std::nullopt;
-}
-
-const char* to_string(Anatomy a) noexcept { return a == Anatomy::Head ? "head" : "heart"; }
-
-namespace {
-
 inline const Shape& deref(const Shape& s) noexcept { return s; }
 inline const Shape& deref(const Shape* s) noexcept { return *s; }
 
@@ -348,11 +337,15 @@ std::vector<const Shape*> cull(Anatomy a, std::span<const core::Vec3> points) {
 
 }  // namespace
 
-double hu_at(Anatomy a, core::Vec3 p) noexcept { return composite(shapes(a), p); }
+double hu_at(Anatomy a, core::Vec3 p) noexcept {
+    if (const Model* m = model(a)) return m->hu_at(p, kAirHu);
+    return composite(shapes(a), p);
+}
 
 void hu_at(Anatomy a, std::span<const core::Vec3> points, std::span<double> out) {
     PLANECAST_CHECK(out.size() == points.size());
     if (points.empty()) return;
+    if (const Model* m = model(a)) return m->hu_at(points, kAirHu, out);
     const std::vector<const Shape*> list = cull(a, points);
     for (std::size_t i = 0; i < points.size(); ++i) out[i] = composite(list, points[i]);
 }
