@@ -1,9 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0 — apps/import/main.cpp: planecast-import DIR [--series
 // INDEX|UID]
-// --out FILE.nrrd|.nii|.nii.gz|.mha [--sidecar FILE.json]; outputs written atomically.
+// --out FILE.nrrd|.nii|.nii.gz|.mha [--sidecar FILE.json] [--time-point N|all|75%]; outputs
+// written atomically. A 4-D series (issue 31) is written whole with a time axis by default.
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <planecast/app/app.hpp>
 #include <planecast/app/outputs.hpp>
@@ -19,6 +22,17 @@ namespace {
 using planecast::Errc;
 using planecast::Error;
 namespace dicom = planecast::dicom;
+
+// The 4th axis' spacing: the median interval between time points (1 s without times)
+double median_interval(const std::vector<dicom::TimePoint>& tps) {
+    std::vector<double> d;
+    for (std::size_t t = 1; t < tps.size(); ++t)
+        if (tps[t].time_s && tps[t - 1].time_s) d.push_back(*tps[t].time_s - *tps[t - 1].time_s);
+    if (d.size() + 1 != tps.size() || d.empty()) return 1.0;
+    std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+    const double m = d[d.size() / 2];
+    return m > 0.0 ? m : 1.0;
+}
 
 }  // namespace
 
@@ -38,6 +52,11 @@ int main(int argc, char** argv) {
                    "MRScaleSlope, dcm2niix's default); recorded in the sidecar")
         ->check(CLI::IsMember({"display", "float"}))
         ->capture_default_str();
+    std::string time_point = "all";
+    cli.add_option("--time-point", time_point,
+                   "4-D series: all (a 4-D file, time the 4th axis), an index N (0-based) or a "
+                   "cardiac phase such as 75% (the nearest phase)")
+        ->capture_default_str();
     return planecast::app::run(cli, argc, argv, [&] {
         // Outputs checked before anything is read: never an input, never each other
         const std::string ext = planecast::app::volume_extension(out);
@@ -52,6 +71,7 @@ int main(int argc, char** argv) {
         options.threads = threads;
         options.philips_scaling =
             philips == "float" ? dicom::PhilipsScaling::Float : dicom::PhilipsScaling::Display;
+        options.time_point = dicom::parse_time_point(time_point, series);
         const auto imported = dicom::import_series(series, options);
 
         // Both to temporaries, then committed together: a failure leaves neither
@@ -63,10 +83,23 @@ int main(int argc, char** argv) {
             if (!f) throw Error(Errc::WriteFailed, side + ": could not be written");
         }
         // The true slice positions travel in the file (NRRD/MHA; NIfTI refuses an uneven stack)
-        const auto offsets = planecast::volume::slice_offsets_from_positions(
-            imported.volume.geometry(), imported.slice_positions);
+        const bool four_d = imported.time_point == dicom::kAllTimePoints;
+        const auto& grid = four_d ? imported.time_geometry : imported.volume.geometry();
+        const auto offsets =
+            planecast::volume::slice_offsets_from_positions(grid, imported.slice_positions);
+        if (four_d && planecast::volume::offsets_needed(grid, offsets))
+            throw Error(Errc::Unsupported,
+                        out +
+                            ": a 4-D file cannot keep an uneven stack's slice positions; "
+                            "import one --time-point N (NRRD/MHA keep them)");
         planecast::app::write_temporary(vol_out, [&](const std::filesystem::path& t) {
-            planecast::volume::write_volume(t, imported.volume, offsets);
+            if (four_d)
+                planecast::volume::write_volume_4d(
+                    t, imported.volume, imported.time_geometry,
+                    static_cast<std::int64_t>(imported.time_points.size()),
+                    median_interval(imported.time_points));
+            else
+                planecast::volume::write_volume(t, imported.volume, offsets);
         });
         planecast::core::AtomicOutput::commit_all({&vol_out, &side_out});
         // Grouped: unreadable files of no known series (maybe slices of this one) are among

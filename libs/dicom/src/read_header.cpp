@@ -469,6 +469,7 @@ FileHeader read_file_header(const fs::path& file) {
     read_acquisition(ds, h);
     read_mosaic(ds, h);
     read_frame_geometry(ds, h);
+    read_image_keys(ds, h);  // issue 31: time points (read_keys.cpp)
     return h;
 }
 

@@ -13,6 +13,8 @@
 #include <planecast/core/geometry.hpp>
 #include <planecast/dicom/series.hpp>
 
+class DcmDataset;
+
 namespace planecast::dicom::detail {
 
 /// Geometry and rescale of one frame (classic files have one; enhanced files one per frame).
@@ -25,6 +27,7 @@ struct FrameHeader {
     std::string frame_type;                             ///< enhanced FrameType ("" otherwise)
     std::vector<double> window_centers, window_widths;  ///< this frame's own VOI windows
     std::optional<double> philips_scale_slope;          ///< (2005,100E) MRScaleSlope, > 0
+    ImageKeys keys;  ///< what tells it from other images at its position (read_keys.cpp)
 };
 
 /// Why a readable file is not part of any series (not an error).
@@ -65,6 +68,15 @@ public:
 /// Columns, PixelData shorter than Rows × Columns × frames), Error{LimitExceeded} (absurd
 /// dimensions), each naming the file. Non-image files return with `skip` set.
 FileHeader read_file_header(const std::filesystem::path& file);
+
+/// Fills every frame header's `keys` (time, dimension index, diffusion, echo, complex
+/// component, GE epi_pepolar polarity); called after the frame geometry is read.
+void read_image_keys(DcmDataset& ds, FileHeader& h);
+
+/// Groups the slices of one stack into time points when positions repeat (scan_time.cpp):
+/// sorts, drops true duplicates (same position and key, warned) and fills time_points,
+/// time_key, warnings and `unsupported` for shapes it refuses. `n` is the slice normal.
+void assemble_time_points(SeriesInfo& s, const core::Vec3& n);
 
 /// Decodes the requested frames of a file (any supported transfer syntax) and calls
 /// `sink(frame, values, rows, columns)` with the frame's stored values, masked to BitsStored

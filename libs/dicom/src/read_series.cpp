@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <map>
 #include <new>
@@ -25,6 +26,7 @@ struct Target {
     std::int32_t frame;
     std::int32_t tile;
     double slope, intercept;
+    bool flip;  ///< rows reversed (GE epi_pepolar reversed volumes)
 };
 
 // Decodes every file into `vol`. Returns false (int16 only) when a value did not fit; `junk`
@@ -34,8 +36,8 @@ bool decode_into(const SeriesInfo& s, core::Volume& vol, const ImportOptions& op
     std::map<fs::path, std::vector<Target>> by_file;
     for (std::size_t k = 0; k < s.slices.size(); ++k) {
         const SliceRef& sl = s.slices[k];
-        by_file[sl.file].push_back(
-            {static_cast<std::int64_t>(k), sl.frame, sl.tile, sl.slope, sl.intercept});
+        by_file[sl.file].push_back({static_cast<std::int64_t>(k), sl.frame, sl.tile, sl.slope,
+                                    sl.intercept, sl.flip_rows});
     }
     std::vector<std::pair<fs::path, std::vector<Target>>> jobs(by_file.begin(), by_file.end());
     const bool as_int = vol.type() == core::VoxelType::Int16;
@@ -88,7 +90,8 @@ bool decode_into(const SeriesInfo& s, core::Volume& vol, const ImportOptions& op
                     bool ok = true;
                     for (std::int64_t y = 0; y < ny; ++y) {
                         const std::int32_t* src = v + (y0 + y) * cols + x0;
-                        const std::size_t dst = base + static_cast<std::size_t>(y * nx);
+                        const std::int64_t row = t.flip ? ny - 1 - y : y;
+                        const std::size_t dst = base + static_cast<std::size_t>(row * nx);
                         for (std::int64_t x = 0; x < nx; ++x) {
                             const std::int32_t raw = src[x];
                             const bool pad = padding && raw >= pad_lo && raw <= pad_hi;
@@ -148,6 +151,8 @@ void check_importable(const SeriesInfo& s) {
             s.instance_files.empty() ? s.series_uid : s.instance_files.front().string();
         throw Error(Errc::Unsupported, what + ": not importable as a volume: " + s.unsupported);
     }
+    if (s.slices.empty() && !s.unsupported.empty())
+        throw Error(Errc::Unsupported, s.series_uid + ": " + s.unsupported);
     if (s.slices.empty()) throw Error(Errc::BadDicom, s.series_uid + ": series has no slices");
     const std::string first = s.slices.front().file.string();
     if (!s.unsupported.empty()) throw Error(Errc::Unsupported, first + ": " + s.unsupported);
@@ -183,7 +188,105 @@ core::Volume allocate_grid(const SeriesInfo& s, bool int16, const std::string& f
 
 }  // namespace
 
-ImportedSeries import_series(const SeriesInfo& in, const ImportOptions& opt) {
+namespace {
+
+// The slices to decode: one time point's, or (kAllTimePoints) every time point's one after the
+// other on a grid of slices × time points (ImportedSeries::time_points)
+SeriesInfo choose_time_points(const SeriesInfo& in, int time_point) {
+    SeriesInfo s = in;
+    if (in.time_points.empty()) return s;
+    const auto count = static_cast<int>(in.time_points.size());
+    if (time_point != kAllTimePoints) {
+        if (time_point < 0 || time_point >= count)
+            throw Error(Errc::Usage, in.series_uid + ": no time point " +
+                                         std::to_string(time_point) + " (the series has " +
+                                         std::to_string(count) + ", 0 to " +
+                                         std::to_string(count - 1) + ")");
+        s.slices = in.time_points[static_cast<std::size_t>(time_point)].slices;
+        return s;
+    }
+    s.slices.clear();
+    for (const auto& tp : in.time_points)
+        s.slices.insert(s.slices.end(), tp.slices.begin(), tp.slices.end());
+    s.geometry.extent[2] *= count;
+    return s;
+}
+
+}  // namespace
+
+int parse_time_point(const std::string& text, const SeriesInfo& series) {
+    const auto count = static_cast<int>(series.time_points.size());
+    if (text == "all") return count ? kAllTimePoints : 0;
+    const bool percent = !text.empty() && text.back() == '%';
+    const std::string digits = percent ? text.substr(0, text.size() - 1) : text;
+    char* end = nullptr;
+    const double v = std::strtod(digits.c_str(), &end);
+    if (digits.empty() || *end != '\0' || !std::isfinite(v) || v < 0)
+        throw Error(Errc::Usage, "--time-point " + text +
+                                     ": expected all, an index or a phase "
+                                     "such as 75%");
+    if (!percent) {
+        const auto i = static_cast<int>(v);
+        if (i != v || (count ? i >= count : i != 0))
+            throw Error(Errc::Usage, "--time-point " + text + ": the series has " +
+                                         std::to_string(std::max(count, 1)) + " time point(s)");
+        return i;
+    }
+    int best = -1;
+    double dist = 1e300;
+    for (int t = 0; t < count; ++t)
+        if (const auto& p = series.time_points[static_cast<std::size_t>(t)].phase_percent;
+            p && std::abs(*p - v) < dist)
+            dist = std::abs(*p - v), best = t;
+    if (best < 0)
+        throw Error(Errc::Usage, "--time-point " + text +
+                                     ": the series has no cardiac phases (no "
+                                     "NominalPercentageOfCardiacPhase)");
+    return best;
+}
+
+namespace {
+
+// Time point records for the sidecar (slices dropped: positions travel separately)
+std::vector<TimePoint> time_point_records(const SeriesInfo& in, int time_point) {
+    std::vector<TimePoint> out;
+    for (std::size_t t = 0; t < in.time_points.size(); ++t)
+        if (time_point == kAllTimePoints || static_cast<int>(t) == time_point) {
+            TimePoint p = in.time_points[t];
+            p.slices.clear();
+            out.push_back(std::move(p));
+        }
+    return out;
+}
+
+}  // namespace
+
+core::Volume time_point_volume(const ImportedSeries& im, int t) {
+    const bool all = im.time_point == kAllTimePoints;
+    const auto count = all ? static_cast<int>(im.time_points.size()) : 1;
+    if (t < 0 || t >= count)
+        throw Error(Errc::Usage, im.series_uid + ": no time point " + std::to_string(t) +
+                                     " in the imported volume (" + std::to_string(count) + ")");
+    if (!all) return im.volume;
+    const core::Geometry& g = im.time_geometry;
+    const auto n = static_cast<std::size_t>(g.voxel_count());
+    const auto from = static_cast<std::ptrdiff_t>(n * static_cast<std::size_t>(t));
+    if (im.volume.type() == core::VoxelType::Int16) {
+        core::Volume v = core::Volume::make_int16(g);
+        const auto src = im.volume.int16();
+        std::copy(src.begin() + from, src.begin() + from + static_cast<std::ptrdiff_t>(n),
+                  v.int16().begin());
+        return v;
+    }
+    core::Volume v = core::Volume::make_float(g);
+    const auto src = im.volume.float32();
+    std::copy(src.begin() + from, src.begin() + from + static_cast<std::ptrdiff_t>(n),
+              v.float32().begin());
+    return v;
+}
+
+ImportedSeries import_series(const SeriesInfo& in_all, const ImportOptions& opt) {
+    const SeriesInfo in = choose_time_points(in_all, opt.time_point);
     const bool has_scale =
         philips(in) && std::any_of(in.slices.begin(), in.slices.end(),
                                    [](const SliceRef& sl) { return sl.philips_scale_slope; });
@@ -220,8 +323,16 @@ ImportedSeries import_series(const SeriesInfo& in, const ImportOptions& opt) {
     out.series_uid = s.series_uid;
     out.orientation = s.orientation;
     if (has_scale) out.philips_scaling = to_string(opt.philips_scaling);
-    out.slice_positions.reserve(s.slices.size());
-    for (const auto& sl : s.slices) {
+    out.time_points = time_point_records(in_all, opt.time_point);
+    out.time_key = in_all.time_key;
+    out.time_point = in_all.time_points.empty() ? 0 : opt.time_point;
+    out.time_geometry = in_all.geometry;
+    const std::size_t per_volume = in_all.time_points.empty() || opt.time_point != kAllTimePoints
+                                       ? s.slices.size()
+                                       : in_all.slices.size();
+    out.slice_positions.reserve(per_volume);
+    for (std::size_t k = 0; k < per_volume; ++k) {
+        const SliceRef& sl = s.slices[k];
         out.slice_positions.push_back(sl.position);
         out.slice_window_centers.push_back(sl.window_centers);
         out.slice_window_widths.push_back(sl.window_widths);

@@ -123,6 +123,7 @@ void merge_meta(SeriesMetadata& into, const SeriesMetadata& m) {
 
 // Slices of a Siemens mosaic: tile k sits at the corrected corner + k·spacing·normal
 // (dcm2niix nii_dicom.cpp mosaic correction: shift by half the unused mosaic width/height).
+// Every mosaic file of one series is one volume of it (a 4-D series when there are several).
 bool expand_mosaic(const Item& it, SeriesInfo& s, Vec3 r, Vec3 c, Vec3& n, double& dz) {
     const FileHeader& h = *it.header;
     const int count = h.mosaic_images;
@@ -146,16 +147,18 @@ bool expand_mosaic(const Item& it, SeriesInfo& s, Vec3 r, Vec3 c, Vec3& n, doubl
     if (h.csa_slice_normal && core::dot(*h.csa_slice_normal, n) < 0) n = -n;
     dz = h.spacing_between_slices.value_or(h.meta.slice_thickness_mm.value_or(1.0));
     if (!(dz > 0)) dz = 1.0;
+    const bool first = s.slices.empty();
     s.rows = tr;
     s.columns = tc;
     for (int k = 0; k < count; ++k)
         s.slices.push_back({h.file, it.frame, k, corner + n * (k * dz), it.fh.slope,
                             it.fh.intercept, h.meta.window_centers, h.meta.window_widths,
-                            std::nullopt});
-    s.warnings.push_back({WarningKind::Mosaic,
-                          "Siemens mosaic de-mosaiced into " + std::to_string(count) +
-                              " slices of " + std::to_string(tr) + " x " + std::to_string(tc),
-                          0.0, count, std::nullopt});
+                            std::nullopt, it.fh.keys, false});
+    if (first)
+        s.warnings.push_back({WarningKind::Mosaic,
+                              "Siemens mosaic de-mosaiced into " + std::to_string(count) +
+                                  " slices of " + std::to_string(tr) + " x " + std::to_string(tc),
+                              0.0, count, std::nullopt});
     return true;
 }
 
@@ -193,47 +196,46 @@ SeriesInfo start_series(const std::vector<Item>& items) {
     return s;
 }
 
-// Slices: tiles of a mosaic, or one per item. Returns whether the stack is a mosaic (then
-// `n` may flip to the CSA normal and `mosaic_dz` is the tile spacing).
+// Slices: tiles of mosaics (every file of the stack one), or one per item. Returns whether the
+// stack is a mosaic (then `n` may flip to the CSA normal and `mosaic_dz` is the tile spacing).
 bool collect_slices(const std::vector<Item>& items, SeriesInfo& s, Vec3 r, Vec3 c, Vec3& n,
                     double& mosaic_dz) {
     const FileHeader& h0 = *items.front().header;
-    const bool mosaic = h0.mosaic && items.size() == 1;
+    const bool mosaic =
+        std::all_of(items.begin(), items.end(), [](const Item& it) { return it.header->mosaic; });
     if (mosaic) {
-        if (!expand_mosaic(items.front(), s, r, c, n, mosaic_dz)) {
-            s.slices.push_back(
-                {h0.file, 0, -1, *items.front().fh.position, 1.0, 0.0, {}, {}, std::nullopt});
-        }
-    } else {
-        if (h0.mosaic)
-            s.warnings.push_back({WarningKind::Mosaic, "Siemens mosaic files stacked as 2-D"});
-        for (const auto& it : items) {
-            s.slices.push_back({it.header->file, it.frame, -1, *it.fh.position, it.fh.slope,
-                                it.fh.intercept, it.fh.window_centers, it.fh.window_widths,
-                                it.fh.philips_scale_slope});
-        }
+        for (const auto& it : items)
+            if (!expand_mosaic(it, s, r, c, n, mosaic_dz)) {
+                s.slices.assign(1, {h0.file,
+                                    0,
+                                    -1,
+                                    *items.front().fh.position,
+                                    1.0,
+                                    0.0,
+                                    {},
+                                    {},
+                                    std::nullopt,
+                                    {},
+                                    false});
+                break;
+            }
+        return s.unsupported.empty();
     }
-    return mosaic;
-}
-
-// Sort by position on the slice normal (never by InstanceNumber or file name); duplicate
-// positions: keep the first, report the others
-void sort_and_drop_duplicates(SeriesInfo& s, Vec3 n) {
-    std::stable_sort(s.slices.begin(), s.slices.end(), [&](const SliceRef& a, const SliceRef& b) {
-        return core::dot(a.position, n) < core::dot(b.position, n);
-    });
-    std::vector<SliceRef> unique;
-    for (const auto& sl : s.slices) {
-        if (!unique.empty() && core::norm(sl.position - unique.back().position) < 1e-3) {
-            s.warnings.push_back({WarningKind::DuplicatePosition,
-                                  "duplicate slice position " + fmt(sl.position) + " (" +
-                                      sl.file.filename().string() + " dropped)",
-                                  core::dot(sl.position, n), 1, sl.position});
-            continue;
-        }
-        unique.push_back(sl);
+    if (h0.mosaic)
+        s.warnings.push_back({WarningKind::Mosaic, "Siemens mosaic files stacked as 2-D"});
+    bool reversed = false;
+    for (const auto& it : items) {
+        s.slices.push_back({it.header->file, it.frame, -1, *it.fh.position, it.fh.slope,
+                            it.fh.intercept, it.fh.window_centers, it.fh.window_widths,
+                            it.fh.philips_scale_slope, it.fh.keys, it.fh.keys.ge_pepolar_reversed});
+        reversed = reversed || it.fh.keys.ge_pepolar_reversed;
     }
-    s.slices = std::move(unique);
+    if (reversed)
+        s.warnings.push_back({WarningKind::PhaseEncodingReversed,
+                              "GE epi_pepolar volumes acquired with reversed phase-encoding "
+                              "polarity: rows flipped (as dcm2niix does), kept as a series of "
+                              "their own"});
+    return false;
 }
 
 // Steps along the normal that differ from the median `med` by more than 1 %: a whole multiple
@@ -342,7 +344,7 @@ SeriesInfo build_series(const std::vector<Item>& items) {
     SeriesInfo s = start_series(items);
     double mosaic_dz = 0.0;
     const bool mosaic = collect_slices(items, s, r, c, n, mosaic_dz);
-    sort_and_drop_duplicates(s, n);
+    detail::assemble_time_points(s, n);  // sorted; time points or duplicates (scan_time.cpp)
     const std::size_t count = s.slices.size();
 
     // Spacing from positions along the normal (SPEC §2), irregular/missing/tilt checks
@@ -373,11 +375,17 @@ SeriesInfo listed_series(const std::vector<const FileHeader*>& files) {
     const FileHeader& h0 = *files.front();
     SeriesInfo s;
     s.kind = h0.skip == detail::SkipKind::Colour ? SeriesKind::ColourImages : SeriesKind::Documents;
+    const bool stack = h0.skip == detail::SkipKind::None;  // a mosaic without positions
+    if (stack) s.kind = SeriesKind::ImageStack;
     s.series_uid = h0.series_uid;
     s.study_uid = h0.study_uid;
     s.sop_class_name = h0.sop_class_name;
     s.meta = h0.meta;
-    s.unsupported = h0.skip_reason;
+    s.unsupported = stack ? "mosaic without ImagePositionPatient (" +
+                                (h0.meta.manufacturer.empty() ? std::string("unknown maker")
+                                                              : h0.meta.manufacturer) +
+                                "): its slice positions are unknown, not supported"
+                          : h0.skip_reason;
     s.orientation = "none";
     std::int64_t frames = 0;
     for (const FileHeader* h : files) {
@@ -389,7 +397,7 @@ SeriesInfo listed_series(const std::vector<const FileHeader*>& files) {
                                   h->file.filename().string() + ": " + h->text_problem});
     }
     s.files = static_cast<std::int64_t>(files.size());
-    if (s.kind == SeriesKind::ColourImages) {
+    if (s.kind != SeriesKind::Documents) {
         s.rows = h0.rows;
         s.columns = h0.columns;
         s.geometry.extent = {h0.columns, h0.rows, frames};
@@ -404,8 +412,13 @@ std::string bucket_key(const Item& it) {
     std::string key = h.series_uid + "|" +
                       (h.meta.series_number ? std::to_string(*h.meta.series_number) : "") + "|" +
                       it.fh.frame_type;
-    // A mosaic file is a whole 3-D volume; so is a file without any geometry.
-    if (h.mosaic || !it.fh.position) key += "|" + h.file.string();
+    // Echoes, magnitude/phase and GE reversed-polarity volumes are series of their own (as
+    // dcm2niix writes them: _e2, _ph, series 1000 + n); a file without geometry is one volume.
+    const ImageKeys& k = it.fh.keys;
+    if (k.echo) key += "|echo " + fmt(*k.echo, 8);
+    if (!k.complex.empty()) key += "|" + k.complex;
+    if (k.ge_pepolar_reversed) key += "|pepolar reversed";
+    if (!it.fh.position) key += "|" + h.file.string();
     return key;
 }
 
@@ -447,6 +460,16 @@ const char* to_string(WarningKind k) noexcept {
             return "text_not_converted";
         case WarningKind::UnreadableFileSkipped:
             return "unreadable_file_skipped";
+        case WarningKind::TimePoints:
+            return "time_points";
+        case WarningKind::TimePointShort:
+            return "time_point_short";
+        case WarningKind::TimePointPositions:
+            return "time_point_positions";
+        case WarningKind::UnevenTiming:
+            return "uneven_timing";
+        case WarningKind::PhaseEncodingReversed:
+            return "phase_encoding_reversed";
     }
     return "unknown";
 }
@@ -549,6 +572,14 @@ Sorted sort_headers(const std::vector<FileHeader>& headers, ScanReport& report) 
             Item it{&h, f, h.frame_headers[static_cast<std::size_t>(f)]};
             const bool any = it.fh.position || it.fh.orientation || it.fh.pixel_spacing;
             const bool all = it.fh.position && it.fh.orientation && it.fh.pixel_spacing;
+            if (!it.fh.position && it.fh.orientation && it.fh.pixel_spacing &&
+                (h.mosaic || h.meta.manufacturer.rfind("UIH", 0) == 0)) {
+                // UIH mosaics carry no ImagePositionPatient per file: listed, not importable
+                const std::string key = "mosaic without position|" + h.series_uid;
+                if (!out.listed.count(key)) out.listed_order.push_back(key);
+                out.listed[key].push_back(&h);
+                break;
+            }
             if (any && !all) {
                 std::string missing;
                 if (!it.fh.position) missing += " ImagePositionPatient";
@@ -588,7 +619,7 @@ SeriesInfo no_geometry_series(const std::vector<Item>& items) {
     for (const auto& it : items)
         s.slices.push_back({h.file, it.frame, -1, Vec3{0, 0, static_cast<double>(it.frame)},
                             it.fh.slope, it.fh.intercept, it.fh.window_centers, it.fh.window_widths,
-                            it.fh.philips_scale_slope});
+                            it.fh.philips_scale_slope, it.fh.keys, false});
     s.geometry.extent = {h.columns, h.rows, static_cast<std::int64_t>(items.size())};
     s.orientation = "unknown";
     s.warnings.push_back({WarningKind::NoGeometry,
@@ -651,7 +682,8 @@ void order_and_name(std::vector<SeriesInfo>& out) {
             s.warnings.push_back(
                 {WarningKind::MixedAcquisition,
                  "SeriesInstanceUID holds " + std::to_string(n) +
-                     " acquisitions (split by series number, frame type, orientation or size)",
+                     " acquisitions (split by series number, frame type, orientation, size, "
+                     "echo, magnitude/phase or phase-encoding polarity)",
                  0.0, n, std::nullopt});
         }
     }

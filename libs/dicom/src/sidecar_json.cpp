@@ -70,6 +70,22 @@ json geometry_json(const core::Geometry& g) {
             {"direction_columns_lps", dir}};
 }
 
+// One time point as the sidecar and the scan JSON carry it
+json time_point_json(const TimePoint& p) {
+    json j{{"label", p.label}};
+    if (p.time_s) j["time_s"] = *p.time_s;
+    if (p.phase_percent) j["phase_percent_rr"] = *p.phase_percent;
+    if (p.b_value) j["b_value"] = *p.b_value;
+    if (p.gradient) j["gradient"] = vec(*p.gradient);
+    return j;
+}
+
+json time_points_json(const std::vector<TimePoint>& tps) {
+    json a = json::array();
+    for (const auto& p : tps) a.push_back(time_point_json(p));
+    return a;
+}
+
 std::string num(double v, int prec = 4) {
     char b[64];
     std::snprintf(b, sizeof b, "%.*g", prec, v);
@@ -96,6 +112,10 @@ std::string scan_json(const std::vector<SeriesInfo>& series, const ScanReport& r
                {"importable", s.importable()},
                {"warnings", warnings_json(s.warnings)}};
         if (!s.importable()) e["reason"] = s.unsupported;
+        if (!s.time_points.empty()) {
+            e["time_key"] = s.time_key;
+            e["time_points"] = time_points_json(s.time_points);
+        }
         if (!s.instance_files.empty()) {
             json files = json::array();
             for (const auto& f : s.instance_files) files.push_back(f.string());
@@ -125,6 +145,22 @@ std::string sidecar_json(const ImportedSeries& im) {
     j["slice_positions_lps_mm"] = std::move(positions);
     // Philips MR: which scaling the values carry (display = public rescale, float = private)
     if (!im.philips_scaling.empty()) j["philips_scaling"] = im.philips_scaling;
+    // 4-D (issue 31): the time points in the file, their exact times (dcm2niix-style
+    // VolumeTiming, s) and the 3-D geometry of each volume
+    if (!im.time_points.empty()) {
+        j["time_key"] = im.time_key;
+        j["time_point"] = im.time_point == kAllTimePoints ? json("all") : json(im.time_point);
+        j["time_points"] = time_points_json(im.time_points);
+        j["geometry"] = geometry_json(im.time_geometry);
+        json timing = json::array();
+        for (const auto& p : im.time_points)
+            if (p.time_s) timing.push_back(*p.time_s);
+        if (timing.size() == im.time_points.size()) j["VolumeTiming"] = timing;
+        std::vector<double> b;
+        for (const auto& p : im.time_points)
+            if (p.b_value) b.push_back(*p.b_value);
+        if (b.size() == im.time_points.size()) j["bval"] = b;
+    }
     return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
@@ -158,8 +194,11 @@ std::string scan_table(const std::vector<SeriesInfo>& series, const ScanReport& 
         }
         const auto& g = s.geometry;
         o << s.index << "  " << (s.meta.modality.empty() ? "?" : s.meta.modality) << "  " << s.files
-          << "  " << s.columns << "x" << s.rows << "x" << s.slices.size() << "  "
-          << num(g.spacing.x) << "x" << num(g.spacing.y) << "x" << num(g.spacing.z) << "  "
+          << "  " << s.columns << "x" << s.rows << "x" << s.slices.size()
+          << (s.time_points.empty()
+                  ? std::string()
+                  : std::string("x").append(std::to_string(s.time_points.size()) + "t"))
+          << "  " << num(g.spacing.x) << "x" << num(g.spacing.y) << "x" << num(g.spacing.z) << "  "
           << s.orientation << "  \"" << s.meta.description << "\" |";
         for (const auto& ts : s.meta.transfer_syntaxes) o << " " << ts;
         o << " |";

@@ -35,6 +35,11 @@ enum class WarningKind {
     OffAxisSlice,       ///< a slice > 0.1 pixel off the stack's line; value = mm; not importable
     TextNotConverted,   ///< text not convertible to UTF-8 per SpecificCharacterSet: U+FFFD shown
     UnreadableFileSkipped,  ///< a file of the folder naming no series was unreadable; names it
+    TimePoints,             ///< 4-D: count = time points, message = key and times (issue 31)
+    TimePointShort,         ///< a time point lacks a slice the others have; not importable
+    TimePointPositions,     ///< time points at different positions; not importable
+    UnevenTiming,           ///< intervals between time points differ > 5 %; value = interval s
+    PhaseEncodingReversed,  ///< GE epi_pepolar reversed volumes: rows flipped (as dcm2niix)
 };
 const char* to_string(WarningKind k) noexcept;
 
@@ -85,6 +90,26 @@ struct SeriesMetadata {
     std::optional<double> pixel_padding_range_limit;
 };
 
+/// What tells images at one position apart (issue 31; docs/dicom.md "Time points"): the
+/// temporal tags in the documented order, the Enhanced dimension index, diffusion, echo and
+/// complex component. Unset = the image does not carry it.
+struct ImageKeys {
+    std::optional<double> temporal_position_index;       ///< (0020,9128), also Frame Content
+    std::optional<double> temporal_position_identifier;  ///< (0020,0100)
+    std::optional<double> trigger_time_ms;        ///< (0018,1060) / NominalCardiacTriggerDelayTime
+    std::optional<double> cardiac_phase_percent;  ///< NominalPercentageOfCardiacPhase (0020,9241)
+    std::optional<double> cardiac_phase_number;   ///< Philips (2001,1008) Phase Number
+    std::optional<double> acquisition_time_s;     ///< (0008,0032) / FrameAcquisitionDateTime, s
+    std::optional<double> content_time_s;         ///< (0008,0033), seconds of the day
+    std::vector<std::int64_t> dimension_index;    ///< Enhanced: non-spatial DimensionIndexValues
+    std::optional<double> b_value;                ///< DiffusionBValue (0018,9087)
+    std::optional<core::Vec3> gradient;           ///< DiffusionGradientOrientation (0018,9089)
+    std::optional<double> echo;  ///< EchoNumbers (0018,0086) or EffectiveEchoTime (enhanced)
+    std::string complex;         ///< "", "MAGNITUDE", "PHASE", "REAL", "IMAGINARY"
+    std::optional<std::int64_t> instance_number;
+    bool ge_pepolar_reversed = false;  ///< GE epi_pepolar volume acquired with reversed polarity
+};
+
 /// One 2-D image of a series: a frame of a file, or a tile of a Siemens mosaic.
 struct SliceRef {
     std::filesystem::path file;
@@ -98,6 +123,18 @@ struct SliceRef {
     /// Philips MR private MRScaleSlope (2005,100E) when present (> 0): the precise-float scale
     /// ImportOptions::philips_scaling Float applies.
     std::optional<double> philips_scale_slope;
+    ImageKeys keys;          ///< temporal and other repeated-position keys
+    bool flip_rows = false;  ///< decode with the rows reversed (GE epi_pepolar reversed)
+};
+
+/// One volume of a 4-D series (issue 31): its slices (sorted as SeriesInfo::slices) and when.
+struct TimePoint {
+    std::vector<SliceRef> slices;
+    std::optional<double> time_s;         ///< from the first time point (acquisition time ...)
+    std::optional<double> phase_percent;  ///< % of the R-R interval (cardiac)
+    std::optional<double> b_value;        ///< diffusion volumes
+    std::optional<core::Vec3> gradient;
+    std::string label;  ///< the key's value, e.g. "TemporalPositionIdentifier 3"
 };
 
 /// What a series entry of scan() holds. Only ImageStack entries can become a volume; the
@@ -127,6 +164,10 @@ struct SeriesInfo {
     SeriesMetadata meta;
     std::vector<Warning> warnings;
     std::string unsupported;  ///< non-empty: import refuses (Errc::Unsupported) with this
+    /// 4-D series (issue 31): empty for one volume; else >= 2 time points in time order, and
+    /// `slices` is time point 0's. `time_key` names the tag that tells them apart.
+    std::vector<TimePoint> time_points;
+    std::string time_key;
 
     /// True when import_series() may be tried (an image stack with no known refusal).
     bool importable() const noexcept {
@@ -171,6 +212,14 @@ struct ImportedSeries {
     /// The Philips scaling applied: "display" or "float"; empty when the series has no Philips
     /// private scale (then the public rescale is the only one).
     std::string philips_scaling;
+    /// 4-D import (ImportOptions::time_point kAllTimePoints of a 4-D series): `volume` holds
+    /// `time_points.size()` volumes of `time_geometry` one after another (time slowest), its own
+    /// geometry's extent[2] being slices × time points. Empty otherwise; `time_point` is the one
+    /// imported (-1 = all) and `time_points` describe every volume in `volume` (or the chosen one).
+    std::vector<TimePoint> time_points;  ///< slices left empty (positions above)
+    core::Geometry time_geometry;
+    int time_point = 0;
+    std::string time_key;
 };
 
 /// Philips MR values: Display = the public rescale (RescaleSlope/Intercept, what the scanner
@@ -183,7 +232,19 @@ struct ImportOptions {
     int threads = 0;              ///< 0 = default
     double padding_hu = -1024.0;  ///< value for PixelPaddingValue voxels
     PhilipsScaling philips_scaling = PhilipsScaling::Display;
+    /// 4-D series: the time point imported (0-based), or kAllTimePoints; ignored for 3-D.
+    int time_point = 0;
 };
+inline constexpr int kAllTimePoints = -1;
+
+/// Time point `t` (0-based) of a 4-D import (every time point in `volume`) copied out as one
+/// 3-D volume with time_geometry; a 3-D import (t must be 0) is copied as it is. Throws
+/// Error{Usage} naming the series for a t out of range.
+core::Volume time_point_volume(const ImportedSeries& imported, int t);
+
+/// `--time-point` text: "all", an index "N" (0-based), or a cardiac phase "75%" (the time point
+/// nearest that % R-R). Throws Error{Usage} naming the value when it names none of `series`.
+int parse_time_point(const std::string& text, const SeriesInfo& series);
 
 /// Decodes every slice of `series` in parallel. Throws Error{BadDicom} naming the file for
 /// corrupt/short pixel data, Error{Unsupported} naming the transfer syntax (or the file and

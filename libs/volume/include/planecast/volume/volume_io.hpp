@@ -2,6 +2,7 @@
 // volumes as NRRD, NIfTI (.nii, .nii.gz) and MetaImage (.mha) through ITK's image IO.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -46,5 +47,13 @@ bool offsets_needed(const core::Geometry& g, const std::vector<double>& offsets)
 /// off the even grid, and otherwise writes the even grid.
 void write_volume(const std::filesystem::path& path, const core::Volume& volume,
                   const std::vector<double>& slice_offsets_mm);
+
+/// A 4-D series (issue 31): `volumes` holds `count` volumes of grid `g` one after another (time
+/// slowest; planecast::dicom::ImportedSeries with every time point), written by extension with
+/// a 4th (time) axis of `interval_s` seconds (NIfTI pixdim[4]; NRRD/MHA 4th spacing; ≤ 0 or
+/// not finite = 1). The buffer is viewed, not copied. Throws Error{BadInput} when the counts
+/// disagree, Error{Unsupported} for another extension, Error{WriteFailed}.
+void write_volume_4d(const std::filesystem::path& path, const core::Volume& volumes,
+                     const core::Geometry& g, std::int64_t count, double interval_s);
 
 }  // namespace planecast::volume
