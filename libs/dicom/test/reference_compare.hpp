@@ -23,7 +23,21 @@ struct Nifti {
     float pixdim[3] = {0, 0, 0};
     double srow[3][4] = {};  ///< RAS, as stored
     double slope = 1.0, inter = 0.0;
-    std::vector<double> values;  ///< raw stored values, x fastest
+    std::vector<double> values;  ///< raw stored values, x fastest (every volume, time slowest)
+    std::int64_t volumes = 1;    ///< dim[4] of a 4-D file
+    float pixdim_t = 0;          ///< pixdim[4]
+
+    /// Volume `t` of a 4-D file as a 3-D one.
+    Nifti volume(std::int64_t t) const {
+        Nifti v = *this;
+        v.volumes = 1;
+        const auto n = static_cast<std::size_t>(dim[0] * dim[1] * dim[2]);
+        v.values.clear();
+        if (values.size() >= n * static_cast<std::size_t>(t + 1))
+            v.values.assign(values.begin() + static_cast<std::ptrdiff_t>(n * t),
+                            values.begin() + static_cast<std::ptrdiff_t>(n * (t + 1)));
+        return v;
+    }
 };
 
 inline Nifti read_nifti(const std::filesystem::path& p) {
@@ -49,11 +63,13 @@ inline Nifti read_nifti(const std::filesystem::path& p) {
         n.pixdim[a] = f32(80 + 4 * a);
         for (int c = 0; c < 4; ++c) n.srow[a][c] = f32(280 + 16 * a + 4 * c);
     }
+    if (i16(40) >= 4 && i16(48) > 1) n.volumes = i16(48);
+    n.pixdim_t = f32(92);
     n.slope = f32(112) == 0.0f ? 1.0 : f32(112);
     n.inter = f32(116);
     const int datatype = i16(70);
     const auto offset = static_cast<std::size_t>(f32(108));
-    const auto count = static_cast<std::size_t>(n.dim[0] * n.dim[1] * n.dim[2]);
+    const auto count = static_cast<std::size_t>(n.dim[0] * n.dim[1] * n.dim[2] * n.volumes);
     const std::size_t bytes = datatype == 2 ? 1 : datatype == 16 ? 4 : 2;
     if (b.size() < offset + count * bytes) return n;  // header only
     n.values.resize(count);
