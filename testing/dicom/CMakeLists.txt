@@ -2,8 +2,9 @@
 find_package(DCMTK REQUIRED CONFIG)  # imported targets are directory-scoped
 if(PLANECAST_BUILD_TESTS AND TARGET planecast-import AND TARGET planecast-scan)
   planecast_add_test(planecast_dicom_app_tests LABEL fast SOURCES import_app_test.cpp issue18_test.cpp
-                     time_points_app_test.cpp
-                     DEPS planecast::dicom planecast::imageio planecast::testing DCMTK::dcmdata
+                     time_points_app_test.cpp ct_perfusion_test.cpp
+                     DEPS planecast::dicom planecast::imageio planecast::testing planecast::phantom
+                          DCMTK::dcmdata
                           nlohmann_json::nlohmann_json)
   target_include_directories(planecast_dicom_app_tests PRIVATE ${PROJECT_SOURCE_DIR}/libs/dicom/test)
   planecast_test_app(planecast_dicom_app_tests PLANECAST_IMPORT_EXE planecast-import)
@@ -11,6 +12,13 @@ if(PLANECAST_BUILD_TESTS AND TARGET planecast-import AND TARGET planecast-scan)
   if(TARGET planecast-window)
     add_dependencies(planecast_dicom_app_tests planecast-window)
   endif()
+endif()
+
+# The 4-D CT perfusion phantom for the import benchmark (docs/dicom.md, issue 31): a test tool.
+if(PLANECAST_BUILD_TESTS)
+  add_executable(make_perfusion make_perfusion.cpp)
+  target_link_libraries(make_perfusion PRIVATE planecast::phantom planecast::core DCMTK::dcmdata
+                                               planecast_warnings)
 endif()
 
 # The corrupt-data corpus (issue 14 point 2, docs/reliability.md): generated from ../shared/dicom

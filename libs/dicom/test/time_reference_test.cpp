@@ -6,13 +6,9 @@
 #include <vector>
 
 #include "reference_compare.hpp"
+#include "spawn_argv.hpp"
 #include "synthetic_fixture.hpp"
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
-
-extern char** environ;
 
 namespace {
 
@@ -20,26 +16,9 @@ namespace fs = std::filesystem;
 using namespace planecast;
 using namespace planecast::dicom;
 using planecast::dicom::test::Compare;
+using planecast::dicom::test::spawn;
 
 const fs::path kShared = PLANECAST_SHARED_DIR;
-
-// Runs argv[0] found on the PATH with `args`, output to /dev/null; the exit status
-int spawn(const std::vector<std::string>& args) {
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
-    pid_t pid = 0;
-    const int rc = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&fa);
-    if (rc != 0) return -1;
-    int status = 0;
-    if (waitpid(pid, &status, 0) != pid) return -1;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 
 // dcm2niix -z n -f %s (named by series number, suffixes _e1, _ph as it adds them) into `out`
 bool run_dcm2niix(const std::string& folder, const fs::path& out) {
