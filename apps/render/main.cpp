@@ -39,6 +39,10 @@ int main(int argc, char** argv) {
     cli.add_option("--size", o.size, "image size WxH");
     cli.add_option("--repeat", o.repeat, "timed renders after one warm-up (reports the median)");
     cli.add_flag("--json", json, "print render statistics as JSON on stdout");
+    std::string time_point;
+    cli.add_option("--time-point", time_point,
+                   "4-D DICOM series: the time point rendered, N (0-based) or a cardiac phase "
+                   "such as 75% (default: the first)");
 
     return planecast::app::run(cli, argc, argv, [&] {
         // Scene and overrides, all validated before the volume is read
@@ -54,6 +58,7 @@ int main(int argc, char** argv) {
         // Volume: a gridded volume file, or a DICOM folder imported and resampled on the fly
         planecast::volume::SourceOptions so;
         so.threads = s.threads;
+        so.time_point = time_point;
         planecast::volume::VolumeSource src = planecast::volume::load_volume_source(sc.volume, so);
         sc.notes.insert(sc.notes.end(), src.provenance.notes.begin(), src.provenance.notes.end());
         const planecast::core::Volume& vol = src.volume;

@@ -4,6 +4,7 @@ if(PLANECAST_BUILD_TESTS AND TARGET planecast-import AND TARGET planecast-scan)
   planecast_add_test(planecast_dicom_app_tests LABEL fast SOURCES import_app_test.cpp issue18_test.cpp
                      time_points_app_test.cpp ct_perfusion_test.cpp
                      DEPS planecast::dicom planecast::imageio planecast::testing planecast::phantom
+                          planecast::volume
                           DCMTK::dcmdata
                           nlohmann_json::nlohmann_json)
   target_include_directories(planecast_dicom_app_tests PRIVATE ${PROJECT_SOURCE_DIR}/libs/dicom/test)

@@ -11,6 +11,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <planecast/volume/source.hpp>
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -91,6 +93,35 @@ TEST(TimePointsApp, RefusedShapesExitFiveNamingTheTimePoint) {
             s.out.find(std::string(shape) == "short" ? "time_point_short" : "time_point_positions"),
             std::string::npos);
     }
+}
+
+}  // namespace
+
+namespace {
+
+// The one volume source (planecast-render, -window, -report, Python) takes one time point
+TEST(TimePointsSource, LoadVolumeSourceTakesTheNamedTimePoint) {
+    TempDir in;
+    write_perfusion(in.path());
+    planecast::volume::SourceOptions so;
+    so.grid = planecast::volume::SourceGrid::AcquiredUnlessIrregular;
+    so.time_point = "7";
+    const auto src = planecast::volume::load_volume_source(in.path(), so);
+    EXPECT_EQ(src.provenance.time_points, static_cast<std::size_t>(kTimes));
+    EXPECT_EQ(src.provenance.time_point, 7);
+    ASSERT_TRUE(src.provenance.time && src.provenance.time->time_s);
+    EXPECT_NEAR(*src.provenance.time->time_s, 10.5, 1e-6);
+    for (std::int64_t k = 0; k < kSlices; ++k)
+        EXPECT_EQ(src.volume.at(2, 3, k), value_of(7, static_cast<int>(k)) - 1024.0);
+    so.time_point = "all";
+    EXPECT_THROW(planecast::volume::load_volume_source(in.path(), so), planecast::Error);
+    so.time_point = "";
+    const auto first = planecast::volume::load_volume_source(in.path(), so);
+    EXPECT_EQ(first.volume.at(2, 3, 0), value_of(0, 0) - 1024.0);
+    ASSERT_FALSE(first.provenance.notes.empty());
+    EXPECT_NE(first.provenance.notes.front().find("time point 0 (TemporalPositionIdentifier 1)"),
+              std::string::npos)
+        << first.provenance.notes.front();
 }
 
 }  // namespace

@@ -112,7 +112,23 @@ VolumeSource load_volume_source(const fs::path& path, const SourceOptions& optio
 
     dicom::ImportOptions io;
     io.threads = options.threads;
+    io.time_point =
+        options.time_point.empty() ? 0 : dicom::parse_time_point(options.time_point, info);
+    if (io.time_point == dicom::kAllTimePoints)
+        throw Error(Errc::Usage, path.string() +
+                                     ": --time-point all is one volume per time point; "
+                                     "name one (N or a phase such as 75%)");
     dicom::ImportedSeries imported = dicom::import_series(info, io);
+    if (!info.time_points.empty()) {
+        p.time_point = io.time_point;
+        p.time_points = info.time_points.size();
+        p.time_key = info.time_key;
+        p.time = imported.time_points.front();
+        p.notes.push_back(path.string() + ": 4-D series of " + std::to_string(p.time_points) +
+                          " time points: time point " + std::to_string(p.time_point) + " (" +
+                          p.time->label + ") used" +
+                          (options.time_point.empty() ? "; --time-point names another" : ""));
+    }
     p.series_index = info.index;
     p.series_count = all.size();
     p.series_uid = imported.series_uid;

@@ -34,6 +34,10 @@ struct SourceOptions {
     std::string series;  ///< "" = choose_series(); else a scan index or SeriesInstanceUID
     SourceGrid grid = SourceGrid::Lps;
     double pad = -1024.0;  ///< value outside the acquired field when resampled (HU)
+    /// A 4-D DICOM series' time point (issue 31): "" = the first, "N" (0-based) or a cardiac
+    /// phase "75%" (the nearest); dicom::parse_time_point's rules ("all" is refused: one
+    /// volume). Ignored for a volume file.
+    std::string time_point = {};
 };
 
 /// Where a volume came from and what was done to it (no patient data).
@@ -53,6 +57,12 @@ struct VolumeProvenance {
     std::vector<std::vector<double>> slice_window_centers, slice_window_widths;
     std::vector<dicom::Warning> import_warnings;
     std::optional<ResampleTransform> resample;  ///< set when the stack was resampled
+    /// A 4-D series (issue 31): the time point used (0-based), how many there are (0 = a 3-D
+    /// series), its record (label, time s, phase % R-R) and the key that tells them apart.
+    int time_point = 0;
+    std::size_t time_points = 0;
+    std::optional<dicom::TimePoint> time;
+    std::string time_key;
     std::vector<std::string> resample_warnings;
     /// What was done, one line each, naming the path (the apps print them as notes).
     std::vector<std::string> notes;
