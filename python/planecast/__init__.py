@@ -23,6 +23,7 @@ from ._steps import (  # noqa: F401
     read,
     bench,
     import_series,
+    import_time_points,
     render,
     report,
     resample,
@@ -33,6 +34,6 @@ from ._steps import (  # noqa: F401
 from ._interop import from_nibabel, to_nibabel  # noqa: F401
 
 __all__ = [
-    "Error", "Volume", "Series", "scan", "import_series", "read", "resample", "window",
+    "Error", "Volume", "Series", "scan", "import_series", "import_time_points", "read", "resample", "window",
     "render", "write_image", "bench", "report", "window_presets", "to_nibabel", "from_nibabel",
 ]

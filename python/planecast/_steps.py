@@ -51,13 +51,26 @@ def scan(folder, threads=0):
 scan.last_report = {}
 
 
-def import_series(folder, series=0, threads=0):
+def import_series(folder, series=0, threads=0, time_point=None):
     """planecast-import: one series of ``folder`` as a Volume (HU for CT). ``series`` is a scan
     index or a SeriesInstanceUID; None means "the folder's only image stack" (the app's
     default without --series). The sidecar is ``.metadata``, warnings ``.warnings``, the
-    acquired slice positions ``.slice_positions``."""
+    acquired slice positions ``.slice_positions``. A 4-D series (issue 31): ``time_point``
+    None = the first, an index N or a cardiac phase "75%" (the nearest)."""
     which = "" if series is None else str(series)
-    return _pc._import_series(os.fspath(folder), which, threads)
+    tp = "" if time_point is None else str(time_point)
+    return _pc._import_series(os.fspath(folder), which, threads, tp)
+
+
+def import_time_points(folder, series=0, threads=0):
+    """Every time point of a 4-D series (issue 31) as a list of (info, Volume), info a dict
+    with "label" and, when known, "time_s", "phase_percent_rr", "b_value"; numpy.stack of the
+    volumes' ``.array`` is the 4-D array [t, k, j, i]. A 3-D series gives one entry."""
+    which = "" if series is None else str(series)
+    infos = json.loads(_pc._time_points(os.fspath(folder), which, threads)) or [{"label": ""}]
+    return [(info, _pc._import_series(os.fspath(folder), which, threads,
+                                      str(t) if len(infos) > 1 else ""))
+            for t, info in enumerate(infos)]
 
 
 def _spacing_text(spacing):

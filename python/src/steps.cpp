@@ -52,9 +52,10 @@ std::string scan(const std::string& dir, int threads) {
     return dicom::scan_json(series, report);
 }
 
-// planecast-import: scan, select_series, import_series.
+// planecast-import: scan, select_series, import_series; `time_point` "" (the first), "N" or
+// "75%" picks one time point of a 4-D series (issue 31; "all" is _import_time_points).
 std::shared_ptr<PyVolume> import_series(const std::string& dir, const std::string& which,
-                                        int threads) {
+                                        int threads, const std::string& time_point) {
     auto out = std::make_shared<PyVolume>();
     py::gil_scoped_release nogil;
     dicom::ScanReport report;
@@ -62,6 +63,9 @@ std::shared_ptr<PyVolume> import_series(const std::string& dir, const std::strin
     const auto& series = dicom::select_series(all, report, dir, which);
     dicom::ImportOptions options;
     options.threads = threads;
+    if (!time_point.empty()) options.time_point = dicom::parse_time_point(time_point, series);
+    if (options.time_point == dicom::kAllTimePoints)
+        throw Error(Errc::Usage, dir + ": time_point \"all\" is import_time_points()");
     auto imported = dicom::import_series(series, options);
     for (const auto& s : series.slices) out->positions.push_back(s.position);
     out->metadata_json = dicom::sidecar_json(imported);
@@ -74,6 +78,25 @@ std::shared_ptr<PyVolume> import_series(const std::string& dir, const std::strin
     out->source = dir;
     out->dicom = true;
     return out;
+}
+
+// The time points of a series (issue 31): one {label, time_s, phase_percent_rr, b_value} per
+// volume as JSON text ("[]" for a 3-D series); planecast.import_time_points() imports each.
+std::string time_points(const std::string& dir, const std::string& which, int threads) {
+    py::gil_scoped_release nogil;
+    dicom::ScanReport report;
+    const auto all = dicom::scan(dir, report, {threads});
+    const auto& series = dicom::select_series(all, report, dir, which);
+    std::string json = "[";
+    for (std::size_t t = 0; t < series.time_points.size(); ++t) {
+        const auto& p = series.time_points[t];
+        json += (t ? ", " : "") + std::string("{\"label\": \"") + p.label + "\"";
+        if (p.time_s) json += ", \"time_s\": " + std::to_string(*p.time_s);
+        if (p.phase_percent) json += ", \"phase_percent_rr\": " + std::to_string(*p.phase_percent);
+        if (p.b_value) json += ", \"b_value\": " + std::to_string(*p.b_value);
+        json += "}";
+    }
+    return json + "]";
 }
 
 // planecast-window's IN: the one volume source (volume::load_volume_source): a volume file as it
@@ -373,7 +396,9 @@ py::list window_presets() {
 void bind_steps(py::module_& m) {
     using namespace pybind11::literals;
     m.def("_scan", &scan, "folder"_a, "threads"_a = 0);
-    m.def("_import_series", &import_series, "folder"_a, "which"_a, "threads"_a = 0);
+    m.def("_import_series", &import_series, "folder"_a, "which"_a, "threads"_a = 0,
+          "time_point"_a = "");
+    m.def("_time_points", &time_points, "folder"_a, "which"_a, "threads"_a = 0);
     m.def("_load_window_input", &load_window_input, "path"_a, "which"_a, "threads"_a = 0);
     m.def("_resample", &resample, "volume"_a, "spacing"_a, "interp"_a, "orient"_a, "pad"_a,
           "padding_value"_a, "threads"_a, "positions"_a);
