@@ -73,6 +73,10 @@ FileHeader read_file_header(const std::filesystem::path& file);
 /// component, GE epi_pepolar polarity); called after the frame geometry is read.
 void read_image_keys(DcmDataset& ds, FileHeader& h);
 
+/// Numbers and LPS positions in scan messages: `precision` significant digits; "(x, y, z)".
+std::string fmt(double v, int precision = 4);
+std::string fmt(const core::Vec3& v);
+
 /// Groups the slices of one stack into time points when positions repeat (scan_time.cpp):
 /// sorts, drops true duplicates (same position and key, warned) and fills time_points,
 /// time_key, warnings and `unsupported` for shapes it refuses. `n` is the slice normal.

@@ -26,15 +26,7 @@ constexpr double kPi = 3.14159265358979323846;
 // Largest lateral drift of a stack that is rounding, not shear (see build_series)
 constexpr double kShearToleranceMm = 0.2;
 
-std::string fmt(double v, int precision = 4) {
-    std::ostringstream s;
-    s.precision(precision);
-    s << v;
-    return s.str();
-}
-std::string fmt(const Vec3& v) {
-    return "(" + fmt(v.x, 6) + ", " + fmt(v.y, 6) + ", " + fmt(v.z, 6) + ")";
-}
+using detail::fmt;
 
 // The walk visits each folder and counts each file once, identified by device + inode, so
 // symlink loops (`self -> .`, `up -> ..`) and links to files already seen add nothing; it

@@ -18,15 +18,6 @@ namespace {
 using core::Vec3;
 using Key = std::vector<double>;  // empty = the image does not carry it
 
-std::string fmt(double v, int precision = 4) {
-    std::ostringstream s;
-    s.precision(precision);
-    s << v;
-    return s.str();
-}
-std::string fmt(const Vec3& v) {
-    return "(" + fmt(v.x, 6) + ", " + fmt(v.y, 6) + ", " + fmt(v.z, 6) + ")";
-}
 std::string fmt_key(const Key& k) {
     std::string s;
     for (std::size_t i = 0; i < k.size(); ++i) s += (i ? "/" : "") + fmt(k[i], 8);
@@ -286,6 +277,16 @@ void warn_uneven(SeriesInfo& s) {
 }
 
 }  // namespace
+
+std::string fmt(double v, int precision) {
+    std::ostringstream s;
+    s.precision(precision);
+    s << v;
+    return s.str();
+}
+std::string fmt(const Vec3& v) {
+    return "(" + fmt(v.x, 6) + ", " + fmt(v.y, 6) + ", " + fmt(v.z, 6) + ")";
+}
 
 void assemble_time_points(SeriesInfo& s, const Vec3& n) {
     auto groups = position_groups(std::move(s.slices), n);

@@ -3,9 +3,11 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <string>
 
 #include <itkImage.h>
+#include <itkImageFileWriter.h>
 
 #include <planecast/core/volume.hpp>
 
@@ -53,6 +55,16 @@ typename itk::Image<T, 3>::Pointer wrap(const core::Geometry& g, const T* data) 
     image->GetPixelContainer()->SetImportPointer(const_cast<T*>(data),
                                                  static_cast<std::size_t>(g.voxel_count()), false);
     return image;
+}
+
+/// Writes `image` to `file` through `io` (the caller catches itk::ExceptionObject).
+template <class Image>
+void write_image(const Image* image, itk::ImageIOBase* io, const std::filesystem::path& file) {
+    auto writer = itk::ImageFileWriter<Image>::New();
+    writer->SetImageIO(io);
+    writer->SetInput(image);
+    writer->SetFileName(file.string());
+    writer->Update();
 }
 
 /// ITK descriptions span lines; planecast errors are one line.

@@ -68,11 +68,7 @@ void write4(const fs::path& temp, itk::ImageIOBase* io, const T* data, const cor
     // Viewed, not copied: ITK only reads a writer's input (peak memory = the 4-D volume)
     image->GetPixelContainer()->SetImportPointer(
         const_cast<T*>(data), static_cast<std::size_t>(g.voxel_count() * volumes), false);
-    auto writer = itk::ImageFileWriter<Image>::New();
-    writer->SetImageIO(io);
-    writer->SetInput(image);
-    writer->SetFileName(temp.string());
-    writer->Update();
+    detail::write_image<Image>(image, io, temp);
 }
 
 }  // namespace

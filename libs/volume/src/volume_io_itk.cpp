@@ -214,11 +214,7 @@ void write_as(const fs::path& temp, itk::ImageIOBase* io, const core::Volume& vo
     if (!offsets.empty())
         itk::EncapsulateMetaData<std::string>(image->GetMetaDataDictionary(), kSliceOffsetsKey,
                                               offsets);
-    auto writer = itk::ImageFileWriter<Image>::New();
-    writer->SetImageIO(io);
-    writer->SetInput(image);
-    writer->SetFileName(temp.string());
-    writer->Update();
+    detail::write_image<Image>(image, io, temp);
 }
 
 }  // namespace
