@@ -85,43 +85,40 @@ TEST(TimePoints, TrueDuplicateIsStillDroppedWithItsWarning) {
     EXPECT_TRUE(series[0].importable()) << series[0].unsupported;
 }
 
-TEST(TimePoints, ATimePointShortOfASliceIsRefusedByName) {
+// The perfusion `p` scans as one series refused with a `kind` warning holding `text`, and
+// import_series refuses it as Unsupported with the same text
+void expect_refused(const Perfusion& p, WarningKind kind, const std::string& text) {
     TempDir d;
-    Perfusion p;
-    p.short_time = 7;
     write_perfusion(d.path(), p);
     ScanReport r;
     const auto series = scan(d.path(), r);
     ASSERT_EQ(series.size(), 1u);
-    const Warning* w = find(series[0].warnings, WarningKind::TimePointShort);
+    const Warning* w = find(series[0].warnings, kind);
     ASSERT_NE(w, nullptr);
-    EXPECT_NE(w->message.find("time point 8 of 20 (TemporalPositionIdentifier 8) has 11 of 12"),
-              std::string::npos)
-        << w->message;
+    EXPECT_NE(w->message.find(text), std::string::npos) << w->message;
     EXPECT_FALSE(series[0].importable());
     try {
         import_series(series[0]);
-        ADD_FAILURE() << "imported a 4-D series with a short time point";
+        ADD_FAILURE() << "imported a refused 4-D shape";
     } catch (const planecast::Error& e) {
         EXPECT_EQ(e.code(), planecast::Errc::Unsupported);
-        EXPECT_NE(std::string(e.what()).find("time point 8 of 20"), std::string::npos);
+        EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
     }
 }
 
+TEST(TimePoints, ATimePointShortOfASliceIsRefusedByName) {
+    Perfusion p;
+    p.short_time = 7;
+    expect_refused(p, WarningKind::TimePointShort,
+                   "time point 8 of 20 (TemporalPositionIdentifier 8) has 11 of 12");
+}
+
 TEST(TimePoints, TimePointsAtDifferentPositionsAreRefusedByName) {
-    TempDir d;
     Perfusion p;
     p.shifted = 4;
     p.z_shift_mm = 0.5;
-    write_perfusion(d.path(), p);
-    ScanReport r;
-    const auto series = scan(d.path(), r);
-    ASSERT_EQ(series.size(), 1u);
-    const Warning* w = find(series[0].warnings, WarningKind::TimePointPositions);
-    ASSERT_NE(w, nullptr);
-    EXPECT_NE(w->message.find("time point 5 of 20"), std::string::npos) << w->message;
-    EXPECT_NE(w->message.find("other positions"), std::string::npos) << w->message;
-    EXPECT_FALSE(series[0].importable());
+    expect_refused(p, WarningKind::TimePointPositions,
+                   "time point 5 of 20 (TemporalPositionIdentifier 5) is at other positions");
 }
 
 TEST(TimePoints, UnevenTimingIsWarnedAndTheExactTimesKept) {
