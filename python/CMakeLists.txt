@@ -7,7 +7,8 @@ set(PLANECAST_PYTHON_INSTALL_DIR
     CACHE STRING "Install folder of the planecast Python package, relative to the prefix")
 set(_pc_pkg ${PROJECT_BINARY_DIR}/python/planecast)
 
-pybind11_add_module(planecast_python MODULE src/module.cpp src/volume.cpp src/steps.cpp)
+pybind11_add_module(planecast_python MODULE src/module.cpp src/volume.cpp src/steps.cpp
+                     src/options.cpp)
 set_target_properties(planecast_python PROPERTIES
   OUTPUT_NAME _planecast
   LIBRARY_OUTPUT_DIRECTORY ${_pc_pkg})

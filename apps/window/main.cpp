@@ -22,7 +22,7 @@ using planecast::Error;
 int main(int argc, char** argv) {
     CLI::App cli{
         "Window a CT volume or DICOM series into an 8/16-bit grey image of one plane "
-        "(axial, coronal, sagittal, oblique) or a montage.",
+        "(axial, coronal, sagittal, oblique, or an acquired slice as stored) or a montage.",
         "planecast-window"};
     pw::WindowRequest r;
     std::string in, out, presets_file, which, preset, wl;
@@ -40,7 +40,9 @@ int main(int argc, char** argv) {
     o_window->excludes(o_file);
     cli.add_option("--function", r.function, "VOI function: linear, linear-exact or sigmoid")
         ->capture_default_str();
-    cli.add_option("--view", r.view, "axial, coronal, sagittal or oblique:NX,NY,NZ (LPS)")
+    cli.add_option("--view", r.view,
+                   "axial, coronal, sagittal, oblique:NX,NY,NZ (true LPS planes) or acquired "
+                   "(slice K as stored)")
         ->capture_default_str();
     cli.add_option("--slice", r.slice, "mid, a plane INDEX, or a position in mm (e.g. -35mm)")
         ->capture_default_str();
@@ -71,14 +73,18 @@ int main(int argc, char** argv) {
         if (o_file->count() > 0) r.file_window = file_window.empty() ? 0 : file_window[0];
         const pw::CheckedRequest request = pw::check_request(r, presets);
 
-        // The one volume source: a volume file as it is, a DICOM series as acquired unless
-        // its slice positions are irregular (then resampled to LPS at the true positions)
+        // The one volume source: a volume file as it is; a DICOM series as stored for the
+        // acquired view, else as acquired unless sheared or irregular (then resampled to LPS at
+        // the true positions, so that the LPS views are true LPS planes)
         std::error_code ec;
         if (!fs::exists(in, ec)) throw Error(Errc::InputMissing, in + ": no such file or folder");
         namespace pv = planecast::volume;
         const pv::VolumeSource src = pv::load_volume_source(
-            in,
-            {.threads = threads, .series = which, .grid = pv::SourceGrid::AcquiredUnlessIrregular});
+            in, {.threads = threads,
+                 .series = which,
+                 .grid = request.view.kind == pw::ViewKind::Acquired
+                             ? pv::SourceGrid::Acquired
+                             : pv::SourceGrid::AcquiredUnlessIrregularOrSheared});
         for (const auto& note : src.provenance.notes)
             std::fprintf(stderr, "planecast-window: note: %s\n", note.c_str());
         const auto& p = src.provenance;

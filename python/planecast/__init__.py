@@ -17,7 +17,7 @@ Conventions: patient coordinates are DICOM LPS millimetres; ``Volume.array`` is 
 4x4 nibabel expects for ``array.transpose(2, 1, 0)``.
 """
 
-from ._planecast import Error, Volume, window_presets  # noqa: F401
+from ._planecast import Error, ReportOptions, SweepConfig, Volume, window_presets  # noqa: F401
 from ._steps import (  # noqa: F401
     Series,
     read,
@@ -35,4 +35,5 @@ from ._interop import from_nibabel, to_nibabel  # noqa: F401
 __all__ = [
     "Error", "Volume", "Series", "scan", "import_series", "read", "resample", "window",
     "render", "write_image", "bench", "report", "window_presets", "to_nibabel", "from_nibabel",
+    "SweepConfig", "ReportOptions",
 ]

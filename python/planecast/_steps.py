@@ -85,7 +85,7 @@ def resample(volume, spacing="keep", interp="linear", orient="keep", pad=-1024.0
                          padding_value, threads, positions)
 
 
-def _input_volume(volume, series, threads, what):
+def _input_volume(volume, series, threads, what, acquired=False):
     if isinstance(volume, Volume):
         return volume
     path = os.fspath(volume)
@@ -93,7 +93,7 @@ def _input_volume(volume, series, threads, what):
         raise _error("InputMissing", 3, path + ": no such file or folder")
     # The one volume source, as planecast-window reads IN (volume::load_volume_source)
     which = "" if series is None else str(series)
-    return _pc._load_window_input(path, which, threads)
+    return _pc._load_window_input(path, which, threads, acquired)
 
 
 def read(path):
@@ -108,7 +108,8 @@ def window(volume, preset=None, window=None, file_window=None, function="linear"
 
     ``volume``: a Volume, a volume file or a DICOM folder. One of ``preset`` (name),
     ``window`` = (W, L) in HU, or ``file_window`` (index of the DICOM file's own window).
-    ``view`` axial|coronal|sagittal|oblique:NX,NY,NZ; ``slice`` "mid", an index or "-35mm".
+    ``view`` axial|coronal|sagittal|oblique:NX,NY,NZ (true LPS planes) or acquired (stored
+    slice K as stored: no resampling, its own file window); ``slice`` "mid", an index or "-35mm".
     ``out``: also write the image file exactly as planecast-window does."""
     presets_text, presets_source = "", ""
     if presets is not None:
@@ -118,7 +119,7 @@ def window(volume, preset=None, window=None, file_window=None, function="linear"
                 presets_text = f.read().decode("utf-8", "replace")
         except OSError:
             raise _error("InputMissing", 3, presets_source + ": cannot read") from None
-    vol = _input_volume(volume, series, threads, "window")
+    vol = _input_volume(volume, series, threads, "window", acquired=(view == "acquired"))
     wl = None if window is None else tuple(float(v) for v in window)
     image, params = _pc._window(vol, preset or "", wl, file_window, function, view, str(slice),
                                 bits, montage, presets_text, presets_source)
@@ -177,6 +178,7 @@ def render(volume, scene, out=None, *, sampler=None, plane_interp=None, plane_fa
         if ext not in (".png", ".exr"):
             raise _error("Usage", 2, os.fspath(out) + ": output must end in .png or .exr")
     rgba, stats = _pc._render(volume, text, source, base, o)
+    stats["out"] = None  # the app's --json line names its image; here: only when written
     if out is not None:
         _pc._write_rgba(rgba, os.fspath(out), stats["image_metadata"])
         stats["out"] = os.fspath(out)
@@ -220,11 +222,17 @@ def bench(volume, scene, out=None, samplers=("trilinear", "plane"), plane_famili
             f.write(d if isinstance(d, str) else json.dumps(d))
         outdir = os.fspath(out) if out is not None else os.path.join(tmp, "out")
         thr = [0 if t in ("N", "all") else int(t) for t in _listify(threads)]
-        complete = _pc._bench(volume, scene_path, outdir, os.fspath(cache) if cache else "",
-                              _listify(samplers), _listify(plane_families),
-                              [float(s) for s in _listify(steps)], _listify(classification), thr,
-                              int(repeat), int(reference_divisor), truth or "", int(truth_refine),
-                              float(heatmap_step), bool(plots), int(max_points))
+        c = _pc.SweepConfig()  # each attribute checked on assignment, as the app's flag
+        c.scene, c.out, c.cache = scene_path, outdir, os.fspath(cache) if cache else ""
+        c.samplers = _listify(samplers)
+        c.plane_families = _listify(plane_families)
+        c.steps = [float(s) for s in _listify(steps)]
+        c.classifications = _listify(classification)
+        c.threads = thr
+        c.repeat, c.reference_divisor = int(repeat), int(reference_divisor)
+        c.truth, c.truth_refine = truth or "", int(truth_refine)
+        c.heatmap_step, c.plots, c.max_points = float(heatmap_step), bool(plots), int(max_points)
+        complete = _pc._bench(volume, c)
         with open(os.path.join(outdir, "results.json")) as f:
             results = json.load(f)
         results["complete"] = complete
@@ -238,7 +246,12 @@ def report(folder, out, region="auto", pdf=False, dicom_out=None, show_phi=False
            bench_repeat=3, chromium="chromium", threads=0):
     """planecast-report: the de-identified study report of a DICOM folder, written to ``out``;
     returns {key, region, region_explanation, outputs, dicom_outputs, timings}."""
-    return _pc._report(os.fspath(folder), os.fspath(out), region, bool(pdf),
-                       os.fspath(dicom_out) if dicom_out else "", bool(show_phi), series,
-                       int(size), int(planes), bool(bench), int(bench_size),
-                       [float(s) for s in bench_steps], int(bench_repeat), chromium, int(threads))
+    o = _pc.ReportOptions()  # each attribute checked on assignment, as the app's flag
+    o.dicom_dir, o.out_dir = os.fspath(folder), os.fspath(out)
+    o.region, o.pdf, o.show_phi, o.series = region, bool(pdf), bool(show_phi), series
+    o.dicom_out = os.fspath(dicom_out) if dicom_out else None
+    o.render_size, o.montage_planes = int(size), int(planes)
+    o.bench, o.bench_size, o.bench_repeat = bool(bench), int(bench_size), int(bench_repeat)
+    o.bench_steps = [float(s) for s in bench_steps]
+    o.chromium, o.threads = chromium, int(threads)
+    return _pc._report(o)

@@ -38,5 +38,6 @@ struct PyVolume {
 
 void bind_volume(py::module_& m);
 void bind_steps(py::module_& m);
+void bind_options(py::module_& m);
 
 }  // namespace planecast::python

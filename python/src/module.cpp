@@ -61,4 +61,5 @@ PYBIND11_MODULE(_planecast, m) {
     });
     pp::bind_volume(m);
     pp::bind_steps(m);
+    pp::bind_options(m);
 }

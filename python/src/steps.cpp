@@ -11,16 +11,13 @@
 
 #include "binding.hpp"
 
-#include <planecast/bench/options.hpp>
 #include <planecast/bench/sweep.hpp>
 #include <planecast/core/error.hpp>
-#include <planecast/core/statistics.hpp>
 #include <planecast/dicom/report_json.hpp>
 #include <planecast/dicom/series.hpp>
 #include <planecast/imageio/image.hpp>
 #include <planecast/imageio/render_image.hpp>
 #include <planecast/render/render.hpp>
-#include <planecast/report/options.hpp>
 #include <planecast/report/report.hpp>
 #include <planecast/scene/overrides.hpp>
 #include <planecast/scene/render_stats.hpp>
@@ -77,16 +74,18 @@ std::shared_ptr<PyVolume> import_series(const std::string& dir, const std::strin
 }
 
 // planecast-window's IN: the one volume source (volume::load_volume_source): a volume file as it
-// is, a DICOM series as acquired unless its slice positions are irregular (then resampled to LPS
-// at the true positions), the series chosen as the app chooses it.
+// is, a DICOM series as stored for the acquired view (`acquired`), else as acquired unless
+// sheared or irregular (then resampled to LPS at the true positions), the series chosen as the
+// app chooses it.
 std::shared_ptr<PyVolume> load_window_input(const std::string& path, const std::string& which,
-                                            int threads) {
+                                            int threads, bool acquired) {
     auto out = std::make_shared<PyVolume>();
     py::gil_scoped_release nogil;
     volume::SourceOptions so;
     so.threads = threads;
     so.series = which;
-    so.grid = volume::SourceGrid::AcquiredUnlessIrregular;
+    so.grid = acquired ? volume::SourceGrid::Acquired
+                       : volume::SourceGrid::AcquiredUnlessIrregularOrSheared;
     volume::VolumeSource src = volume::load_volume_source(path, so);
     const volume::VolumeProvenance& p = src.provenance;
     out->volume = std::move(src.volume);
@@ -224,9 +223,7 @@ py::tuple render(std::shared_ptr<PyVolume> vol, const std::string& text, const s
     render::RenderSettings& s = sc.settings;
     scene::apply_overrides(s, o);
     core::Volume loaded;
-    render::RenderResult res;
-    std::vector<double> times;
-    double median = 0.0;
+    scene::TimedRender t;
     std::size_t volume_bytes = 0, extra_bytes = 0;
     std::int64_t nonfinite = 0;
     {
@@ -242,75 +239,37 @@ py::tuple render(std::shared_ptr<PyVolume> vol, const std::string& text, const s
         const core::Volume& v = vol ? vol->volume : loaded;
         render::Renderer renderer(v);
         const render::Camera cam = scene::resolve_camera(sc.camera, v.geometry());
-        scene::TimedRender t = scene::timed_render(renderer, cam, sc.tf, s, o.repeat);
-        res = std::move(t.last);
-        times = std::move(t.seconds_all);
-        median = core::median(times);
+        t = scene::timed_render(renderer, cam, sc.tf, s, o.repeat);
         volume_bytes = v.bytes();
         extra_bytes = renderer.extra_bytes();
         nonfinite = renderer.nonfinite_replaced();
     }
+    // The statistics: planecast-render --json's line (scene::render_stats_json), parsed; "out"
+    // is set by the Python layer when it writes the file
+    const scene::RenderStats stats{"",          t.seconds_all, volume_bytes,
+                                   extra_bytes, nonfinite,     t.preint_build_seconds};
+    py::dict st =
+        py::module_::import("json").attr("loads")(scene::render_stats_json(stats, s, t.last));
+    st["notes"] = sc.notes;
+    st["warnings"] = t.last.warnings;  // what planecast-render prints as "warning:" lines
+    // What planecast-render writes into the image file
+    py::dict meta;
+    for (const auto& [key, value] : scene::render_image_metadata(s)) meta[key.c_str()] = value;
+    st["image_metadata"] = meta;
     // The image: the engine's buffer handed to numpy (no copy), (H, W, 4)
+    render::RenderResult& res = t.last;
     auto* buffer = new std::vector<float>(std::move(res.rgba));
     py::capsule owner(buffer, [](void* p) { delete static_cast<std::vector<float>*>(p); });
     const py::ssize_t f = sizeof(float);
     py::array_t<float> rgba({py::ssize_t{res.height}, py::ssize_t{res.width}, py::ssize_t{4}},
                             {res.width * 4 * f, 4 * f, f}, buffer->data(), owner);
-    py::dict st;
-    st["sampler"] = render::to_string(s.sampler);
-    st["plane_interp"] = render::to_string(s.plane_interp);
-    st["plane_family"] = render::to_string(s.plane_family);
-    if (s.step_crossings || s.step_knots)
-        st["step"] = s.step_crossings ? "crossings" : "knots";
-    else
-        st["step"] = s.step_mm;
-    st["classification"] = render::to_string(s.classification);
-    st["mode"] = render::to_string(s.mode);
-    st["width"] = s.width;
-    st["height"] = s.height;
-    st["threads"] = res.threads;
-    st["seconds"] = median;
-    st["seconds_all"] = times;
-    st["prepare_seconds"] = res.prepare_seconds;
-    st["samples"] = res.samples;
-    st["rays_hit"] = res.rays_hit;
-    st["samples_per_second"] = res.samples / median;
-    st["samples_per_second_per_thread"] = res.samples / median / res.threads;
-    st["volume_bytes"] = volume_bytes;
-    st["extra_bytes"] = extra_bytes;
-    st["nonfinite_replaced"] = nonfinite;
-    st["notes"] = sc.notes;
-    // What planecast-render writes into the image file
-    py::dict meta;
-    for (const auto& [key, value] : scene::render_image_metadata(s)) meta[key.c_str()] = value;
-    st["image_metadata"] = meta;
     return py::make_tuple(rgba, st);
 }
 
 // planecast-bench: bench::run_sweep on a scene file (and its volume), or on the scene file's text
-// and a Volume in memory (nothing written to be read back); returns whether it completed.
-bool bench(std::shared_ptr<PyVolume> vol, const std::string& scene, const std::string& out,
-           const std::string& cache, const std::vector<std::string>& samplers,
-           const std::vector<std::string>& families, const std::vector<double>& steps,
-           const std::vector<std::string>& classes, const std::vector<int>& threads, int repeat,
-           int reference_divisor, const std::string& truth, int truth_refine, double heatmap_step,
-           bool plots, long long max_points) {
-    bench::SweepConfig c;
-    c.scene = scene;
-    c.out = out;
-    c.cache = cache;
-    c.variants = bench::parse_samplers(samplers);
-    c.families = bench::parse_plane_families(families);
-    c.steps = bench::check_steps(steps);
-    c.classifications = bench::parse_classifications(classes);
-    c.threads = bench::check_threads(threads);
-    c.repeat = repeat;
-    c.reference_divisor = reference_divisor;
-    if (const auto a = bench::parse_truth(truth)) c.truth = *a;
-    c.truth_refine = truth_refine;
-    c.heatmap_step = heatmap_step;
-    c.plots = plots;
-    c.max_points = max_points;
+// and a Volume in memory (nothing written to be read back); returns whether it completed. The
+// options are a SweepConfig (python/src/options.cpp), checked as the app checks its flags.
+bool bench(std::shared_ptr<PyVolume> vol, const bench::SweepConfig& c) {
     if (vol) {
         const std::string text = scene::read_scene_file(c.scene);
         py::gil_scoped_release nogil;
@@ -320,28 +279,8 @@ bool bench(std::shared_ptr<PyVolume> vol, const std::string& scene, const std::s
     return bench::run_sweep(c).complete;
 }
 
-// planecast-report: report::make_report.
-py::dict report(const std::string& dicom_dir, const std::string& out, const std::string& region,
-                bool pdf, const std::string& dicom_out, bool show_phi, std::optional<int> series,
-                int size, int planes, bool do_bench, int bench_size,
-                const std::vector<double>& bench_steps, int bench_repeat,
-                const std::string& chromium, int threads) {
-    report::ReportOptions o;
-    o.region = report::region_option(region);
-    o.dicom_dir = dicom_dir;
-    o.out_dir = out;
-    o.pdf = pdf;
-    if (!dicom_out.empty()) o.dicom_out = dicom_out;
-    o.show_phi = show_phi;
-    if (series) o.series = *series;
-    o.render_size = size;
-    o.montage_planes = planes;
-    o.bench = do_bench;
-    o.bench_size = bench_size;
-    o.bench_steps = report::check_bench_steps(bench_steps);
-    o.bench_repeat = bench_repeat;
-    o.chromium = chromium;
-    o.threads = threads;
+// planecast-report: report::make_report of a ReportOptions (python/src/options.cpp).
+py::dict report(const report::ReportOptions& o) {
     report::ReportResult res;
     {
         py::gil_scoped_release nogil;
@@ -374,7 +313,8 @@ void bind_steps(py::module_& m) {
     using namespace pybind11::literals;
     m.def("_scan", &scan, "folder"_a, "threads"_a = 0);
     m.def("_import_series", &import_series, "folder"_a, "which"_a, "threads"_a = 0);
-    m.def("_load_window_input", &load_window_input, "path"_a, "which"_a, "threads"_a = 0);
+    m.def("_load_window_input", &load_window_input, "path"_a, "which"_a, "threads"_a = 0,
+          "acquired"_a = false);
     m.def("_resample", &resample, "volume"_a, "spacing"_a, "interp"_a, "orient"_a, "pad"_a,
           "padding_value"_a, "threads"_a, "positions"_a);
     m.def("_window", &window, "volume"_a, "preset"_a, "window"_a, "file_window"_a, "function"_a,
@@ -395,13 +335,8 @@ void bind_steps(py::module_& m) {
         .def_readwrite("repeat", &scene::RenderOverrides::repeat);
     m.def("_render", &render, "volume"_a.none(true), "text"_a, "source"_a, "base_dir"_a,
           "overrides"_a);
-    m.def("_bench", &bench, "volume"_a.none(true), "scene"_a, "out"_a, "cache"_a, "samplers"_a,
-          "families"_a, "steps"_a, "classifications"_a, "threads"_a, "repeat"_a,
-          "reference_divisor"_a, "truth"_a, "truth_refine"_a, "heatmap_step"_a, "plots"_a,
-          "max_points"_a);
-    m.def("_report", &report, "dicom_dir"_a, "out"_a, "region"_a, "pdf"_a, "dicom_out"_a,
-          "show_phi"_a, "series"_a, "size"_a, "planes"_a, "bench"_a, "bench_size"_a,
-          "bench_steps"_a, "bench_repeat"_a, "chromium"_a, "threads"_a);
+    m.def("_bench", &bench, "volume"_a.none(true), "config"_a);
+    m.def("_report", &report, "options"_a);
     m.def("_read_scene_file", [](const std::string& p) { return scene::read_scene_file(p); });
     m.def("window_presets", &window_presets,
           "The built-in window presets (planecast-window --list)");

@@ -61,3 +61,27 @@ def test_report_equals_planecast_report(study, tmp):
         planecast.report(folder, os.path.join(tmp, "bad"), region="knee")
     r = app("report", folder, "--out", os.path.join(tmp, "bad"), "--region", "knee", check=False)
     assert r.error_line() == "planecast-report: %s" % ei.value and r.code == ei.value.code
+
+
+def test_options_are_keyword_objects_checked_as_the_apps_flags():
+    # bench and report take their options as objects (bench::SweepConfig,
+    # report::ReportOptions), not 15-17 positional arguments; each value checked on assignment
+    c = planecast.SweepConfig()
+    assert c.samplers == ["trilinear", "plane"] and c.repeat == 5
+    c.samplers = ["plane"]
+    c.steps = [1.0, 0.5]
+    assert c.samplers == ["plane"] and c.steps == [1.0, 0.5]
+    with pytest.raises(planecast.Error) as ei:
+        c.samplers = ["nope"]
+    assert ei.value.kind == "Usage" and "--samplers" in str(ei.value)
+    with pytest.raises(planecast.Error) as ei:
+        c.steps = [0.0]
+    assert "--steps" in str(ei.value)
+    o = planecast.ReportOptions()
+    assert o.region == "auto" and o.montage_planes == 9
+    o.region = "head"
+    o.dicom_out = "x"
+    assert o.region == "head" and str(o.dicom_out) == "x"
+    with pytest.raises(planecast.Error) as ei:
+        o.region = "elbow"
+    assert ei.value.kind == "Usage"

@@ -42,10 +42,13 @@ def test_png_byte_identical_to_planecast_render(flags, gridded, tmp):
     # the image says what was rendered: "crossings", "knots" or the step in mm
     if flags.get("step") in ("crossings", "knots"):
         assert stats["image_metadata"]["planecast:step"] == flags["step"]
-    for key in ("sampler", "plane_interp", "plane_family", "step", "classification", "mode",
-                "width", "height", "threads", "samples", "rays_hit", "volume_bytes",
-                "extra_bytes"):
+    # every field of the app's --json line, from the same scene::render_stats_json (issue 25)
+    assert set(app_stats) <= set(stats), set(app_stats) - set(stats)
+    for key in ("sampler", "plane_interp", "plane_family", "plane_stride", "step",
+                "classification", "mode", "width", "height", "threads", "samples", "rays_hit",
+                "volume_bytes", "extra_bytes", "nonfinite_replaced"):
         assert stats[key] == app_stats[key], key
+    assert stats["out"] == mine and isinstance(stats["warnings"], list)
     # the scene's own volume (volume=None) and the Python-written file: the same again
     rgba2, _ = planecast.render(None, scene, threads=2, **flags)
     np.testing.assert_array_equal(rgba2, rgba)

@@ -174,13 +174,20 @@ def test_window_equals_planecast_window(opts, study, tmp):
 
 
 def test_window_file_window(shared_dicom, tmp):
-    folder = os.path.join(shared_dicom, "ct_philips_head_tilt_minus18p5")
-    vol = planecast.import_series(folder)
-    ref = os.path.join(tmp, "a.png")
-    app("window", folder, "--out", ref, "--file-window", "0")
-    img = planecast.window(vol, file_window=0, out=os.path.join(tmp, "b.png"))
-    assert file_bytes(os.path.join(tmp, "b.png")) == file_bytes(ref)
-    assert img.shape == read_png(ref).shape
+    # The acquired view (issue 25 point 2): the stored slice, as planecast-window --view acquired
+    # shows it, from an imported Volume and from the folder alike
+    for name, k in (("ct_philips_head_tilt_minus18p5", 3), ("ct_tcia_pancreas_reversed_missing_slice", 20)):
+        folder = os.path.join(shared_dicom, name)
+        vol = planecast.import_series(folder)
+        ref = os.path.join(tmp, "a.png")
+        app("window", folder, "--out", ref, "--file-window", "0", "--view", "acquired",
+            "--slice", str(k))
+        img = planecast.window(vol, file_window=0, view="acquired", slice=k,
+                               out=os.path.join(tmp, "b.png"))
+        assert file_bytes(os.path.join(tmp, "b.png")) == file_bytes(ref)
+        assert img.shape == (vol.array.shape[1], vol.array.shape[2]) == read_png(ref).shape
+        np.testing.assert_array_equal(
+            planecast.window(folder, file_window=0, view="acquired", slice=k), img)
 
 
 def test_window_presets_are_the_apps():

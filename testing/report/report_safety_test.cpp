@@ -260,6 +260,9 @@ TEST(ReportModality, MrOnlyFolderIsReportedAsMrWithoutHuPresets) {
                                (std::string("window-percentile-1-99-") + view + ".png")))
             << view;
     EXPECT_FALSE(fs::exists(w / "out" / "images" / "window-brain-axial.png"));
+    // The montages say which view they show (issue 25 point 2)
+    EXPECT_NE(html.find("axial view: true LPS planes of the volume resampled to LPS"),
+              std::string::npos);
     const std::string scene = slurp(w / "out" / "scenes" / "render-trilinear.json");
     EXPECT_NE(scene.find("\"intensity-ramp\""), std::string::npos) << scene;
     EXPECT_NE(html.find("percentile"), std::string::npos);

@@ -296,8 +296,11 @@ void window_montages(const ReportOptions& o, const core::Volume& vol,
                 o.montage_planes, std::max<std::int64_t>(1, mpr.plane_count())));
             const window::GreyImage g = window::render_montage(mpr, n, w, 255);
             std::ostringstream cap;
-            cap << view << ", " << n << " planes, W " << p.width << " / L " << p.level << unit
-                << ", " << mpr.pixel_mm() << " mm pixels (before reduction)";
+            // Which view: true LPS planes of the resampled volume, not the acquired slices
+            cap << view << " view: true LPS planes of the volume resampled to LPS (not the "
+                << "acquired slices; planecast-window --view acquired shows those), " << n
+                << " planes, W " << p.width << " / L " << p.level << unit << ", " << mpr.pixel_mm()
+                << " mm pixels (before reduction)";
             d.montages.push_back(make_figure(out, "window-" + name + "-" + view, grey_image(g, 480),
                                              name + " — " + view, cap.str()));
         }

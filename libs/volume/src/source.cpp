@@ -68,8 +68,18 @@ bool positions_irregular(const core::Geometry& g, const std::vector<core::Vec3>&
 
 ResampleResult grid_stack(core::Volume volume, const std::vector<core::Vec3>& positions,
                           const SourceOptions& options, bool& resampled) {
-    resampled =
-        options.grid == SourceGrid::Lps || positions_irregular(volume.geometry(), positions);
+    switch (options.grid) {
+        case SourceGrid::Lps:
+            resampled = true;
+            break;
+        case SourceGrid::AcquiredUnlessIrregularOrSheared:
+            resampled = positions_irregular(volume.geometry(), positions) ||
+                        !volume.geometry().is_orthonormal(1e-4);
+            break;
+        case SourceGrid::Acquired:
+            resampled = false;
+            break;
+    }
     if (!resampled) {
         ResampleResult kept;
         kept.volume = std::move(volume);
@@ -153,9 +163,12 @@ VolumeSource load_volume_source(const fs::path& path, const SourceOptions& optio
                               "largest); --series names another");
     }
     if (options.grid != SourceGrid::Lps && resampled) {
-        p.notes.push_back(path.string() +
-                          ": irregular slice positions: resampled to LPS at the true positions "
-                          "(planes index the resampled grid)");
+        const bool irregular = positions_irregular(p.acquired, p.slice_positions);
+        p.notes.push_back(
+            path.string() + ": " +
+            (irregular ? "irregular slice positions" : "sheared (gantry-tilted) stack") +
+            ": resampled to LPS at the true positions (planes index the resampled "
+            "grid; --view acquired shows the stored slices)");
     }
     return out;
 }

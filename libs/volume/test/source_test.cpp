@@ -56,7 +56,7 @@ TEST(VolumeSource, GridKeepsARegularStackAsAcquiredOnlyWhenAsked) {
     EXPECT_TRUE(pv::positions_irregular(stack(4).geometry(), gap));
     pv::SourceOptions o;
     o.threads = 1;
-    o.grid = pv::SourceGrid::AcquiredUnlessIrregular;
+    o.grid = pv::SourceGrid::AcquiredUnlessIrregularOrSheared;
     bool resampled = true;
     const auto kept = pv::grid_stack(stack(4), even, o, resampled);
     EXPECT_FALSE(resampled);
@@ -68,6 +68,21 @@ TEST(VolumeSource, GridKeepsARegularStackAsAcquiredOnlyWhenAsked) {
     EXPECT_TRUE(fixed.transform.irregular);
     EXPECT_EQ(fixed.volume.geometry().extent[2], 5);
     EXPECT_EQ(fixed.volume.at(1, 1, 2), 17.0);  // 4 mm: halfway between 12 (2 mm) and 22 (6 mm)
+    // Acquired keeps even the irregular stack, as stored
+    o.grid = pv::SourceGrid::Acquired;
+    const auto stored = pv::grid_stack(stack(4), gap, o, resampled);
+    EXPECT_FALSE(resampled);
+    EXPECT_EQ(stored.volume.geometry().extent, stack(4).geometry().extent);
+    EXPECT_EQ(stored.volume.at(1, 1, 2), stack(4).at(1, 1, 2));
+    // A sheared (tilted) regular stack is resampled for the LPS views, kept for acquired
+    auto tilted = stack(4);
+    tilted.geometry().direction =
+        planecast::core::Mat3::from_columns({1, 0, 0}, {0, 0.9483237, -0.3173047}, {0, 0, 1});
+    pv::grid_stack(tilted, even, o, resampled);
+    EXPECT_FALSE(resampled);
+    o.grid = pv::SourceGrid::AcquiredUnlessIrregularOrSheared;
+    pv::grid_stack(tilted, even, o, resampled);
+    EXPECT_TRUE(resampled);
     // Lps grids even a regular stack (here the identity: the same voxels)
     o.grid = pv::SourceGrid::Lps;
     const auto lps = pv::grid_stack(stack(4), even, o, resampled);

@@ -49,6 +49,8 @@ const char* kind_name(ViewKind k) noexcept {
             return "sagittal";
         case ViewKind::Oblique:
             return "oblique";
+        case ViewKind::Acquired:
+            return "acquired";
     }
     return "axial";
 }
@@ -109,6 +111,7 @@ View parse_view(std::string_view text) {
     if (text == "axial") return {ViewKind::Axial, kAxial.n};
     if (text == "coronal") return {ViewKind::Coronal, kCoronal.n};
     if (text == "sagittal") return {ViewKind::Sagittal, kSagittal.n};
+    if (text == "acquired") return {ViewKind::Acquired, kAxial.n};
     constexpr std::string_view kOblique = "oblique:";
     if (text.substr(0, kOblique.size()) == kOblique) {
         std::string_view rest = text.substr(kOblique.size());
@@ -128,7 +131,8 @@ View parse_view(std::string_view text) {
         return {ViewKind::Oblique, normal};
     }
     throw Error(Errc::Usage, "--view " + std::string(text) +
-                                 ": expected axial, coronal, sagittal or oblique:NX,NY,NZ");
+                                 ": expected axial, coronal, sagittal, oblique:NX,NY,NZ or "
+                                 "acquired");
 }
 
 std::string to_string(const View& v) {
@@ -183,30 +187,17 @@ PlaneAxes view_axes(const View& view, Frame& f) {
     return axes;
 }
 
-// A sheared stack whose slices (index axes 0, 1: orthonormal) face this view most: the view
-// shows stored slice k in its own acquired plane, image right/down along the in-plane index
-// axis closest to the view's right/down patient axis (docs/window.md)
-void sheared_slice_axes(const core::Geometry& g, const Frame& f, PlaneAxes& axes) {
-    const Vec3 c0 = core::normalized(g.direction.column(0));
-    const Vec3 c1 = core::normalized(g.direction.column(1));
-    Vec3 s = core::normalized(core::cross(c0, c1));
-    const int pn = patient_axis(f.n);
-    const double sn = std::abs(s[pn]);
-    if (!(std::abs(core::dot(c0, c1)) < 1e-4 && sn >= std::abs(s[(pn + 1) % 3]) &&
-          sn >= std::abs(s[(pn + 2) % 3])))
-        return;
-    const int pu = patient_axis(f.u), pv = patient_axis(f.v);
-    const bool swap = std::abs(c1[pu]) > std::abs(c0[pu]);
-    axes.axis_u = swap ? 1 : 0;
-    axes.axis_v = swap ? 0 : 1;
-    axes.axis_n = 2;
-    const Vec3 cu = swap ? c1 : c0, cv = swap ? c0 : c1;
-    axes.flip_u = cu[pu] * f.u[pu] < 0;
-    axes.flip_v = cv[pv] * f.v[pv] < 0;
-    axes.u = axes.flip_u ? -cu : cu;
-    axes.v = axes.flip_v ? -cv : cv;
-    axes.normal = s[pn] * f.n[pn] < 0 ? -s : s;
+// The stored slices as stored: index axes 0, 1 along image right/down, unflipped, planes along
+// index axis 2 positioned along the slice normal (column 0 × column 1)
+PlaneAxes acquired_axes(const core::Geometry& g) {
+    PlaneAxes axes;
+    axes.u = core::normalized(g.direction.column(0));
+    axes.v = core::normalized(g.direction.column(1));
+    const Vec3 n = core::cross(axes.u, axes.v);
+    axes.normal =
+        core::norm(n) > 0.0 ? core::normalized(n) : core::normalized(g.direction.column(2));
     axes.on_grid = true;
+    return axes;
 }
 
 // On the grid when each view axis is one index axis (a signed permutation direction)
@@ -242,16 +233,17 @@ struct PlaneLayout {
 };
 
 // On the grid: the grid's own planes, pixels of the finer in-plane spacing
-PlaneLayout grid_layout(const core::Geometry& g, const PlaneAxes& axes) {
+// (stored: the acquired view, every stored pixel once, not squared)
+PlaneLayout grid_layout(const core::Geometry& g, const PlaneAxes& axes, bool stored) {
     PlaneLayout l;
     const double su = g.spacing[axes.axis_u], sv = g.spacing[axes.axis_v];
-    l.pixel_mm = std::min(su, sv);
+    l.pixel_mm = stored ? su : std::min(su, sv);
     const auto span = [&](int axis, double s) {
         const double len = static_cast<double>(g.extent[static_cast<std::size_t>(axis)] - 1);
         return s == l.pixel_mm ? len : std::floor(len * s / l.pixel_mm + kEps);
     };
-    l.width_d = span(axes.axis_u, su) + 1;
-    l.height_d = span(axes.axis_v, sv) + 1;
+    l.width_d = stored ? static_cast<double>(g.extent[0]) : span(axes.axis_u, su) + 1;
+    l.height_d = stored ? static_cast<double>(g.extent[1]) : span(axes.axis_v, sv) + 1;
     l.count = g.extent[static_cast<std::size_t>(axes.axis_n)];
     // n·p of plane k = n·origin + k·spacing·(n·direction column)
     l.step_n = g.spacing[axes.axis_n] * core::dot(axes.normal, g.direction.column(axes.axis_n));
@@ -292,17 +284,19 @@ PlaneLayout bounding_layout(const core::Geometry& g, const PlaneAxes& axes) {
 
 }  // namespace
 
-Mpr::Mpr(const core::Volume& volume, const View& view, const std::string& what)
+Mpr::Mpr(const core::Volume& volume, const View& view, const std::string& what,
+         const std::vector<core::Vec3>& positions)
     : m_volume(&volume), m_what(what) {
     const core::Geometry& g = volume.geometry();
     core::validate(g, what);
-    // A sheared stack (gantry tilt) is still a stack of acquired slices (see sheared_slice_axes)
+    // A sheared stack (gantry tilt) is cut in physical space by the patient-axis views; the
+    // acquired view shows its stored slices
     const bool sheared = !g.is_orthonormal(1e-4);
+    m_stored = view.kind == ViewKind::Acquired;
     Frame f = frame_of(view.kind);
-    PlaneAxes a = view_axes(view, f);
-    if (view.kind != ViewKind::Oblique && sheared) sheared_slice_axes(g, f, a);
-    if (view.kind != ViewKind::Oblique && !sheared) permutation_axes(g, f, a);
-    const PlaneLayout l = a.on_grid ? grid_layout(g, a) : bounding_layout(g, a);
+    PlaneAxes a = m_stored ? acquired_axes(g) : view_axes(view, f);
+    if (!m_stored && view.kind != ViewKind::Oblique && !sheared) permutation_axes(g, f, a);
+    const PlaneLayout l = a.on_grid ? grid_layout(g, a, m_stored) : bounding_layout(g, a);
     m_normal = a.normal;
     m_u = a.u;
     m_v = a.v;
@@ -327,9 +321,17 @@ Mpr::Mpr(const core::Volume& volume, const View& view, const std::string& what)
     m_width = static_cast<int>(m_width_d);
     m_height = static_cast<int>(m_height_d);
     m_view_name = to_string(view);
+    if (m_stored && positions.size() == static_cast<std::size_t>(m_count))
+        for (const Vec3& p : positions) m_slice_mm.push_back(core::dot(m_normal, p));
 }
 
-double Mpr::plane_mm(double index) const noexcept { return m_n0 + index * m_step_n; }
+double Mpr::plane_mm(double index) const noexcept {
+    if (m_slice_mm.empty()) return m_n0 + index * m_step_n;
+    const double x = std::clamp(index, 0.0, static_cast<double>(m_slice_mm.size() - 1));
+    const auto k0 = static_cast<std::size_t>(std::floor(x));
+    const std::size_t k1 = std::min(k0 + 1, m_slice_mm.size() - 1);
+    return m_slice_mm[k0] + (x - static_cast<double>(k0)) * (m_slice_mm[k1] - m_slice_mm[k0]);
+}
 
 double Mpr::resolve(const SliceSelect& s) const {
     const double last = static_cast<double>(m_count - 1);
@@ -347,6 +349,20 @@ double Mpr::resolve(const SliceSelect& s) const {
                                              " is outside the volume" + range);
             return s.value;
         case SliceSelect::Mode::Mm: {
+            if (m_stored) {
+                // A stored slice, never a blend: the nearest within a quarter slice spacing
+                const std::int64_t k = std::clamp<std::int64_t>(
+                    std::llround((s.value - m_n0) / m_step_n), 0, m_count - 1);
+                std::int64_t best = k;
+                for (std::int64_t i = 0; i < m_count; ++i)
+                    if (std::abs(plane_mm(double(i)) - s.value) <
+                        std::abs(plane_mm(double(best)) - s.value))
+                        best = i;
+                if (std::abs(plane_mm(double(best)) - s.value) > 0.25 * std::abs(m_step_n) + kEps)
+                    throw Error(Errc::Usage, m_what + ": no acquired slice at " +
+                                                 std::to_string(s.value) + " mm" + range);
+                return static_cast<double>(best);
+            }
             double index = (s.value - m_n0) / m_step_n;
             if (std::abs(index - std::round(index)) < kEps) index = std::round(index);
             if (index < -kEps || index > last + kEps)
@@ -368,8 +384,8 @@ std::vector<float> Mpr::sample(double index) const {
         const std::int64_t eu = g.extent[static_cast<std::size_t>(m_axis_u)];
         const std::int64_t ev = g.extent[static_cast<std::size_t>(m_axis_v)];
         const std::int64_t en = g.extent[static_cast<std::size_t>(m_axis_n)];
-        const double ru = m_pixel_mm / g.spacing[m_axis_u];
-        const double rv = m_pixel_mm / g.spacing[m_axis_v];
+        const double ru = m_stored ? 1.0 : m_pixel_mm / g.spacing[m_axis_u];
+        const double rv = m_stored ? 1.0 : m_pixel_mm / g.spacing[m_axis_v];
         const auto position = [](int c, double ratio, std::int64_t e, bool flip) {
             const double x = ratio == 1.0 ? static_cast<double>(c) : c * ratio;
             return flip ? static_cast<double>(e - 1) - x : x;

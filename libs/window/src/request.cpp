@@ -89,13 +89,20 @@ WindowedImage window_image(const core::Volume& volume, const StoredWindows& stor
         window = {stored.centers[index], stored.widths[index], c.function};
         file_index = index;
     }
-    const Mpr mpr(volume, c.view, what);
+    const bool acquired = c.view.kind == ViewKind::Acquired;
+    const Mpr mpr(volume, c.view, what,
+                  acquired ? stored.slice_positions : std::vector<core::Vec3>{});
     if (r.file_window) {
-        // One acquired slice: its own file's window, as every viewer shows it; a montage or
-        // another plane: the first slice's, and said so when the slices differ
+        // One acquired slice: its own file's window, as every viewer shows it (the acquired
+        // view's plane K is stored slice K); a montage or another plane: the first slice's, and
+        // said so when the slices differ
+        const double at = mpr.resolve(c.slice);
+        const bool stored_slice = acquired && stored.slice_positions.size() ==
+                                                  static_cast<std::size_t>(mpr.plane_count());
         const int k = r.montage ? -1
-                                : acquired_slice(volume.geometry(), stored.slice_positions, mpr,
-                                                 mpr.resolve(c.slice));
+                      : stored_slice
+                          ? static_cast<int>(at)
+                          : acquired_slice(volume.geometry(), stored.slice_positions, mpr, at);
         const FileWindowChoice fw =
             choose_file_window(stored.slice_centers, stored.slice_widths, file_index, k, window);
         window = fw.window;

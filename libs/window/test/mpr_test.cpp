@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -255,10 +256,10 @@ constexpr double kTiltC = 0.9483237, kTiltS = 0.3173047;  // cos/sin 18.5 deg (t
 
 }  // namespace
 
-TEST(MprSheared, AxialOfTiltedStackIsTheStoredSliceUnresampled) {
+TEST(MprAcquired, TiltedStackSliceIsTheStoredSliceUnresampled) {
     const auto v = tilted_stack(6, 5, 4, {1, 0, 0}, {0, kTiltC, -kTiltS});
     ASSERT_FALSE(v.geometry().is_orthonormal(1e-4));
-    const pw::Mpr ax(v, pw::parse_view("axial"), "tilted.nrrd");
+    const pw::Mpr ax(v, pw::parse_view("acquired"), "tilted.nrrd");
     EXPECT_TRUE(ax.on_grid());
     ASSERT_EQ(ax.width(), 6);
     ASSERT_EQ(ax.height(), 5);
@@ -272,42 +273,62 @@ TEST(MprSheared, AxialOfTiltedStackIsTheStoredSliceUnresampled) {
                 ASSERT_EQ(at(img, 6, c, r), static_cast<float>(c + 100 * r + 10000 * k))
                     << "slice " << k << " pixel " << c << "," << r;
     }
-    // Planes are positioned along the acquired slice normal (≈ (0, sin, cos)), signed towards +z
+    // Planes are positioned along the acquired slice normal (≈ (0, sin, cos))
     const pc::Vec3 n = pc::normalized(pc::cross({1, 0, 0}, {0, kTiltC, -kTiltS}));
     ASSERT_GT(n.z, 0.9);
     const double n0 = pc::dot(n, v.geometry().origin);
     EXPECT_NEAR(ax.plane_mm(0), n0, 1e-6);
     EXPECT_NEAR(ax.plane_mm(3) - ax.plane_mm(0), 3 * 2.5 * n.z, 1e-6);
-    const double half = ax.resolve({pw::SliceSelect::Mode::Mm, n0 + 1.5 * 2.5 * n.z});
-    EXPECT_NEAR(half, 1.5, 1e-9);
-    EXPECT_NEAR(at(ax.sample(half), 6, 2, 3), 2 + 300 + 15000, 1e-2);
+    // MMmm picks a stored slice, never a blend of two
+    EXPECT_EQ(ax.resolve({pw::SliceSelect::Mode::Mm, n0 + 2 * 2.5 * n.z + 0.1}), 2.0);
+    EXPECT_THROW(ax.resolve({pw::SliceSelect::Mode::Mm, n0 + 1.5 * 2.5 * n.z}), planecast::Error);
 }
 
-TEST(MprSheared, TiltedStackAxialKeepsTheRadiologicalOrientation) {
-    // Row = −x, column ≈ −y: both image axes reversed, as for a non-tilted row = −x stack
-    const auto flipped = tilted_stack(6, 5, 3, {-1, 0, 0}, {0, -kTiltC, kTiltS});
-    const pw::Mpr fa(flipped, pw::parse_view("axial"), "t");
-    ASSERT_TRUE(fa.on_grid());
-    ASSERT_EQ(fa.width(), 6);
-    ASSERT_EQ(fa.height(), 5);
-    const auto f1 = fa.sample(1);
-    for (int r = 0; r < 5; ++r)
-        for (int c = 0; c < 6; ++c)
-            ASSERT_EQ(at(f1, 6, c, r), static_cast<float>((5 - c) + 100 * (4 - r) + 10000));
-    // Row ≈ +y, column = +x: the image is the stored slice transposed (columns follow x)
-    const auto swapped = tilted_stack(6, 5, 3, {0, kTiltC, -kTiltS}, {1, 0, 0});
-    const pw::Mpr sa(swapped, pw::parse_view("axial"), "t");
-    ASSERT_TRUE(sa.on_grid());
-    ASSERT_EQ(sa.width(), 5);
-    ASSERT_EQ(sa.height(), 6);
-    EXPECT_GT(sa.plane_mm(2), sa.plane_mm(0));  // normal signed towards +z
-    const auto s2 = sa.sample(2);
-    for (int r = 0; r < 6; ++r)
-        for (int c = 0; c < 5; ++c)
-            ASSERT_EQ(at(s2, 5, c, r), static_cast<float>(r + 100 * c + 20000));
+TEST(MprAcquired, StoredOrderWhateverTheCosinesAndPixelShape) {
+    // Row = −x, column ≈ −y, and row ≈ +y, column = +x: still the stored order (what dcm2pnm
+    // shows), unlike the axial view, which would flip or transpose them
+    for (const auto& [row, col] : {std::pair<pc::Vec3, pc::Vec3>{{-1, 0, 0}, {0, -kTiltC, kTiltS}},
+                                   std::pair<pc::Vec3, pc::Vec3>{{0, kTiltC, -kTiltS}, {1, 0, 0}},
+                                   std::pair<pc::Vec3, pc::Vec3>{{-1, 0, 0}, {0, -1, 0}}}) {
+        const auto v = tilted_stack(6, 5, 3, row, col);
+        const pw::Mpr m(v, pw::parse_view("acquired"), "t");
+        ASSERT_EQ(m.width(), 6);
+        ASSERT_EQ(m.height(), 5);
+        const auto img = m.sample(1);
+        for (int r = 0; r < 5; ++r)
+            for (int c = 0; c < 6; ++c)
+                ASSERT_EQ(at(img, 6, c, r), static_cast<float>(c + 100 * r + 10000));
+    }
+    // Non-square pixels are not squared: 6 x 5 stored pixels of 0.5 x 1.0 mm stay 6 x 5
+    // (the axial view shows 6 x 9 pixels of 0.5 mm)
+    pc::Geometry g;
+    g.extent = {6, 5, 2};
+    g.spacing = {0.5, 1.0, 2.0};
+    const auto v = index_volume(g);
+    const pw::Mpr m(v, pw::parse_view("acquired"), "t");
+    EXPECT_EQ(m.width(), 6);
+    EXPECT_EQ(m.height(), 5);
+    EXPECT_EQ(at(m.sample(1), 6, 5, 4), 5 + 400 + 10000);
+    EXPECT_EQ(pw::Mpr(v, pw::parse_view("axial"), "t").height(), 9);
 }
 
-TEST(MprSheared, OtherViewsOfATiltedStackAreCutInPhysicalSpace) {
+TEST(MprAcquired, GappedStackPlanesSitAtTheTruePositions) {
+    pc::Geometry g;
+    g.extent = {3, 2, 4};
+    g.spacing = {1.0, 1.0, 3.0};
+    g.origin = {0, 0, 100};
+    const auto v = index_volume(g);
+    // Reversed acquisition with one slice missing: 100, 103, 109, 112 mm
+    const std::vector<pc::Vec3> at_mm{{0, 0, 100}, {0, 0, 103}, {0, 0, 109}, {0, 0, 112}};
+    const pw::Mpr m(v, pw::parse_view("acquired"), "t", at_mm);
+    EXPECT_DOUBLE_EQ(m.plane_mm(2), 109.0);
+    EXPECT_EQ(m.resolve({pw::SliceSelect::Mode::Mm, 109.0}), 2.0);
+    EXPECT_THROW(m.resolve({pw::SliceSelect::Mode::Mm, 106.0}), planecast::Error);
+    EXPECT_EQ(at(m.sample(2), 3, 1, 1), 1 + 100 + 20000);
+}
+
+TEST(MprSheared, EveryPatientAxisViewOfATiltedStackIsCutInPhysicalSpace) {
+    // True LPS planes: axial too is a constant-z plane, not the tilted stored slice
     // v = 3x + 5y + 7z (LPS mm) is reproduced exactly by linear interpolation on any grid
     pc::Geometry g;
     g.extent = {24, 24, 10};
@@ -327,8 +348,8 @@ TEST(MprSheared, OtherViewsOfATiltedStackAreCutInPhysicalSpace) {
         const char* view;
         double right, down, normal;  // d value / d mm along image right, image down, normal
     };
-    for (const Case& t :
-         {Case{"coronal", 3, -7, 5}, Case{"sagittal", 5, -7, 3}, Case{"oblique:0,0,1", 3, 5, 7}}) {
+    for (const Case& t : {Case{"axial", 3, 5, 7}, Case{"coronal", 3, -7, 5},
+                          Case{"sagittal", 5, -7, 3}, Case{"oblique:0,0,1", 3, 5, 7}}) {
         SCOPED_TRACE(t.view);
         const pw::Mpr m(v, pw::parse_view(t.view), "t");
         EXPECT_FALSE(m.on_grid());

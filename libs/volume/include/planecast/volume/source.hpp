@@ -23,10 +23,14 @@ enum class SourceGrid {
     /// true positions (planecast-import + planecast-resample --orient lps): gantry tilt
     /// de-sheared, uneven or missing slices regularised. planecast-render, -bench, -report.
     Lps,
-    /// Kept as acquired (a sheared stack stays sheared, the stored slices stay planes) unless
-    /// its slice positions are irregular (a slice more than 1 % of the spacing off the even
-    /// grid), which is then gridded as Lps. planecast-window.
-    AcquiredUnlessIrregular,
+    /// Kept as acquired when every LPS plane can be cut from it directly (an orthonormal
+    /// stack, slices on an even grid); a sheared (gantry-tilted) stack or one whose slice
+    /// positions are irregular (a slice more than 1 % of the spacing off the even grid) is
+    /// gridded as Lps. planecast-window's axial/coronal/sagittal/oblique views.
+    AcquiredUnlessIrregularOrSheared,
+    /// Always kept as acquired, never resampled (tilted, gapped or reversed alike): the stored
+    /// slices in the importer's k order. planecast-window --view acquired.
+    Acquired,
 };
 
 struct SourceOptions {
@@ -76,7 +80,8 @@ bool positions_irregular(const core::Geometry& g, const std::vector<core::Vec3>&
 
 /// The gridding step alone: an imported stack (`positions` one per slice in k order; any other
 /// count = taken as regular) as options.grid says. `resampled` is false when the stack was kept
-/// as acquired (AcquiredUnlessIrregular on a regular stack); then result.transform is empty.
+/// as acquired (Acquired, or AcquiredUnlessIrregularOrSheared on a regular orthonormal stack); then
+/// result.transform is empty.
 ResampleResult grid_stack(core::Volume volume, const std::vector<core::Vec3>& positions,
                           const SourceOptions& options, bool& resampled);
 

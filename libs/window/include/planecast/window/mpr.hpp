@@ -14,14 +14,16 @@
 
 namespace planecast::window {
 
-enum class ViewKind { Axial, Coronal, Sagittal, Oblique };
+/// Acquired: the stored slices themselves (index axis 2), as stored (no view convention).
+enum class ViewKind { Axial, Coronal, Sagittal, Oblique, Acquired };
 
 /// A view direction. For Oblique, `normal` is the plane normal in LPS (any length > 0).
 struct View {
     ViewKind kind = ViewKind::Axial;
     core::Vec3 normal{0.0, 0.0, 1.0};
 };
-/// "axial", "coronal", "sagittal" or "oblique:NX,NY,NZ" (LPS); Error{Usage} otherwise.
+/// "axial", "coronal", "sagittal", "oblique:NX,NY,NZ" (LPS) or "acquired"; Error{Usage}
+/// otherwise.
 View parse_view(std::string_view text);
 std::string to_string(const View& v);
 
@@ -49,19 +51,23 @@ SliceSelect parse_slice(std::string_view text);
 /// a rotated orthogonal volume) samples trilinearly on planes spaced by the finest volume
 /// spacing, INDEX counting from the plane through the corner lowest along the normal.
 ///
-/// A sheared volume (non-orthogonal direction, e.g. a gantry-tilted DICOM stack) whose index
-/// axes 0 and 1 are orthonormal is a stack of acquired slices along axis 2: the patient-axis
-/// view whose normal is closest to the slice normal (axial for a tilted axial stack) is cut on
-/// the grid, plane INDEX being stored slice INDEX in its own acquired plane, unresampled; image
-/// right/down follow the in-plane index axis closest to the view's right/down patient axis,
-/// reversed when it points the other way; the plane normal (for MMmm and plane_mm) is the slice
-/// normal, signed towards the view's normal. Every other view of a sheared volume (and any
-/// other sheared volume) is sampled trilinearly in physical space like an oblique plane.
+/// A sheared volume (non-orthogonal direction, e.g. a gantry-tilted DICOM stack) is cut in
+/// physical space by every patient-axis view, like an oblique plane: they are true LPS planes.
+///
+/// Acquired (issue 25 point 2): plane INDEX is index plane k = INDEX of the volume exactly as
+/// stored — image column = index i (along a DICOM row), image row = index j, no flip, no
+/// interpolation, no square-pixel resampling (width × height = extent[0] × extent[1]), whatever
+/// the direction (sheared or not); the plane normal (for MMmm and plane_mm) is the slice normal
+/// column(0) × column(1). pixel_mm() is the spacing along a row (spacing[0]).
 class Mpr {
 public:
     /// Throws Error{BadInput} for an invalid geometry (core::validate) and Error{LimitExceeded}
     /// for a plane over 2^26 pixels, naming `what`.
-    Mpr(const core::Volume& volume, const View& view, const std::string& what);
+    /// `positions` (the acquired view only; one per slice, k order, e.g. a DICOM series' true
+    /// IPPs): where each stored slice lies, for plane_mm() and MMmm of a gapped stack; otherwise
+    /// the grid's positions are used.
+    Mpr(const core::Volume& volume, const View& view, const std::string& what,
+        const std::vector<core::Vec3>& positions = {});
 
     std::int64_t plane_count() const noexcept { return m_count; }
     int width() const noexcept { return m_width; }
@@ -71,7 +77,8 @@ public:
     /// Unit LPS normal of the planes (plane_mm() is measured along it).
     const core::Vec3& normal() const noexcept { return m_normal; }
 
-    /// The plane index for a selection; Error{Usage} naming `what` when outside the volume.
+    /// The plane index for a selection; Error{Usage} naming `what` when outside the volume (the
+    /// acquired view: MMmm must be within a quarter slice spacing of a stored slice, no blend).
     double resolve(const SliceSelect& s) const;
     /// Position (mm along the unit normal, n·p) of plane `index` (fractional allowed).
     double plane_mm(double index) const noexcept;
@@ -85,6 +92,7 @@ private:
     std::string m_what, m_view_name;
     core::Vec3 m_normal, m_u, m_v;  // unit LPS axes: normal, image right, image down
     bool m_on_grid = false;
+    bool m_stored = false;  // the acquired view: stored pixels, not squared
     // On-grid: index axes of image u, v and the normal, and whether each runs reversed
     int m_axis_u = 0, m_axis_v = 1, m_axis_n = 2;
     bool m_flip_u = false, m_flip_v = false;
@@ -94,7 +102,8 @@ private:
     int m_width = 1, m_height = 1;
     double m_width_d = 1.0, m_height_d = 1.0;  // before the size check
     double m_pixel_mm = 1.0;
-    double m_step_n = 1.0;  // mm between planes
+    double m_step_n = 1.0;           // mm between planes
+    std::vector<double> m_slice_mm;  // acquired view: n·position of each stored slice, or empty
 };
 
 /// A windowed grey image, row-major, top row first, values in [0, out_max].
