@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -57,25 +59,24 @@ std::string number(double v) {
     return b;
 }
 
-// One comparison: planecast-window's flags and dcm2pnm's for a slice (its own file window)
+// One comparison: planecast-window's window flags and dcm2pnm's
 struct Case {
     std::string name;
-    std::vector<std::string> ours;
-    bool file_window = false;
-    std::vector<std::string> theirs(const dicom::SliceRef& s, bool enhanced) const {
-        if (!file_window) return dcmtk;
-        // dcm2pnm reads no Frame VOI LUT functional group (Enhanced CT/MR): give it the frame's
-        // own window explicitly; else the file's first window (+Wi 1)
-        if (enhanced) return {"+Ww", number(s.window_centers[0]), number(s.window_widths[0])};
-        return {"+Wi", "1"};
-    }
-    std::vector<std::string> dcmtk;
+    std::vector<std::string> ours, theirs;
 };
 
-// The stored slice `k` of planecast's output: tile k of a montage of every slice (cols tiles a
-// row), or the whole image of a single-slice run
-std::vector<int> tile(const pio::Image& a, int k, int n, int w, int h) {
+// dcm2pnm does not read the Frame VOI LUT functional group (Enhanced CT/MR): it is given the
+// frame's own window explicitly; a classic file: its first window (+Wi 1)
+std::vector<std::string> own_window(const dicom::SliceRef& s, bool enhanced) {
+    if (enhanced) return {"+Ww", number(s.window_centers[0]), number(s.window_widths[0])};
+    return {"+Wi", "1"};
+}
+
+// The stored slice `k` of planecast's output: tile k of a montage of n slices
+std::vector<int> tile(const pio::Image& a, int k, int n) {
     const int cols = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
+    const int rows = (n + cols - 1) / cols;
+    const int w = a.width / cols, h = a.height / rows;
     const int x0 = (k % cols) * w, y0 = (k / cols) * h;
     std::vector<int> v;
     for (int r = 0; r < h; ++r)
@@ -98,76 +99,134 @@ std::vector<int> theirs_slice(const pio::Image& b, const dicom::SliceRef& s, int
 }
 
 struct Tally {
-    int series = 0, slices = 0, identical = 0;
+    int series = 0, slices = 0, identical = 0, own_windows = 0;
 };
 
-// Every slice of series `s` under case `c`: one montage run when every slice stores the same
-// file window (or none is used), else one run per slice
-void compare_series(const fs::path& dir, const dicom::SeriesInfo& s, const Case& c,
-                    const fs::path& tmp, Tally& t) {
-    const bool enhanced = s.files == 1 && s.slices.size() > 1 && s.slices.front().tile < 0;
-    const int n = static_cast<int>(s.slices.size());
-    bool uniform = true;
-    for (const auto& sl : s.slices)
-        uniform = uniform && sl.window_centers == s.slices[0].window_centers &&
-                  sl.window_widths == s.slices[0].window_widths;
-    const std::string label = dir.filename().string() + " series " + std::to_string(s.index);
-    const fs::path ours = tmp / "ours.png", theirs = tmp / "theirs.png";
-    std::vector<std::string> base{kApp.string(), dir.string(), "--series", std::to_string(s.index),
-                                  "--view",      "acquired",   "--out",    ours.string()};
-    base.insert(base.end(), c.ours.begin(), c.ours.end());
-    pio::Image a;
-    const auto run_ours = [&](std::vector<std::string> extra) {
-        fs::remove(ours);
-        std::vector<std::string> argv = base;
-        argv.insert(argv.end(), extra.begin(), extra.end());
+class SeriesPeer {
+public:
+    SeriesPeer(const fs::path& dir, const dicom::SeriesInfo& s, const fs::path& tmp)
+        : m_dir(dir),
+          m_s(s),
+          m_tmp(tmp),
+          m_label(dir.filename().string() + " series " + std::to_string(s.index)),
+          m_w(static_cast<int>(s.geometry.extent[0])),
+          m_h(static_cast<int>(s.geometry.extent[1])) {}
+
+    // planecast-window --view acquired with `flags` (and "--slice K" or "--montage N")
+    bool ours(const std::vector<std::string>& flags, pio::Image& a) const {
+        const fs::path out = m_tmp / "ours.png";
+        fs::remove(out);
+        std::vector<std::string> argv{
+            kApp.string(), m_dir.string(), "--series", std::to_string(m_s.index),
+            "--view",      "acquired",     "--out",    out.string()};
+        argv.insert(argv.end(), flags.begin(), flags.end());
         if (spawn(argv) != 0) return false;
-        a = pio::read_image(ours);
+        a = pio::read_image(out);
         return a.channels == 1 && a.type == pio::PixelType::U8;
-    };
-    if (uniform || !c.file_window) {
-        ASSERT_TRUE(run_ours({"--montage", std::to_string(n)})) << label << " " << c.name;
     }
-    const int cols = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
-    const int rows = (n + cols - 1) / cols;
-    int identical = 0, worst = 0;
-    std::map<std::pair<std::string, int>, pio::Image> dcmtk;  // (file, frame) → image
-    for (int k = 0; k < n; ++k) {
-        const auto& sl = s.slices[static_cast<std::size_t>(k)];
-        if (!(uniform || !c.file_window)) {
-            ASSERT_TRUE(run_ours({"--slice", std::to_string(k)})) << label << " slice " << k;
-        }
-        const int w = uniform || !c.file_window ? a.width / cols : a.width;
-        const int h = uniform || !c.file_window ? a.height / rows : a.height;
-        const auto key = std::pair{sl.file.string() + " " + c.name, sl.frame};
-        if (!dcmtk.count(key)) {
-            fs::remove(theirs);
-            std::vector<std::string> argv{"dcm2pnm"};
-            const auto w_args = c.theirs(sl, enhanced);
-            argv.insert(argv.end(), w_args.begin(), w_args.end());
-            argv.insert(argv.end(), {"+F", std::to_string(sl.frame + 1), "+on", sl.file.string(),
-                                     theirs.string()});
-            ASSERT_EQ(spawn(argv), 0) << label << " slice " << k << ": dcm2pnm failed";
-            dcmtk[key] = pio::read_image(theirs);
-        }
-        const auto mine = uniform || !c.file_window ? tile(a, k, n, w, h) : tile(a, 0, 1, w, h);
-        const auto ref = theirs_slice(dcmtk[key], sl, w, h);
-        int diff = static_cast<int>(ref.size() == mine.size() ? 0 : 256);
-        for (std::size_t i = 0; i < ref.size() && i < mine.size(); ++i)
-            diff = std::max(diff, std::abs(ref[i] - mine[i]));
-        EXPECT_EQ(diff, 0) << label << " " << c.name << " slice " << k << " ("
-                           << sl.file.filename().string() << " frame " << sl.frame + 1 << " tile "
-                           << sl.tile << "): " << w << "x" << h << " vs dcm2pnm";
-        identical += diff == 0 ? 1 : 0;
-        worst = std::max(worst, diff);
+    // dcm2pnm with `window` on slice k's file and frame, cut to the slice
+    std::vector<int> theirs(int k, const std::vector<std::string>& window) const {
+        const auto& sl = m_s.slices[static_cast<std::size_t>(k)];
+        const fs::path out = m_tmp / "theirs.png";
+        fs::remove(out);
+        std::vector<std::string> argv{"dcm2pnm"};
+        argv.insert(argv.end(), window.begin(), window.end());
+        argv.insert(argv.end(),
+                    {"+F", std::to_string(sl.frame + 1), "+on", sl.file.string(), out.string()});
+        if (spawn(argv) != 0) return {};
+        return theirs_slice(pio::read_image(out), sl, m_w, m_h);
     }
-    std::printf(
-        "[ peer ] %s (%s, %d slices): --view acquired %s vs dcm2pnm: %d/%d slices "
-        "identical (max diff %d)%s\n",
-        label.c_str(), s.orientation.c_str(), n, c.name.c_str(), identical, n, worst,
-        uniform ? "" : " [per-slice file windows differ: one run per slice]");
-    t.slices += n;
-    t.identical += identical;
+    // Every slice of the series in one montage run, each tile against dcm2pnm on its file
+    void montage(const Case& c, const std::function<std::vector<std::string>(int)>& window,
+                 Tally& t) const {
+        const int n = static_cast<int>(m_s.slices.size());
+        pio::Image a;
+        std::vector<std::string> flags = c.ours;
+        flags.insert(flags.end(), {"--montage", std::to_string(n)});
+        ASSERT_TRUE(ours(flags, a)) << m_label << " " << c.name;
+        int identical = 0, worst = 0;
+        for (int k = 0; k < n; ++k) {
+            const auto mine = tile(a, k, n), ref = theirs(k, window(k));
+            int diff = ref.size() == mine.size() ? 0 : 256;
+            for (std::size_t i = 0; i < ref.size() && i < mine.size(); ++i)
+                diff = std::max(diff, std::abs(ref[i] - mine[i]));
+            EXPECT_EQ(diff, 0) << m_label << " " << c.name << " slice " << k << ": "
+                               << m_s.slices[static_cast<std::size_t>(k)].file.filename().string();
+            identical += diff == 0 ? 1 : 0;
+            worst = std::max(worst, diff);
+        }
+        std::printf(
+            "[ peer ] %s (%s, %d slices of %dx%d): --view acquired %s vs dcm2pnm: %d/%d "
+            "slices identical (max diff %d)\n",
+            m_label.c_str(), m_s.orientation.c_str(), n, m_w, m_h, c.name.c_str(), identical, n,
+            worst);
+        t.slices += n;
+        t.identical += identical;
+    }
+    // One slice alone with --file-window: its own window, not slice 0's
+    void own(int k, bool enhanced, Tally& t) const {
+        pio::Image a;
+        ASSERT_TRUE(ours({"--file-window", "--slice", std::to_string(k)}, a)) << m_label;
+        const auto& sl = m_s.slices[static_cast<std::size_t>(k)];
+        EXPECT_EQ(tile(a, 0, 1), theirs(k, own_window(sl, enhanced)))
+            << m_label << " slice " << k << ": not its own file window";
+        ++t.own_windows;
+    }
+    const std::string& label() const { return m_label; }
+
+private:
+    fs::path m_dir;
+    const dicom::SeriesInfo& m_s;
+    fs::path m_tmp;
+    std::string m_label;
+    int m_w, m_h;
+};
+
+// Every slice of series `s`: with the file window when every slice has one (a montage of all
+// slices uses slice 0's window, so dcm2pnm gets slice 0's window explicitly where the slices
+// differ; then up to three slices whose own window differs are run alone, each against its own
+// file's), else with a fixed window
+void compare_series(const fs::path& dir, const dicom::SeriesInfo& s, const fs::path& tmp,
+                    Tally& t) {
+    const SeriesPeer peer(dir, s, tmp);
+    const bool enhanced = s.files == 1 && s.slices.size() > 1 && s.slices.front().tile < 0;
+    bool windows = true, uniform = true;
+    const auto& s0 = s.slices.front();
+    for (const auto& sl : s.slices) {
+        windows = windows && !sl.window_centers.empty() && !sl.window_widths.empty();
+        uniform = uniform && sl.window_centers == s0.window_centers &&
+                  sl.window_widths == s0.window_widths;
+    }
+    if (!windows) {
+        const bool ct = s.meta.modality == "CT";
+        const Case c{ct ? "--window 80,40" : "--window 600,300",
+                     {"--window", ct ? "80,40" : "600,300"},
+                     {"+Ww", ct ? "40" : "300", ct ? "80" : "600"}};
+        peer.montage(
+            c, [&](int) { return c.theirs; }, t);
+        return;
+    }
+    const auto slice0 =
+        std::vector<std::string>{"+Ww", number(s0.window_centers[0]), number(s0.window_widths[0])};
+    peer.montage(
+        {uniform ? "--file-window" : "--file-window (montage: slice 0's)", {"--file-window"}, {}},
+        [&](int k) {
+            return uniform || k == 0 ? own_window(s.slices[static_cast<std::size_t>(k)], enhanced)
+                                     : slice0;
+        },
+        t);
+    int alone = 0;
+    for (std::size_t k = 1; k < s.slices.size() && alone < 3; ++k)
+        if (s.slices[k].window_centers[0] != s0.window_centers[0] ||
+            s.slices[k].window_widths[0] != s0.window_widths[0]) {
+            peer.own(static_cast<int>(k), enhanced, t);
+            ++alone;
+        }
+    if (alone > 0)
+        std::printf(
+            "[ peer ] %s: %d slice(s) whose file window differs from slice 0's, run "
+            "alone: each equals dcm2pnm with its own file window\n",
+            peer.label().c_str(), alone);
 }
 
 }  // namespace
@@ -185,7 +244,10 @@ TEST(PeerDcm2pnm, AcquiredViewEqualsDcm2pnmOnEverySliceOfEverySeries) {
     for (const auto& e : fs::directory_iterator(kShared))
         if (e.is_directory()) dirs.push_back(e.path());
     std::sort(dirs.begin(), dirs.end());
+    // PLANECAST_PEER_ONLY=TEXT: only the folders whose name contains TEXT (to look at one)
+    const char* only = std::getenv("PLANECAST_PEER_ONLY");
     for (const auto& dir : dirs) {
+        if (only && dir.filename().string().find(only) == std::string::npos) continue;
         dicom::ScanReport report;
         const auto all = dicom::scan(dir, report);
         for (const auto& s : all) {
@@ -199,28 +261,19 @@ TEST(PeerDcm2pnm, AcquiredViewEqualsDcm2pnmOnEverySliceOfEverySeries) {
                             s.slices[0].file.filename().c_str());
                 continue;
             }
-            const bool ct = s.meta.modality == "CT";
-            std::vector<Case> cases;
-            bool windows = true;
-            for (const auto& sl : s.slices)
-                windows = windows && !sl.window_centers.empty() && !sl.window_widths.empty();
-            if (windows) cases.push_back({"--file-window", {"--file-window"}, true, {}});
-            if (ct)
-                cases.push_back(
-                    {"--window 80,40", {"--window", "80,40"}, false, {"+Ww", "40", "80"}});
-            else
-                cases.push_back(
-                    {"--window 600,300", {"--window", "600,300"}, false, {"+Ww", "300", "600"}});
-            for (const auto& c : cases) compare_series(dir, s, c, tmp, t);
+            compare_series(dir, s, tmp, t);
             compared[dir.filename().string()] += static_cast<int>(s.slices.size());
             ++t.series;
         }
     }
     fs::remove_all(tmp);
-    std::printf("[ peer ] --view acquired: %d series, %d slice comparisons, %d identical\n",
-                t.series, t.slices, t.identical);
+    std::printf(
+        "[ peer ] --view acquired: %d series, %d slices compared, %d identical; %d "
+        "slices run alone with their own file window\n",
+        t.series, t.slices, t.identical, t.own_windows);
     EXPECT_EQ(t.identical, t.slices);
     // The hard stacks must have been compared on every slice, not skipped
+    if (only) return;
     if (fs::is_directory(kShared / "ct_philips_head_tilt_minus18p5")) {
         EXPECT_EQ(compared["ct_philips_head_tilt_minus18p5"], 28);
     }

@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "dcmtk_util.hpp"
+#include "multipart.hpp"
 #include "source.hpp"
 #include <curl/curl.h>
 #include <dcmtk/dcmdata/dcistrmb.h>
@@ -38,73 +39,6 @@ struct Curl {
         return out;
     }
 };
-
-// Streaming multipart/related parser (RFC 2046 §5.1): feed() bytes, on_part() per body part.
-class Multipart {
-public:
-    std::function<void(std::string_view)> on_part;
-    void set_boundary(std::string b) { m_delim = "--" + std::move(b); }
-    bool has_boundary() const { return !m_delim.empty(); }
-    void feed(const char* data, std::size_t n) {
-        m_buf.append(data, n);
-        for (;;) {
-            if (m_done) {
-                m_buf.clear();
-                return;
-            }
-            if (!m_started) {  // preamble, then the first delimiter line
-                const auto p = m_buf.find(m_delim);
-                if (p == std::string::npos) return;
-                const auto eol = m_buf.find("\r\n", p);
-                if (eol == std::string::npos) return;
-                m_buf.erase(0, eol + 2);
-                m_started = true;
-            }
-            if (m_buf.size() < 2) return;
-            // A part without headers starts with its blank line.
-            std::size_t start = 2;
-            if (m_buf.compare(0, 2, "\r\n") != 0) {
-                const std::size_t blank = m_buf.find("\r\n\r\n");
-                if (blank == std::string::npos) return;
-                start = blank + 4;
-            }
-            const auto next = m_buf.find("\r\n" + m_delim, start - 2);
-            if (next == std::string::npos) return;
-            const auto after = next + 2 + m_delim.size();
-            if (m_buf.size() < after + 2) return;  // need "--" or CRLF after the delimiter
-            const bool last = m_buf.compare(after, 2, "--") == 0;
-            const auto eol = last ? after : m_buf.find("\r\n", after);
-            if (eol == std::string::npos) return;  // transport padding not complete yet
-            on_part(std::string_view(m_buf).substr(start, next > start ? next - start : 0));
-            ++m_parts;
-            if (last) {
-                m_done = true;
-                continue;
-            }
-            m_buf.erase(0, eol + 2);
-        }
-    }
-    bool complete() const { return m_done; }
-    int parts() const { return m_parts; }
-
-private:
-    std::string m_delim, m_buf;
-    bool m_started = false, m_done = false;
-    int m_parts = 0;
-};
-
-// boundary= of a Content-Type value, unquoted; empty when absent.
-std::string boundary_of(const std::string& content_type) {
-    const auto p = content_type.find("boundary=");
-    if (p == std::string::npos) return {};
-    std::string b = content_type.substr(p + 9);
-    if (!b.empty() && b[0] == '"') {
-        const auto q = b.find('"', 1);
-        return b.substr(1, q == std::string::npos ? std::string::npos : q - 1);
-    }
-    const auto end = b.find_first_of("; \r\n");
-    return b.substr(0, end);
-}
 
 class WebSource : public detail::Source {
 public:
@@ -236,7 +170,7 @@ private:
     }
 
     int wado(const std::string& path, const detail::Sink& sink) {
-        Multipart mp;
+        detail::Multipart mp;
         int failed = 0;
         mp.on_part = [&](std::string_view part) {
             DcmInputBufferStream in;
@@ -264,7 +198,7 @@ private:
         const std::function<void(const char*, std::size_t, const std::string&)> stream =
             [&](const char* p, std::size_t n, const std::string& ct) {
                 if (!mp.has_boundary()) {
-                    const std::string b = boundary_of(ct);
+                    const std::string b = detail::boundary_of(ct);
                     if (b.empty()) throw Error(Errc::InputMissing, "no multipart boundary");
                     mp.set_boundary(b);
                 }
