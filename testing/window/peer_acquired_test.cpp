@@ -129,7 +129,9 @@ public:
         const auto& sl = m_s.slices[static_cast<std::size_t>(k)];
         const fs::path out = m_tmp / "theirs.png";
         fs::remove(out);
-        std::vector<std::string> argv{"dcm2pnm"};
+        // --no-overlays: overlay planes (60xx) are graphics drawn over the image, not pixels
+        // of the slice; planecast-window does not draw them (docs/window.md, Limits)
+        std::vector<std::string> argv{"dcm2pnm", "--no-overlays"};
         argv.insert(argv.end(), window.begin(), window.end());
         argv.insert(argv.end(),
                     {"+F", std::to_string(sl.frame + 1), "+on", sl.file.string(), out.string()});
@@ -259,6 +261,16 @@ TEST(PeerDcm2pnm, AcquiredViewEqualsDcm2pnmOnEverySliceOfEverySeries) {
                        s.slices[0].file.string(), (tmp / "probe.png").string()}) != 0) {
                 std::printf("[ note ] %s: dcm2pnm cannot decode %s: not compared\n", label.c_str(),
                             s.slices[0].file.filename().c_str());
+                continue;
+            }
+            // dcm2pnm (DCMTK 3.6.7) applies no per-frame Pixel Value Transformation of an
+            // Enhanced MR file (functional groups): its "modality values" are the stored ones,
+            // so its windowed image is not comparable (given the frame's window mapped to
+            // stored values with -M, the Philips field map differs by at most 1 grey level)
+            if (s.meta.sop_class_uid == "1.2.840.10008.5.1.4.1.1.4.1") {
+                std::printf("[ note ] %s: Enhanced MR: dcm2pnm applies no per-frame rescale; "
+                            "not compared\n",
+                            label.c_str());
                 continue;
             }
             compare_series(dir, s, tmp, t);
