@@ -67,8 +67,26 @@ FetchSummary fetch(const FetchOptions& o) {
                 }
             };
             const bool all = missing.size() == sops.size();
-            const int failed =
-                src->retrieve(study, se.uid, all ? std::vector<std::string>{} : missing, sink);
+            int failed = 0;
+            try {
+                failed =
+                    src->retrieve(study, se.uid, all ? std::vector<std::string>{} : missing, sink);
+            } catch (const Error& e) {
+                // One line naming what arrived: the instances now whole on disk (a broken
+                // DICOMweb stream keeps none of its series: they are put in place only after the
+                // closing boundary; C-GET/C-MOVE keep every instance completely received)
+                std::size_t kept = 0;
+                for (const auto& sop : missing)
+                    kept += fs::exists(instance_path(o.out, study, se.uid, sop), ec) ? 1 : 0;
+                throw Error(e.code(),
+                            std::string(e.what()) + "; study " + std::to_string(si + 1) + "/" +
+                                std::to_string(studies.size()) + " series " +
+                                std::to_string(k + 1) + "/" + std::to_string(series.size()) + ": " +
+                                std::to_string(kept) + " of " + std::to_string(missing.size()) +
+                                " missing instances arrived whole and were kept (" +
+                                std::to_string(sops.size() - missing.size()) +
+                                " already on disk); a rerun fetches the rest");
+            }
             s.instances_received += got;
             s.bytes += bytes;
             s.failures += std::max(failed, refused);

@@ -217,6 +217,12 @@ TEST(DicomwebSocket, MissingClosingBoundaryFailsAndLeavesNoPartialInstance) {
         EXPECT_NE(std::string(e.what()).find("ended before its closing boundary"),
                   std::string::npos)
             << e.what();
+        // One line naming what arrived (issue 25 point 5)
+        EXPECT_NE(std::string(e.what()).find("series 1/1: 0 of 3 missing instances arrived whole "
+                                             "and were kept (0 already on disk); a rerun"),
+                  std::string::npos)
+            << e.what();
+        EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
     }
     // Nothing is put in place (no temporary left either): a rerun fetches the series again
     EXPECT_TRUE(nt::files_under(dir / "out").empty());
@@ -236,6 +242,7 @@ TEST(DicomwebSocket, StallMidStreamTimesOutWithinBoundsAndLeavesNoPartialInstanc
     const double waited = seconds_since(t0);
     std::printf("[ stall ] gave up after %.2f s: %s\n", waited, what.c_str());
     EXPECT_FALSE(what.empty()) << "a stalled stream was taken as complete";
+    EXPECT_NE(what.find("0 of 3 missing instances arrived whole"), std::string::npos) << what;
     // timeout_s = 1: curl's low-speed check (1 byte/s over 1 s) gives up within seconds (7 s
     // seen: its rate is averaged since the transfer began)
     EXPECT_LT(waited, 15.0);
