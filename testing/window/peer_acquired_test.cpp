@@ -268,9 +268,10 @@ TEST(PeerDcm2pnm, AcquiredViewEqualsDcm2pnmOnEverySliceOfEverySeries) {
             // so its windowed image is not comparable (given the frame's window mapped to
             // stored values with -M, the Philips field map differs by at most 1 grey level)
             if (s.meta.sop_class_uid == "1.2.840.10008.5.1.4.1.1.4.1") {
-                std::printf("[ note ] %s: Enhanced MR: dcm2pnm applies no per-frame rescale; "
-                            "not compared\n",
-                            label.c_str());
+                std::printf(
+                    "[ note ] %s: Enhanced MR: dcm2pnm applies no per-frame rescale; "
+                    "not compared\n",
+                    label.c_str());
                 continue;
             }
             compare_series(dir, s, tmp, t);
