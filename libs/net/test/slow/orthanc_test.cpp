@@ -158,6 +158,82 @@ protected:
     }
 };
 
+// Orthanc killed (SIGKILL) while planecast-fetch retrieves the series: no partial instance, a
+// non-zero exit with one line naming what arrived, and a rerun against the restarted archive
+// completes, skipping what is on disk (issue 25 point 5)
+void kill_during_fetch(const std::vector<std::string>& args, const std::string& name,
+                       const fs::path& dir, std::unique_ptr<Child>& server,
+                       const std::string& study, std::function<void()> restart,
+                       std::function<int()> rerun) {
+    const fs::path out = dir / name;
+    std::vector<std::string> argv = {
+        app("planecast-fetch").string(), "--study", study, "--out", out.string(), "--json"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    // Half the study on disk already (a first run, then every second instance removed)
+    ASSERT_EQ(rerun(), 0) << slurp(dir / (name + ".err"));
+    std::size_t before = 0, n = 0;
+    for (const auto& f : files_under(out))
+        if (n++ % 2 == 0) fs::remove(f);
+    before = files_under(out).size();
+    Child fetch(argv, dir / name);
+    // Kill the archive at the first temporary on disk: an instance of the rest is arriving
+    // (C-GET and WADO-RS alike put a series' instances in place only once all arrived)
+    const bool started = wait_until(
+        [&] {
+            for (const auto& f : files_under(out))
+                if (f.filename().string().front() == '.') return true;
+            return false;
+        },
+        60);
+    server->signal(SIGKILL);
+    server->wait();
+    const int rc = fetch.wait_for(120);
+    const std::string err = slurp(dir / (name + ".err"));
+    std::printf(
+        "[ fault ] %s: Orthanc killed mid-retrieval: exit %d, %zu of 28 instances on disk (%zu "
+        "before): %s",
+        name.c_str(), rc, files_under(out).size(), before, err.c_str());
+    ASSERT_TRUE(started) << err;
+    EXPECT_NE(rc, 0) << "a retrieval cut short exited 0: " << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_NE(
+        err.find("arrived whole and were kept (" + std::to_string(before) + " already on disk)"),
+        std::string::npos)
+        << err;
+    // Every file left is a whole instance under its final name: no temporary, no torso
+    std::size_t kept = 0;
+    for (const auto& f : files_under(out)) {
+        EXPECT_EQ(f.extension(), ".dcm") << f;
+        DcmFileFormat ff;
+        EXPECT_TRUE(ff.loadFile(f.c_str()).good()) << f;
+        ++kept;
+    }
+    restart();
+    ASSERT_EQ(rerun(), 0) << slurp(dir / (name + ".err"));
+    const auto j = nlohmann::json::parse(slurp(dir / (name + ".out")));
+    EXPECT_GE(kept, before);
+    EXPECT_EQ(j["instances_skipped"].get<std::size_t>(), kept);
+    EXPECT_EQ(j["instances_received"].get<std::size_t>() + kept, 28u);
+}
+
+// First of the suite: the archive holds the 28 uploaded CT instances only (later tests add
+// objects); it is restarted on the same storage afterwards
+TEST_F(Orthanc, KilledDuringCGetOrWadoRsLeavesNoPartialInstanceAndARerunCompletes) {
+    const std::map<std::string, std::vector<std::string>> methods = {
+        {"fault-get",
+         {"--from", pacs(), "--aet", "FETCHSCU", "--timeout", "5", "--modality", "CT"}},
+        {"fault-dicomweb",
+         {"--dicomweb", base() + "/dicom-web", "--timeout", "5", "--modality", "CT"}},
+    };
+    for (const auto& [name, args] : methods) {
+        SCOPED_TRACE(name);
+        kill_during_fetch(
+            args, name, dir, server, study, [] { start_server(); },
+            [&, n = name, a = args] { return fetch(a, n); });
+        expect_identical(dir / name);
+    }
+}
+
 TEST_F(Orthanc, FetchByStudyUidGivesIdenticalDataSetsWithGetMoveAndDicomweb) {
     const std::map<std::string, std::vector<std::string>> methods = {
         {"get", {"--from", pacs(), "--aet", "FETCHSCU"}},
@@ -282,76 +358,4 @@ TEST_F(Orthanc, ArchiveAnsweringWithAnErrorGivesOneLine) {
     EXPECT_NE(err3.find("HTTP 404"), std::string::npos) << err3;
 }
 
-// Orthanc killed (SIGKILL) while planecast-fetch retrieves the series: no partial instance, a
-// non-zero exit with one line naming what arrived, and a rerun against the restarted archive
-// completes, skipping what is on disk (issue 25 point 5)
-void kill_during_fetch(const std::vector<std::string>& args, const std::string& name,
-                       const fs::path& dir, std::unique_ptr<Child>& server,
-                       const std::string& study, std::function<void()> restart,
-                       std::function<int()> rerun) {
-    const fs::path out = dir / name;
-    std::vector<std::string> argv = {
-        app("planecast-fetch").string(), "--study", study, "--out", out.string(), "--json"};
-    argv.insert(argv.end(), args.begin(), args.end());
-    // Half the study on disk already (a first run, then every second instance removed)
-    ASSERT_EQ(rerun(), 0) << slurp(dir / (name + ".err"));
-    std::size_t before = 0, n = 0;
-    for (const auto& f : files_under(out))
-        if (n++ % 2 == 0) fs::remove(f);
-    before = files_under(out).size();
-    Child fetch(argv, dir / name);
-    // Kill the archive at the first temporary on disk: an instance of the rest is arriving
-    // (C-GET and WADO-RS alike put a series' instances in place only once all arrived)
-    const bool started = wait_until(
-        [&] {
-            for (const auto& f : files_under(out))
-                if (f.filename().string().front() == '.') return true;
-            return false;
-        },
-        60);
-    server->signal(SIGKILL);
-    server->wait();
-    const int rc = fetch.wait_for(120);
-    const std::string err = slurp(dir / (name + ".err"));
-    std::printf(
-        "[ fault ] %s: Orthanc killed mid-retrieval: exit %d, %zu of 28 instances on disk (%zu "
-        "before): %s",
-        name.c_str(), rc, files_under(out).size(), before, err.c_str());
-    ASSERT_TRUE(started) << err;
-    EXPECT_NE(rc, 0) << "a retrieval cut short exited 0: " << err;
-    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
-    EXPECT_NE(
-        err.find("arrived whole and were kept (" + std::to_string(before) + " already on disk)"),
-        std::string::npos)
-        << err;
-    // Every file left is a whole instance under its final name: no temporary, no torso
-    std::size_t kept = 0;
-    for (const auto& f : files_under(out)) {
-        EXPECT_EQ(f.extension(), ".dcm") << f;
-        DcmFileFormat ff;
-        EXPECT_TRUE(ff.loadFile(f.c_str()).good()) << f;
-        ++kept;
-    }
-    restart();
-    ASSERT_EQ(rerun(), 0) << slurp(dir / (name + ".err"));
-    const auto j = nlohmann::json::parse(slurp(dir / (name + ".out")));
-    EXPECT_GE(kept, before);
-    EXPECT_EQ(j["instances_skipped"].get<std::size_t>(), kept);
-    EXPECT_EQ(j["instances_received"].get<std::size_t>() + kept, 28u);
-}
-
 }  // namespace
-
-TEST_F(Orthanc, KilledDuringCGetOrWadoRsLeavesNoPartialInstanceAndARerunCompletes) {
-    const std::map<std::string, std::vector<std::string>> methods = {
-        {"fault-get", {"--from", pacs(), "--aet", "FETCHSCU", "--timeout", "5"}},
-        {"fault-dicomweb", {"--dicomweb", base() + "/dicom-web", "--timeout", "5"}},
-    };
-    for (const auto& [name, args] : methods) {
-        SCOPED_TRACE(name);
-        kill_during_fetch(
-            args, name, dir, server, study, [] { start_server(); },
-            [&, n = name, a = args] { return fetch(a, n); });
-        expect_identical(dir / name);
-    }
-}
