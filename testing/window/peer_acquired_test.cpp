@@ -11,6 +11,7 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fcntl.h>
@@ -104,8 +105,10 @@ struct Tally {
 
 class SeriesPeer {
 public:
-    SeriesPeer(const fs::path& dir, const dicom::SeriesInfo& s, const fs::path& tmp)
-        : m_dir(dir),
+    SeriesPeer(const fs::path& dir, const dicom::SeriesInfo& s, const fs::path& tmp,
+               std::string tool)
+        : m_tool(std::move(tool)),
+          m_dir(dir),
           m_s(s),
           m_tmp(tmp),
           m_label(dir.filename().string() + " series " + std::to_string(s.index)),
@@ -131,7 +134,7 @@ public:
         fs::remove(out);
         // --no-overlays: overlay planes (60xx) are graphics drawn over the image, not pixels
         // of the slice; planecast-window does not draw them (docs/window.md, Limits)
-        std::vector<std::string> argv{"dcm2pnm", "--no-overlays"};
+        std::vector<std::string> argv{m_tool, "--no-overlays"};
         argv.insert(argv.end(), window.begin(), window.end());
         argv.insert(argv.end(),
                     {"+F", std::to_string(sl.frame + 1), "+on", sl.file.string(), out.string()});
@@ -177,6 +180,7 @@ public:
     const std::string& label() const { return m_label; }
 
 private:
+    std::string m_tool;  // dcm2pnm, or DCMTK's JPEG (dcmj2pnm) or JPEG-LS (dcml2pnm) build of it
     fs::path m_dir;
     const dicom::SeriesInfo& m_s;
     fs::path m_tmp;
@@ -189,8 +193,8 @@ private:
 // differ; then up to three slices whose own window differs are run alone, each against its own
 // file's), else with a fixed window
 void compare_series(const fs::path& dir, const dicom::SeriesInfo& s, const fs::path& tmp,
-                    Tally& t) {
-    const SeriesPeer peer(dir, s, tmp);
+                    const std::string& tool, Tally& t) {
+    const SeriesPeer peer(dir, s, tmp, tool);
     const bool enhanced = s.files == 1 && s.slices.size() > 1 && s.slices.front().tile < 0;
     bool windows = true, uniform = true;
     const auto& s0 = s.slices.front();
@@ -256,10 +260,16 @@ TEST(PeerDcm2pnm, AcquiredViewEqualsDcm2pnmOnEverySliceOfEverySeries) {
             if (!s.importable() || s.slices.empty()) continue;
             const std::string label =
                 dir.filename().string() + " series " + std::to_string(s.index);
-            // Only what DCMTK decodes is compared (its free dcm2pnm has no JPEG 2000 codec)
-            if (spawn({"dcm2pnm", "+Wm", "+F", std::to_string(s.slices[0].frame + 1), "+on",
-                       s.slices[0].file.string(), (tmp / "probe.png").string()}) != 0) {
-                std::printf("[ note ] %s: dcm2pnm cannot decode %s: not compared\n", label.c_str(),
+            // Only what DCMTK decodes is compared: dcm2pnm, else its JPEG (dcmj2pnm) or JPEG-LS
+            // (dcml2pnm) build; none has a JPEG 2000 codec
+            std::string tool;
+            for (const char* tool_name : {"dcm2pnm", "dcmj2pnm", "dcml2pnm"})
+                if (tool.empty() &&
+                    spawn({tool_name, "+Wm", "+F", std::to_string(s.slices[0].frame + 1), "+on",
+                           s.slices[0].file.string(), (tmp / "probe.png").string()}) == 0)
+                    tool = tool_name;
+            if (tool.empty()) {
+                std::printf("[ note ] %s: no DCMTK tool decodes %s: not compared\n", label.c_str(),
                             s.slices[0].file.filename().c_str());
                 continue;
             }
@@ -274,7 +284,7 @@ TEST(PeerDcm2pnm, AcquiredViewEqualsDcm2pnmOnEverySliceOfEverySeries) {
                     label.c_str());
                 continue;
             }
-            compare_series(dir, s, tmp, t);
+            compare_series(dir, s, tmp, tool, t);
             compared[dir.filename().string()] += static_cast<int>(s.slices.size());
             ++t.series;
         }
