@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0 — testing/window/peer_acquired_test.cpp: issue 25 point 2.
 // `planecast-window DIR --view acquired` equals DCMTK's dcm2pnm of the slice's own file, pixel
-// for pixel, on every slice of every series in shared/dicom that DCMTK decodes: tilted, gapped
+// for pixel, on every slice of every series in shared/dicom that DCMTK decodes (dcm2pnm, or its
+// JPEG / JPEG-LS builds dcmj2pnm / dcml2pnm): tilted, gapped
 // and reversed stacks, multi-frame files and mosaic tiles included; with the slice's own file
 // window (`--file-window` vs `+Wi 1`) and a fixed window.
 #include <algorithm>
@@ -161,10 +162,10 @@ public:
             worst = std::max(worst, diff);
         }
         std::printf(
-            "[ peer ] %s (%s, %d slices of %dx%d): --view acquired %s vs dcm2pnm: %d/%d "
+            "[ peer ] %s (%s, %d slices of %dx%d): --view acquired %s vs %s: %d/%d "
             "slices identical (max diff %d)\n",
-            m_label.c_str(), m_s.orientation.c_str(), n, m_w, m_h, c.name.c_str(), identical, n,
-            worst);
+            m_label.c_str(), m_s.orientation.c_str(), n, m_w, m_h, c.name.c_str(), m_tool.c_str(),
+            identical, n, worst);
         t.slices += n;
         t.identical += identical;
     }
