@@ -39,5 +39,6 @@ struct PyVolume {
 void bind_volume(py::module_& m);
 void bind_steps(py::module_& m);
 void bind_quality(py::module_& m);  ///< quality.cpp (issue 30)
+void bind_options(py::module_& m);
 
 }  // namespace planecast::python
