@@ -104,7 +104,7 @@ TEST(TimePointsSource, LoadVolumeSourceTakesTheNamedTimePoint) {
     TempDir in;
     write_perfusion(in.path());
     planecast::volume::SourceOptions so;
-    so.grid = planecast::volume::SourceGrid::AcquiredUnlessIrregular;
+    so.grid = planecast::volume::SourceGrid::AcquiredUnlessIrregularOrSheared;
     so.time_point = "7";
     const auto src = planecast::volume::load_volume_source(in.path(), so);
     EXPECT_EQ(src.provenance.time_points, static_cast<std::size_t>(kTimes));

@@ -17,7 +17,7 @@ inline int spawn(const std::vector<std::string>& args) {
     try {
         const core::ProcessResult r = core::run_process(core::ProcessSpec{.argv = args});
         return r.signal == 0 && !r.timed_out ? r.exit_code : -1;
-    } catch (const core::Error&) {
+    } catch (const planecast::Error&) {
         return -1;
     }
 }
