@@ -86,6 +86,26 @@ int agatston_weight(double peak) noexcept {
     return 0;
 }
 
+// docs/report.md "Coronary calcium": ribs lateral, sternum anterior, spine posterior of the box
+std::array<std::int64_t, 6> heart_region(const core::Volume& v, const BodyMask& m) {
+    const auto& e = v.geometry().extent;
+    std::int64_t i0 = e[0], i1 = -1, j0 = e[1], j1 = -1;
+    for (std::int64_t k = 0; k < e[2]; ++k)
+        for (std::int64_t j = 0; j < e[1]; ++j)
+            for (std::int64_t i = 0; i < e[0]; ++i)
+                if (m.inside[v.linear_index(i, j, k)])
+                    i0 = std::min(i0, i), i1 = std::max(i1, i), j0 = std::min(j0, j),
+                    j1 = std::max(j1, j);
+    if (i1 < 0) return {0, e[0], 0, e[1], 0, e[2]};
+    const double w = static_cast<double>(i1 - i0), h = static_cast<double>(j1 - j0);
+    return {i0 + std::llround(0.2 * w),
+            i0 + std::llround(0.8 * w),
+            j0 + std::llround(0.2 * h),
+            j0 + std::llround(0.75 * h),
+            0,
+            e[2]};
+}
+
 CalciumScore score_calcium(const core::Volume& v, const CalciumOptions& o) {
     const auto& g = v.geometry();
     CalciumScore s;

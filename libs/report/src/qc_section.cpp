@@ -26,28 +26,6 @@ ordered_json jnum(std::optional<double> v) {
     return v && std::isfinite(*v) ? ordered_json(*v) : ordered_json();
 }
 
-// The heart region on the acquired slices: the body's bounding box, middle 60 % left-right and
-// 20-75 % of its anterior-posterior depth, all slices (ribs lateral, sternum anterior and spine
-// posterior fall outside; docs/report.md "Coronary calcium")
-std::array<std::int64_t, 6> heart_box(const core::Volume& v, const qc::BodyMask& m) {
-    const auto& e = v.geometry().extent;
-    std::int64_t i0 = e[0], i1 = -1, j0 = e[1], j1 = -1;
-    for (std::int64_t k = 0; k < e[2]; ++k)
-        for (std::int64_t j = 0; j < e[1]; ++j)
-            for (std::int64_t i = 0; i < e[0]; ++i)
-                if (m.inside[v.linear_index(i, j, k)])
-                    i0 = std::min(i0, i), i1 = std::max(i1, i), j0 = std::min(j0, j),
-                    j1 = std::max(j1, j);
-    if (i1 < 0) return {0, e[0], 0, e[1], 0, e[2]};
-    const double w = static_cast<double>(i1 - i0), h = static_cast<double>(j1 - j0);
-    return {i0 + std::llround(0.2 * w),
-            i0 + std::llround(0.8 * w),
-            j0 + std::llround(0.2 * h),
-            j0 + std::llround(0.75 * h),
-            0,
-            e[2]};
-}
-
 // Median HU of the heart region's voxels in [-30, 600] HU (blood, myocardium, contrast)
 std::optional<double> blood_pool(const core::Volume& v, const std::array<std::int64_t, 6>& b) {
     std::vector<double> x;
@@ -108,7 +86,7 @@ void qc_acquired(const ReportOptions& o, const dicom::SeriesInfo& info,
     // A cardiac scan without a contrast agent in its header: the blood pool decides
     const qc::BodyMask m = qc::body_mask(acquired);
     qc::CalciumOptions co;
-    co.heart_box = heart_box(acquired, m);
+    co.heart_box = qc::heart_region(acquired, m);
     q.blood_pool_hu = blood_pool(acquired, *co.heart_box);
     in.blood_pool_hu = q.blood_pool_hu;
     q.calcium_decision = qc::decide_calcium(in);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <planecast/core/volume.hpp>
+#include <planecast/qc/body_mask.hpp>
 
 namespace planecast::qc {
 
@@ -44,8 +45,25 @@ struct CalciumScore {
 /// Density weight from a slice lesion's peak: 130–199 → 1, 200–299 → 2, 300–399 → 3, ≥ 400 → 4.
 int agatston_weight(double peak_hu) noexcept;
 
+/// The heart region on the acquired slices, as CalciumOptions::heart_box: the body's bounding box
+/// (over all slices), its middle 60 % left-right and 20-75 % of its anterior-posterior depth, all
+/// slices. Ribs lie lateral, the sternum anterior and the spine posterior of it; a mask with no
+/// body voxel gives the whole volume.
+std::array<std::int64_t, 6> heart_region(const core::Volume& v, const BodyMask& mask);
+
 /// Scores `v` (HU; i, j in-plane, k across the acquired slices, spacing[2] the increment).
 CalciumScore score_calcium(const core::Volume& v, const CalciumOptions& options = {});
+
+/// The scored lesions drawn for the report: the maximum intensity projection of the acquired
+/// slices (window -200 … 800 HU, grey), the heart region (cyan rectangle), each counted lesion
+/// ringed in red and each excluded one marked in yellow at its centroid. 8-bit RGB, one pixel
+/// per acquired voxel in-plane.
+struct CalciumImage {
+    int width = 0, height = 0;
+    std::vector<std::uint8_t> rgb;
+};
+CalciumImage draw_calcium(const core::Volume& v, const CalciumScore& score,
+                          const CalciumOptions& options = {});
 
 /// Whether a series is scored, and why (one sentence).
 struct CalciumInputs {
