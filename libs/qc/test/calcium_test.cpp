@@ -104,6 +104,31 @@ TEST(Calcium, OutsideTheHeartRegionExcluded) {
     EXPECT_EQ(s.lesions[1].excluded, "outside the heart region");
 }
 
+// The report's figure: counted lesions ringed red, excluded ones crossed yellow, the heart
+// region cyan, on the MIP (500 HU -> grey 179)
+TEST(Calcium, LesionsDrawn) {
+    core::Volume v = make(64, 64, 4, 0.5, 3.0);
+    box(v, 10, 10, 1, 4, 4, 500);  // counted, centroid (11.5, 11.5)
+    box(v, 50, 50, 1, 4, 4, 500);  // outside the heart region, centroid (51.5, 51.5)
+    CalciumOptions o;
+    o.heart_box = std::array<std::int64_t, 6>{0, 32, 0, 32, 0, 4};
+    const auto s = qc::score_calcium(v, o);
+    const qc::CalciumImage im = qc::draw_calcium(v, s, o);
+    ASSERT_EQ(im.width, 64);
+    ASSERT_EQ(im.height, 64);
+    auto px = [&](int x, int y) {
+        const auto p = static_cast<std::size_t>(3 * (y * 64 + x));
+        return std::array<int, 3>{im.rgb[p], im.rgb[p + 1], im.rgb[p + 2]};
+    };
+    EXPECT_EQ(px(11, 11), (std::array<int, 3>{179, 179, 179}));
+    // Ring radius: (3·12 mm³ / 4π)^(1/3) + 3 mm = 4.42 mm = 8.84 px; right of the centroid
+    EXPECT_EQ(px(20, 12), (std::array<int, 3>{255, 40, 40}));
+    EXPECT_EQ(px(52, 52), (std::array<int, 3>{255, 220, 0}));
+    EXPECT_EQ(px(54, 52), (std::array<int, 3>{255, 220, 0}));
+    EXPECT_EQ(px(31, 5), (std::array<int, 3>{0, 220, 255}));
+    EXPECT_EQ(px(40, 40), (std::array<int, 3>{61, 61, 61}));  // 40 HU background
+}
+
 TEST(Calcium, ThicknessOtherThan3mmScalesByIncrementOver3) {
     core::Volume v = make(32, 32, 3, 0.5, 1.5);
     box(v, 10, 10, 1, 4, 4, 450);

@@ -90,8 +90,22 @@ void qc_acquired(const ReportOptions& o, const dicom::SeriesInfo& info,
     q.blood_pool_hu = blood_pool(acquired, *co.heart_box);
     in.blood_pool_hu = q.blood_pool_hu;
     q.calcium_decision = qc::decide_calcium(in);
-    if (q.calcium_decision.score) q.calcium = qc::score_calcium(acquired, co);
+    if (!q.calcium_decision.score) return;
+    q.calcium = qc::score_calcium(acquired, co);
+    q.calcium_image = qc::draw_calcium(acquired, *q.calcium, co);
 }
+
+namespace {
+void write_png(const fs::path& out, const std::string& name, int w, int h,
+               const std::vector<std::uint8_t>& rgb, std::string& file, std::string& uri) {
+    imageio::Image im = imageio::Image::make(w, h, 3, imageio::PixelType::U8);
+    im.u8 = rgb;
+    fs::create_directories(out / "images");
+    file = "images/" + name;
+    imageio::write_image(out / file, im);
+    uri = data_uri("image/png", read_bytes(out / file));
+}
+}  // namespace
 
 std::optional<core::Volume> qc_gridded(const ReportOptions& o, const core::Volume& vol,
                                        const fs::path& out, ReportData& d) {
@@ -104,15 +118,12 @@ std::optional<core::Volume> qc_gridded(const ReportOptions& o, const core::Volum
     qo.head = d.region.region == Region::Head;
     q.quality = qc::measure_quality(vol, m, qo);
     const auto& t = *q.quality;
-    if (t.thumb_width > 0 && !out.empty()) {
-        imageio::Image im =
-            imageio::Image::make(t.thumb_width, t.thumb_height, 3, imageio::PixelType::U8);
-        im.u8 = t.thumb_rgb;
-        fs::create_directories(out / "images");
-        imageio::write_image(out / "images" / "qc-regions.png", im);
-        q.thumb_file = "images/qc-regions.png";
-        q.thumb_uri = data_uri("image/png", read_bytes(out / q.thumb_file));
-    }
+    if (t.thumb_width > 0 && !out.empty())
+        write_png(out, "qc-regions.png", t.thumb_width, t.thumb_height, t.thumb_rgb, q.thumb_file,
+                  q.thumb_uri);
+    if (q.calcium_image.width > 0 && !out.empty())
+        write_png(out, "qc-calcium.png", q.calcium_image.width, q.calcium_image.height,
+                  q.calcium_image.rgb, q.calcium_file, q.calcium_uri);
     if (!o.body_mask) return std::nullopt;
     q.masked = true;
     return qc::masked_copy(vol, m);
@@ -188,6 +199,11 @@ void qc_section(std::ostream& h, const ReportData& d) {
               << "</td><td>" << escape_html(l.excluded) << "</td></tr>";
         }
         h << "</table>";
+        if (!q.calcium_uri.empty())
+            h << "<figure><img src=\"" << q.calcium_uri << "\" alt=\"calcium lesions\">"
+              << "<figcaption>scored lesions on the maximum intensity projection of the acquired "
+                 "slices: counted lesions ringed red, excluded ones (bone, outside the heart "
+                 "region) marked yellow, the heart region cyan</figcaption></figure>";
     }
 }
 
@@ -246,6 +262,7 @@ ordered_json qc_json(const ReportData& d) {
         ca["mass_mg"] = q.calcium->mass_mg;
         ca["mass_calibration_mg_per_cm3_hu"] = 0.8;
         ca["lesions"] = q.calcium->lesions.size();
+        ca["image"] = q.calcium_file;
     }
     j["calcium"] = ca;
     return j;

@@ -27,6 +27,8 @@ struct QcData {
     qc::CalciumDecision calcium_decision;
     std::optional<qc::CalciumScore> calcium;
     std::optional<double> blood_pool_hu;
+    qc::CalciumImage calcium_image;  ///< the scored lesions drawn (written by qc_gridded)
+    std::string calcium_file, calcium_uri;
 };
 
 /// Before gridding (CT only): the dose summary (headers + the folder's Radiation Dose SRs of the
@@ -35,7 +37,8 @@ void qc_acquired(const ReportOptions& o, const dicom::SeriesInfo& info,
                  const core::Volume& acquired, ReportData& d);
 
 /// After gridding (CT only): body mask, image quality and its thumbnail (OUT/images/
-/// qc-regions.png; not written when `out` is empty).
+/// qc-regions.png, and OUT/images/qc-calcium.png when calcium was scored; neither written when
+/// `out` is empty).
 /// Returns the masked copy the renders use (the input is never written), or nullopt.
 std::optional<core::Volume> qc_gridded(const ReportOptions& o, const core::Volume& vol,
                                        const std::filesystem::path& out, ReportData& d);
