@@ -27,10 +27,10 @@ using phantom::Anatomy;
 
 // Writes chest-ct on `g` as a DICOM study under the build tree and imports it back
 core::Volume acquire(const std::string& name, const core::Geometry& g, double thickness_mm,
-                     int pv_points) {
+                     int pv_points, Anatomy anatomy = Anatomy::ChestCt) {
     phantom::Scene scene;
     scene.name = name;
-    scene.anatomy = Anatomy::ChestCt;
+    scene.anatomy = anatomy;
     scene.geometry = g;
     scene.identity.series_description = "Calcium score " + name;
     scene.identity.study_description = "Cardiac calcium phantom";
@@ -200,6 +200,28 @@ TEST(CalciumPhantom, WholeChestScoresThePlaquesAndExcludesBone) {
     qc::CalciumOptions none;
     none.max_lesion_mm3 = 1e12;
     EXPECT_GT(qc::score_calcium(acq, none).agatston, 10.0 * s.agatston);
+}
+
+// The contrast level decides: the same chest, non-contrast (chest-ct) scored, with contrast
+// (chest-cta: chambers 300-450 HU, myocardium 100 HU) not, on the heart region of its body mask
+// and with headers that name a calcium scan and no ContrastBolusAgent: the whole chest, and the
+// 163 mm field of view of data-synthetic/scenes/heart-small.json (the body cut by it)
+TEST(CalciumPhantom, ContrastEnhancedChestIsNotScored) {
+    const double sp = 1.2734375;
+    for (const Anatomy a : {Anatomy::ChestCt, Anatomy::ChestCta})
+        for (const core::Geometry& g :
+             {axial({-170.0, -120.0, -60.0}, 227, 174, 40, 1.5, 4.0),
+              axial({-63.5 * sp, -63.5 * sp, -38.0}, 128, 128, 20, sp, 4.0)}) {
+            const core::Volume acq = acquire(
+                std::string("decide-") + phantom::to_string(a) + "-" + std::to_string(g.extent[0]),
+                g, 4.0, 0, a);
+            const auto box = qc::heart_region(acq, qc::body_mask(acq));
+            const qc::CalciumInputs in{"CT", "HEART", "Calcium score",
+                                       "",   4.0,     qc::blood_pool_hu(acq, box)};
+            const qc::CalciumDecision d = qc::decide_calcium(in);
+            std::printf("%s: %s\n", phantom::to_string(a), d.reason.c_str());
+            EXPECT_EQ(d.score, a == Anatomy::ChestCt) << d.reason;
+        }
 }
 
 }  // namespace

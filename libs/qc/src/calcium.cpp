@@ -106,6 +106,24 @@ std::array<std::int64_t, 6> heart_region(const core::Volume& v, const BodyMask& 
             e[2]};
 }
 
+// The 90th percentile HU of the heart region's voxels in [-30, 600] HU: the brightest tenth is
+// the contrast-filled chambers and aorta of an enhanced scan, blood and myocardium without one
+// (a median is held near 100 HU by myocardium and chest-wall muscle in an enhanced scan whose
+// box, as when the body is cut by the field of view, holds much muscle)
+std::optional<double> blood_pool_hu(const core::Volume& v, const std::array<std::int64_t, 6>& b) {
+    std::vector<double> x;
+    for (std::int64_t k = b[4]; k < b[5]; k += 2)
+        for (std::int64_t j = b[2]; j < b[3]; j += 2)
+            for (std::int64_t i = b[0]; i < b[1]; i += 2) {
+                const double hu = v.at(i, j, k);
+                if (hu >= -30.0 && hu <= 600.0) x.push_back(hu);
+            }
+    if (x.size() < 100) return std::nullopt;
+    const std::size_t q = x.size() * 9 / 10;
+    std::nth_element(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(q), x.end());
+    return x[q];
+}
+
 CalciumScore score_calcium(const core::Volume& v, const CalciumOptions& o) {
     const auto& g = v.geometry();
     CalciumScore s;

@@ -26,20 +26,6 @@ ordered_json jnum(std::optional<double> v) {
     return v && std::isfinite(*v) ? ordered_json(*v) : ordered_json();
 }
 
-// Median HU of the heart region's voxels in [-30, 600] HU (blood, myocardium, contrast)
-std::optional<double> blood_pool(const core::Volume& v, const std::array<std::int64_t, 6>& b) {
-    std::vector<double> x;
-    for (std::int64_t k = b[4]; k < b[5]; k += 2)
-        for (std::int64_t j = b[2]; j < b[3]; j += 2)
-            for (std::int64_t i = b[0]; i < b[1]; i += 2) {
-                const double hu = v.at(i, j, k);
-                if (hu >= -30.0 && hu <= 600.0) x.push_back(hu);
-            }
-    if (x.size() < 100) return std::nullopt;
-    std::nth_element(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(x.size() / 2), x.end());
-    return x[x.size() / 2];
-}
-
 void dose_row(std::ostream& h, const char* what, const dicom::DoseValue& v) {
     h << "<tr><td>" << what << "</td><td>" << (v.value ? num(*v.value, 6) : "absent") << "</td><td>"
       << escape_html(v.unit) << "</td><td>" << escape_html(v.source.empty() ? "—" : v.source)
@@ -87,7 +73,7 @@ void qc_acquired(const ReportOptions& o, const dicom::SeriesInfo& info,
     const qc::BodyMask m = qc::body_mask(acquired);
     qc::CalciumOptions co;
     co.heart_box = qc::heart_region(acquired, m);
-    q.blood_pool_hu = blood_pool(acquired, *co.heart_box);
+    q.blood_pool_hu = qc::blood_pool_hu(acquired, *co.heart_box);
     in.blood_pool_hu = q.blood_pool_hu;
     q.calcium_decision = qc::decide_calcium(in);
     if (!q.calcium_decision.score) return;

@@ -51,6 +51,10 @@ int agatston_weight(double peak_hu) noexcept;
 /// body voxel gives the whole volume.
 std::array<std::int64_t, 6> heart_region(const core::Volume& v, const BodyMask& mask);
 
+/// The contrast level decide_calcium() reads (CalciumInputs::blood_pool_hu): the 90th percentile
+/// HU of the heart region's voxels in [-30, 600] HU (every second voxel); nullopt below 100.
+std::optional<double> blood_pool_hu(const core::Volume& v, const std::array<std::int64_t, 6>& box);
+
 /// Scores `v` (HU; i, j in-plane, k across the acquired slices, spacing[2] the increment).
 CalciumScore score_calcium(const core::Volume& v, const CalciumOptions& options = {});
 
@@ -69,7 +73,7 @@ CalciumImage draw_calcium(const core::Volume& v, const CalciumScore& score,
 struct CalciumInputs {
     std::string modality, body_part, description, contrast_agent;
     std::optional<double> slice_thickness_mm;
-    std::optional<double> blood_pool_hu;  ///< median HU in the heart region's soft tissue
+    std::optional<double> blood_pool_hu;  ///< blood_pool_hu(): 90th percentile, heart region
 };
 struct CalciumDecision {
     bool score = false;
