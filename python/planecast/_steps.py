@@ -277,7 +277,7 @@ def quality(folder, series=None, thumbnails=None, threads=0):
     ``note``), ``quality`` (regions' mean/SD HU, HU checks, NPS peak and mean frequency,
     truncation, metal, table), ``body_mask`` and ``calcium`` (whether scored and why, scores).
     ``series`` defaults to the CT stack with the most slices; ``thumbnails``, a folder, receives
-    images/qc-regions.png. Raises planecast.Error (Unsupported for a series that is not CT)."""
+    images/qc-regions.png (and images/qc-calcium.png, the scored lesions, when scored). Raises planecast.Error (Unsupported for a series that is not CT)."""
     text = _pc._quality(os.fspath(folder), series, os.fspath(thumbnails) if thumbnails else "",
                         int(threads))
     return json.loads(text)
