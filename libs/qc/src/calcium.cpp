@@ -86,6 +86,44 @@ int agatston_weight(double peak) noexcept {
     return 0;
 }
 
+// docs/report.md "Coronary calcium": ribs lateral, sternum anterior, spine posterior of the box
+std::array<std::int64_t, 6> heart_region(const core::Volume& v, const BodyMask& m) {
+    const auto& e = v.geometry().extent;
+    std::int64_t i0 = e[0], i1 = -1, j0 = e[1], j1 = -1;
+    for (std::int64_t k = 0; k < e[2]; ++k)
+        for (std::int64_t j = 0; j < e[1]; ++j)
+            for (std::int64_t i = 0; i < e[0]; ++i)
+                if (m.inside[v.linear_index(i, j, k)])
+                    i0 = std::min(i0, i), i1 = std::max(i1, i), j0 = std::min(j0, j),
+                    j1 = std::max(j1, j);
+    if (i1 < 0) return {0, e[0], 0, e[1], 0, e[2]};
+    const double w = static_cast<double>(i1 - i0), h = static_cast<double>(j1 - j0);
+    return {i0 + std::llround(0.2 * w),
+            i0 + std::llround(0.8 * w),
+            j0 + std::llround(0.2 * h),
+            j0 + std::llround(0.75 * h),
+            0,
+            e[2]};
+}
+
+// The 90th percentile HU of the heart region's voxels in [-30, 600] HU: the brightest tenth is
+// the contrast-filled chambers and aorta of an enhanced scan, blood and myocardium without one
+// (a median is held near 100 HU by myocardium and chest-wall muscle in an enhanced scan whose
+// box, as when the body is cut by the field of view, holds much muscle)
+std::optional<double> blood_pool_hu(const core::Volume& v, const std::array<std::int64_t, 6>& b) {
+    std::vector<double> x;
+    for (std::int64_t k = b[4]; k < b[5]; k += 2)
+        for (std::int64_t j = b[2]; j < b[3]; j += 2)
+            for (std::int64_t i = b[0]; i < b[1]; i += 2) {
+                const double hu = v.at(i, j, k);
+                if (hu >= -30.0 && hu <= 600.0) x.push_back(hu);
+            }
+    if (x.size() < 100) return std::nullopt;
+    const std::size_t q = x.size() * 9 / 10;
+    std::nth_element(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(q), x.end());
+    return x[q];
+}
+
 CalciumScore score_calcium(const core::Volume& v, const CalciumOptions& o) {
     const auto& g = v.geometry();
     CalciumScore s;

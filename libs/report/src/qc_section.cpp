@@ -26,42 +26,6 @@ ordered_json jnum(std::optional<double> v) {
     return v && std::isfinite(*v) ? ordered_json(*v) : ordered_json();
 }
 
-// The heart region on the acquired slices: the body's bounding box, middle 60 % left-right and
-// 20-75 % of its anterior-posterior depth, all slices (ribs lateral, sternum anterior and spine
-// posterior fall outside; docs/report.md "Coronary calcium")
-std::array<std::int64_t, 6> heart_box(const core::Volume& v, const qc::BodyMask& m) {
-    const auto& e = v.geometry().extent;
-    std::int64_t i0 = e[0], i1 = -1, j0 = e[1], j1 = -1;
-    for (std::int64_t k = 0; k < e[2]; ++k)
-        for (std::int64_t j = 0; j < e[1]; ++j)
-            for (std::int64_t i = 0; i < e[0]; ++i)
-                if (m.inside[v.linear_index(i, j, k)])
-                    i0 = std::min(i0, i), i1 = std::max(i1, i), j0 = std::min(j0, j),
-                    j1 = std::max(j1, j);
-    if (i1 < 0) return {0, e[0], 0, e[1], 0, e[2]};
-    const double w = static_cast<double>(i1 - i0), h = static_cast<double>(j1 - j0);
-    return {i0 + std::llround(0.2 * w),
-            i0 + std::llround(0.8 * w),
-            j0 + std::llround(0.2 * h),
-            j0 + std::llround(0.75 * h),
-            0,
-            e[2]};
-}
-
-// Median HU of the heart region's voxels in [-30, 600] HU (blood, myocardium, contrast)
-std::optional<double> blood_pool(const core::Volume& v, const std::array<std::int64_t, 6>& b) {
-    std::vector<double> x;
-    for (std::int64_t k = b[4]; k < b[5]; k += 2)
-        for (std::int64_t j = b[2]; j < b[3]; j += 2)
-            for (std::int64_t i = b[0]; i < b[1]; i += 2) {
-                const double hu = v.at(i, j, k);
-                if (hu >= -30.0 && hu <= 600.0) x.push_back(hu);
-            }
-    if (x.size() < 100) return std::nullopt;
-    std::nth_element(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(x.size() / 2), x.end());
-    return x[x.size() / 2];
-}
-
 void dose_row(std::ostream& h, const char* what, const dicom::DoseValue& v) {
     h << "<tr><td>" << what << "</td><td>" << (v.value ? num(*v.value, 6) : "absent") << "</td><td>"
       << escape_html(v.unit) << "</td><td>" << escape_html(v.source.empty() ? "—" : v.source)
@@ -108,12 +72,26 @@ void qc_acquired(const ReportOptions& o, const dicom::SeriesInfo& info,
     // A cardiac scan without a contrast agent in its header: the blood pool decides
     const qc::BodyMask m = qc::body_mask(acquired);
     qc::CalciumOptions co;
-    co.heart_box = heart_box(acquired, m);
-    q.blood_pool_hu = blood_pool(acquired, *co.heart_box);
+    co.heart_box = qc::heart_region(acquired, m);
+    q.blood_pool_hu = qc::blood_pool_hu(acquired, *co.heart_box);
     in.blood_pool_hu = q.blood_pool_hu;
     q.calcium_decision = qc::decide_calcium(in);
-    if (q.calcium_decision.score) q.calcium = qc::score_calcium(acquired, co);
+    if (!q.calcium_decision.score) return;
+    q.calcium = qc::score_calcium(acquired, co);
+    q.calcium_image = qc::draw_calcium(acquired, *q.calcium, co);
 }
+
+namespace {
+void write_png(const fs::path& out, const std::string& name, int w, int h,
+               const std::vector<std::uint8_t>& rgb, std::string& file, std::string& uri) {
+    imageio::Image im = imageio::Image::make(w, h, 3, imageio::PixelType::U8);
+    im.u8 = rgb;
+    fs::create_directories(out / "images");
+    file = "images/" + name;
+    imageio::write_image(out / file, im);
+    uri = data_uri("image/png", read_bytes(out / file));
+}
+}  // namespace
 
 std::optional<core::Volume> qc_gridded(const ReportOptions& o, const core::Volume& vol,
                                        const fs::path& out, ReportData& d) {
@@ -126,15 +104,12 @@ std::optional<core::Volume> qc_gridded(const ReportOptions& o, const core::Volum
     qo.head = d.region.region == Region::Head;
     q.quality = qc::measure_quality(vol, m, qo);
     const auto& t = *q.quality;
-    if (t.thumb_width > 0 && !out.empty()) {
-        imageio::Image im =
-            imageio::Image::make(t.thumb_width, t.thumb_height, 3, imageio::PixelType::U8);
-        im.u8 = t.thumb_rgb;
-        fs::create_directories(out / "images");
-        imageio::write_image(out / "images" / "qc-regions.png", im);
-        q.thumb_file = "images/qc-regions.png";
-        q.thumb_uri = data_uri("image/png", read_bytes(out / q.thumb_file));
-    }
+    if (t.thumb_width > 0 && !out.empty())
+        write_png(out, "qc-regions.png", t.thumb_width, t.thumb_height, t.thumb_rgb, q.thumb_file,
+                  q.thumb_uri);
+    if (q.calcium_image.width > 0 && !out.empty())
+        write_png(out, "qc-calcium.png", q.calcium_image.width, q.calcium_image.height,
+                  q.calcium_image.rgb, q.calcium_file, q.calcium_uri);
     if (!o.body_mask) return std::nullopt;
     q.masked = true;
     return qc::masked_copy(vol, m);
@@ -210,6 +185,11 @@ void qc_section(std::ostream& h, const ReportData& d) {
               << "</td><td>" << escape_html(l.excluded) << "</td></tr>";
         }
         h << "</table>";
+        if (!q.calcium_uri.empty())
+            h << "<figure><img src=\"" << q.calcium_uri << "\" alt=\"calcium lesions\">"
+              << "<figcaption>scored lesions on the maximum intensity projection of the acquired "
+                 "slices: counted lesions ringed red, excluded ones (bone, outside the heart "
+                 "region) marked yellow, the heart region cyan</figcaption></figure>";
     }
 }
 
@@ -268,6 +248,7 @@ ordered_json qc_json(const ReportData& d) {
         ca["mass_mg"] = q.calcium->mass_mg;
         ca["mass_calibration_mg_per_cm3_hu"] = 0.8;
         ca["lesions"] = q.calcium->lesions.size();
+        ca["image"] = q.calcium_file;
     }
     j["calcium"] = ca;
     return j;
