@@ -56,6 +56,17 @@ std::optional<std::size_t> choose_series(const std::vector<dicom::SeriesInfo>& s
     return best;
 }
 
+// Clears every slice's row flip (SliceRef::flip_rows); whether any was set.
+bool unflip_rows(dicom::SeriesInfo& info) {
+    bool any = false;
+    const auto clear = [&any](std::vector<dicom::SliceRef>& slices) {
+        for (auto& sl : slices) any = std::exchange(sl.flip_rows, false) || any;
+    };
+    clear(info.slices);
+    for (auto& t : info.time_points) clear(t.slices);
+    return any;
+}
+
 bool positions_irregular(const core::Geometry& g, const std::vector<core::Vec3>& positions) {
     if (positions.size() != static_cast<std::size_t>(g.extent[2])) return false;
     for (std::size_t k = 0; k < positions.size(); ++k)
@@ -117,8 +128,14 @@ VolumeSource load_volume_source(const fs::path& path, const SourceOptions& optio
     dicom::ScanOptions so;
     so.threads = options.threads;
     const std::vector<dicom::SeriesInfo> all = dicom::scan(path, report, so);
-    const dicom::SeriesInfo& info = pick(all, report, path, options.series);
+    dicom::SeriesInfo info = pick(all, report, path, options.series);
     p.scan_seconds = seconds_since(clock);
+    // The acquired view shows each image as its file stores it: vendor rules that reorder
+    // pixels (GE epi_pepolar reversed volumes' row flip) are for the assembled volume only.
+    if (options.grid == SourceGrid::Acquired && unflip_rows(info))
+        p.notes.push_back(path.string() +
+                          ": rows shown as stored (the reversed-polarity row "
+                          "flip of the imported volume is not applied)");
 
     dicom::ImportOptions io;
     io.threads = options.threads;
