@@ -260,8 +260,8 @@ py::tuple render(std::shared_ptr<PyVolume> vol, const std::string& text, const s
     st["sampler"] = render::to_string(s.sampler);
     st["plane_interp"] = render::to_string(s.plane_interp);
     st["plane_family"] = render::to_string(s.plane_family);
-    if (s.step_crossings || s.step_knots)
-        st["step"] = s.step_crossings ? "crossings" : "knots";
+    if (s.step_mode != render::StepMode::Millimetres)
+        st["step"] = render::to_string(s.step_mode);
     else
         st["step"] = s.step_mm;
     st["classification"] = render::to_string(s.classification);

@@ -169,7 +169,8 @@ Point point_from_json(const json& j) {
     if (j.at("step_mm").is_number())
         p.step_mm = j.at("step_mm").get<double>();
     else
-        p.knots = j.at("step_mm").get<std::string>() == "knots";
+        p.step_mode = render::parse_step_mode(j.at("step_mm").get<std::string>())
+                          .value_or(render::StepMode::Crossings);
     p.plane_stride = j.value("plane_stride", 1);
     const auto cl = render::parse_classification(j.at("classification").get<std::string>());
     if (!cl) throw std::runtime_error("bad classification");

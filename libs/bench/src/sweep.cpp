@@ -59,14 +59,15 @@ std::string Point::curve_label() const {
     if (is_plane(variant)) {
         s += std::string("/") + render::to_string(family);
         if (plane_stride != 1) s += "/s" + std::to_string(plane_stride);
-        if (knots) s += "/knots";
+        if (step_mode == render::StepMode::Knots) s += "/knots";
     }
     return s + "/" + render::to_string(classification);
 }
 
 std::string Point::step_label() const {
     if (step_mm) return detail::format_number(*step_mm);
-    return knots ? "knots" : "crossings";
+    return render::to_string(step_mode == render::StepMode::Knots ? render::StepMode::Knots
+                                                                  : render::StepMode::Crossings);
 }
 
 void validate(const SweepConfig& c) {
@@ -172,8 +173,7 @@ FloatImage cached_render(render::Renderer& renderer, const render::Camera& camer
     s.sampler = render::SamplerKind::Trilinear;
     s.classification = render::Classification::Post;
     s.step_mm = step;
-    s.step_crossings = false;
-    s.step_knots = false;
+    s.step_mode = render::StepMode::Millimetres;
     s.plane_stride = 1;
     s.threads = 0;
     const render::RenderResult r = renderer.render(camera, sc.tf, s);
@@ -204,23 +204,23 @@ std::vector<Point> enumerate(const SweepConfig& c) {
             const std::vector<int> strides = is_plane(v) ? c.plane_strides : std::vector<int>{1};
             for (const auto fam : fams)
                 for (const int stride : strides) {
-                    // A step setting: a step in mm, crossings (nullopt, false), knots (nullopt,
-                    // true)
-                    std::vector<std::pair<std::optional<double>, bool>> ss;
+                    // A step setting: a step in mm, crossings or knots
+                    using M = render::StepMode;
+                    std::vector<std::pair<std::optional<double>, M>> ss;
                     if (v == Variant::PlaneCrossings) {
-                        ss.emplace_back(std::nullopt, false);
+                        ss.emplace_back(std::nullopt, M::Crossings);
                     } else {
-                        for (const double s : steps) ss.emplace_back(s, false);
-                        if (is_plane(v) && c.step_knots) ss.emplace_back(std::nullopt, true);
+                        for (const double s : steps) ss.emplace_back(s, M::Millimetres);
+                        if (is_plane(v) && c.step_knots) ss.emplace_back(std::nullopt, M::Knots);
                     }
-                    for (const auto& [s, knots] : ss)
+                    for (const auto& [s, mode] : ss)
                         for (const int t : c.threads) {
                             Point p;
                             p.variant = v;
                             p.family = fam;
                             p.plane_stride = stride;
                             p.step_mm = s;
-                            p.knots = knots;
+                            p.step_mode = mode;
                             p.classification = cls;
                             p.threads = t;
                             pts.push_back(p);
@@ -246,8 +246,7 @@ render::RenderSettings settings_for(const scene::Scene& sc, const Point& p) {
                                                       : render::PlaneInterp::Bilinear;
     s.plane_family = p.family;
     s.plane_stride = is_plane(p.variant) ? p.plane_stride : 1;
-    s.step_crossings = p.variant == Variant::PlaneCrossings;
-    s.step_knots = p.knots;
+    s.step_mode = p.step_mode;
     if (p.step_mm) s.step_mm = *p.step_mm;
     s.classification = p.classification;
     s.threads = p.threads;

@@ -7,9 +7,9 @@ target_link_libraries(planecast_bench_render PRIVATE planecast::render planecast
 # The same renderer with no effect code at all (clip, jitter, skipping, shading, gradient opacity,
 # early termination compiled out), and the bench linked to it: the baseline for "an effect a scene
 # does not declare costs nothing" (compare its brute-force rows with planecast_bench_render's).
-add_library(planecast_render_noeffects STATIC ../src/camera.cpp ../src/render.cpp
+add_library(planecast_render_noeffects STATIC ../src/camera.cpp ../src/names.cpp ../src/prepare.cpp ../src/render.cpp
             ../src/render_trilinear.cpp ../src/render_plane.cpp ../src/render_crossings.cpp
-            ../src/render_knots.cpp ../src/render_preint.cpp ../src/preintegrate.cpp)
+            ../src/render_knots.cpp ../src/preintegrate.cpp)
 target_include_directories(planecast_render_noeffects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../include)
 target_compile_definitions(planecast_render_noeffects PUBLIC PLANECAST_RENDER_NO_EFFECTS)
 target_compile_options(planecast_render_noeffects PRIVATE -ffp-contract=off)

@@ -155,8 +155,9 @@ void mip(benchmark::State& state, Config c) {
     s.width = s.height = 512;
     s.step_mm = c.step;
     s.sampler = c.sampler;
-    s.step_crossings = c.crossings;
-    s.step_knots = c.knots;
+    s.step_mode = c.crossings ? render::StepMode::Crossings
+                  : c.knots   ? render::StepMode::Knots
+                              : render::StepMode::Millimetres;
     s.mode = render::Mode::Mip;
     s.threads = 1;
     s.effects.empty_space_skipping = c.skip;

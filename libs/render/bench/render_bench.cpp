@@ -125,7 +125,7 @@ render::RenderSettings base(render::SamplerKind k, bool crossings, render::Mode 
     s.width = s.height = 512;
     s.step_mm = 0.3;
     s.sampler = k;
-    s.step_crossings = crossings;
+    if (crossings) s.step_mode = render::StepMode::Crossings;
     s.mode = m;
     s.threads = threads;
     return s;

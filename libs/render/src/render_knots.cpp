@@ -1,12 +1,10 @@
-// SPDX-License-Identifier: Apache-2.0 — libs/render/src/render_knots.cpp: instantiates the
-// image loop for the plane sampler's `knots` step mode (MIP/MinIP/average over knots).
-#include "render_impl.hpp"
+// SPDX-License-Identifier: Apache-2.0 — libs/render/src/render_knots.cpp: the dispatch table's rows
+// of the plane sampler's `knots` step mode (own translation unit, to build in parallel).
+#include "dispatch.hpp"
 
 namespace planecast::render::detail {
-void render_knots(const Job& job) {
-    if (job.s->plane_interp == PlaneInterp::Paper)
-        dispatch_scalar<KnotsPaper>(job);
-    else
-        dispatch_scalar<KnotsBilinear>(job);
-}
+template void render_row<SamplerId::KnotsBilinear>(const Job&);
+template void trace_row<SamplerId::KnotsBilinear>(const TraceArgs&, std::vector<TracedSample>&);
+template void render_row<SamplerId::KnotsPaper>(const Job&);
+template void trace_row<SamplerId::KnotsPaper>(const TraceArgs&, std::vector<TracedSample>&);
 }  // namespace planecast::render::detail

@@ -1,12 +1,11 @@
-// SPDX-License-Identifier: Apache-2.0 — libs/render/src/render_plane.cpp: instantiates the image
-// loop for the plane sampler at the regular step, bilinear or the paper's in-plane formula.
-#include "render_impl.hpp"
+// SPDX-License-Identifier: Apache-2.0 — libs/render/src/render_plane.cpp: the dispatch table's rows
+// of the plane sampler at the regular step (bilinear and the paper's in-plane formula) (own
+// translation unit, to build in parallel).
+#include "dispatch.hpp"
 
 namespace planecast::render::detail {
-void render_plane(const Job& job) {
-    if (job.s->plane_interp == PlaneInterp::Paper)
-        dispatch<PlanePaper>(job);
-    else
-        dispatch<PlaneBilinear>(job);
-}
+template void render_row<SamplerId::PlaneBilinear>(const Job&);
+template void trace_row<SamplerId::PlaneBilinear>(const TraceArgs&, std::vector<TracedSample>&);
+template void render_row<SamplerId::PlanePaper>(const Job&);
+template void trace_row<SamplerId::PlanePaper>(const TraceArgs&, std::vector<TracedSample>&);
 }  // namespace planecast::render::detail

@@ -1,7 +1,8 @@
-// SPDX-License-Identifier: Apache-2.0 — libs/render/src/render_trilinear.cpp: instantiates the
-// image loop for the trilinear sampler (its own translation unit to build in parallel).
-#include "render_impl.hpp"
+// SPDX-License-Identifier: Apache-2.0 — libs/render/src/render_trilinear.cpp: the dispatch table's
+// rows of the trilinear sampler (own translation unit, to build in parallel).
+#include "dispatch.hpp"
 
 namespace planecast::render::detail {
-void render_trilinear(const Job& job) { dispatch<TrilinearCursor>(job); }
+template void render_row<SamplerId::Trilinear>(const Job&);
+template void trace_row<SamplerId::Trilinear>(const TraceArgs&, std::vector<TracedSample>&);
 }  // namespace planecast::render::detail

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0 — libs/render/src/simd.hpp: AVX2 kernels for int16 volumes
 // (8 trilinear samples, 8 plane crossings per call), chosen at run time by CPU detection; the
-// scalar code in march.hpp is the fallback and computes bit-identical values (same float
-// operations in the same order, no FMA: the library builds with -ffp-contract=off).
+// scalar code in field.hpp and the samplers is the fallback and computes bit-identical values (same
+// float operations in the same order, no FMA: the library builds with -ffp-contract=off).
 #pragma once
 
 #include <cstdint>
@@ -51,25 +51,17 @@ PLANECAST_AVX2 inline __m256i cell8(__m256 x, int cmax) noexcept {
     const __m256i i = _mm256_cvttps_epi32(x);
     return _mm256_min_epi32(_mm256_max_epi32(i, _mm256_setzero_si256()), _mm256_set1_epi32(cmax));
 }
-/// The kernels read their 32-bit voxel pairs with plain loads, not gathers: on the AMD EPYC
-/// (Zen 4 class) head MIP, 1 thread, loaded machine, medians of 4-5 interleaved runs: knots
-/// 178 -> 213 M crossings/s, trilinear 0.3 mm 160 -> 204 M samples/s (2026-12-16).
-inline constexpr bool kPlainLoads = true;
-
-/// The 32-bit words at int16 indices idx (voxels idx and idx + 1): one gather, or (kLoads) eight
-/// plain 32-bit loads inserted into a vector.
-template <bool kLoads = false>
+/// The 32-bit words at int16 indices idx (voxels idx and idx + 1): eight plain 32-bit loads
+/// inserted into a vector. Plain loads, not gathers: on the AMD EPYC (Zen 4 class) head MIP,
+/// 1 thread, loaded machine, medians of 4-5 interleaved runs: knots 178 -> 213 M crossings/s,
+/// trilinear 0.3 mm 160 -> 204 M samples/s (docs/render.md).
 [[gnu::always_inline]] PLANECAST_AVX2 inline __m256i word8(const std::int16_t* p,
                                                            __m256i idx) noexcept {
-    if constexpr (kLoads) {
-        alignas(32) int ix[8];
-        _mm256_store_si256(reinterpret_cast<__m256i*>(ix), idx);
-        int w[8];
-        for (int l = 0; l < 8; ++l) __builtin_memcpy(&w[l], p + ix[l], 4);
-        return _mm256_setr_epi32(w[0], w[1], w[2], w[3], w[4], w[5], w[6], w[7]);
-    } else {
-        return _mm256_i32gather_epi32(reinterpret_cast<const int*>(p), idx, 2);
-    }
+    alignas(32) int ix[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(ix), idx);
+    int w[8];
+    for (int l = 0; l < 8; ++l) __builtin_memcpy(&w[l], p + ix[l], 4);
+    return _mm256_setr_epi32(w[0], w[1], w[2], w[3], w[4], w[5], w[6], w[7]);
 }
 /// The two int16 of each 32-bit word (low = the lower index), as floats.
 [[gnu::always_inline]] PLANECAST_AVX2 inline __m256 low8(__m256i w) noexcept {
@@ -78,70 +70,19 @@ template <bool kLoads = false>
 [[gnu::always_inline]] PLANECAST_AVX2 inline __m256 high8(__m256i w) noexcept {
     return _mm256_cvtepi32_ps(_mm256_srai_epi32(w, 16));
 }
-/// Voxels idx and idx + 1 (one 32-bit gather of two int16), as floats.
-template <bool kLoads = false>
+/// Voxels idx and idx + 1 (one 32-bit load of two int16), as floats.
 [[gnu::always_inline]] PLANECAST_AVX2 inline void pair8(const std::int16_t* p, __m256i idx,
                                                         __m256& lo, __m256& hi) noexcept {
-    const __m256i w = word8<kLoads>(p, idx);
+    const __m256i w = word8(p, idx);
     lo = low8(w);
     hi = high8(w);
 }
-/// Voxel idx alone (the gather reads idx + 1 too: callers guarantee it is inside the row).
-template <bool kLoads = false>
+/// Voxel idx alone (the load reads idx + 1 too: callers guarantee it is inside the row).
 [[gnu::always_inline]] PLANECAST_AVX2 inline __m256 single8(const std::int16_t* p,
                                                             __m256i idx) noexcept {
-    return low8(word8<kLoads>(p, idx));
+    return low8(word8(p, idx));
 }
 
-/// Span loads (issue 12 point 4). When the lanes' word indices b all lie in [base, base + 15],
-/// the 32-bit words at b (voxels b, b + 1) come from two unaligned 256-bit loads at base and
-/// base + 1 (words base .. base + 16) and two permutes: lane with d = b − base even takes
-/// dword d/2 of the first, odd d dword (d − 1)/2 of the second. 2 loads, 2 permutes and a
-/// blend instead of 8 scalar loads and 7 inserts; the values are the same voxels.
-///
-/// Off by default (kSpanLoads): on the SPEC §8 head MIP (1 thread, loaded 2-vCPU AMD EPYC,
-/// 2026-12-16) only 10 % of the knot packet-planes fit a span (90 % have their lanes on two rows
-/// of the plane: the camera's elevation) and 2 % of the trilinear packet-steps; the kernel is
-/// bound by the voxel loads' latency, not their count (every plane forced onto span loads:
-/// within noise), and the fallback pays the span test: knots 270-286 M/s on against 304-306
-/// off, crossings -11 %, trilinear -4 %, the cache-resident head (71 % of planes fit) equal.
-/// Both paths stay compiled into the tests (SpanKernel.*), bit-identical to the plain loads.
-inline constexpr bool kSpanLoads = false;
-struct Span {
-    __m256i half;  ///< d >> 1
-    __m256 odd;    ///< d & 1 in the sign bit (the blend's selector)
-};
-/// True when every lane's b − base is in [0, 15] (one vptest); then `s` indexes the span.
-[[gnu::always_inline]] PLANECAST_AVX2 inline bool span8(__m256i b, int base, Span& s) noexcept {
-    const __m256i d = _mm256_sub_epi32(b, _mm256_set1_epi32(base));
-    if (!_mm256_testz_si256(d, _mm256_set1_epi32(~15))) return false;
-    s.half = _mm256_srli_epi32(d, 1);
-    s.odd = _mm256_castsi256_ps(_mm256_slli_epi32(d, 31));
-    return true;
-}
-/// The 32-bit words at base + d per lane (reads the words base .. base + 16).
-[[gnu::always_inline]] PLANECAST_AVX2 inline __m256i span_word8(const std::int16_t* p,
-                                                                const Span& s) noexcept {
-    const __m256i a = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
-    const __m256i c = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + 1));
-    return _mm256_castps_si256(
-        _mm256_blendv_ps(_mm256_castsi256_ps(_mm256_permutevar8x32_epi32(a, s.half)),
-                         _mm256_castsi256_ps(_mm256_permutevar8x32_epi32(c, s.half)), s.odd));
-}
-/// The largest base whose span (words base .. base + far + 16, far the largest row offset read
-/// from it) stays inside a buffer of n_vox voxels; -1 (never) when none does.
-inline int span_last(std::int64_t n_vox, std::int64_t far) noexcept {
-    const std::int64_t last = n_vox - 17 - far;
-    return last < 0 ? -1 : last > 2147483647 ? 2147483647 : static_cast<int>(last);
-}
-/// The lanes' span base: the smaller of lanes 0 and 7 (the lanes of a packet are neighbouring
-/// pixels of a row, so along one x-row their b are monotone; any other order fails span8).
-[[gnu::always_inline]] PLANECAST_AVX2 inline int span_base(int b0, int b7) noexcept {
-    return b0 < b7 ? b0 : b7;
-}
-
-/// Trilinear samples s0 .. s0 + 7 at tau = off + s·step (as TrilinearCursor computes them).
-/// Needs an x extent >= 2 (the x neighbour is the next int16 of the row).
 /// MIP (kKind 0: m = v > m ? v : m per lane) or MinIP (1: v < m) of 8 values into acc.
 template <int kKind>
 PLANECAST_AVX2 inline __m256 fold8(__m256 v, __m256 acc) noexcept {
@@ -149,13 +90,10 @@ PLANECAST_AVX2 inline __m256 fold8(__m256 v, __m256 acc) noexcept {
     return _mm256_min_ps(v, acc);                            // v < acc ? v : acc
 }
 /// Trilinear values at index positions (x, y, z) (as `trilinear` computes them). Needs an x
-/// extent >= 2 (the x neighbour is the next int16 of the row). `last` >= 0: span loads when
-/// the 8 cells' corners lie within 16 words and the base is <= last (span_last), else plain.
-template <bool kLoads = kPlainLoads>
+/// extent >= 2 (the x neighbour is the next int16 of the row).
 [[gnu::always_inline]] PLANECAST_AVX2 inline __m256 trilinear_values8(const std::int16_t* p,
                                                                       const TriParams& q, __m256 x,
-                                                                      __m256 y, __m256 z,
-                                                                      int last = -1) noexcept {
+                                                                      __m256 y, __m256 z) noexcept {
     const __m256i i = cell8(x, q.cmax[0]), j = cell8(y, q.cmax[1]), k = cell8(z, q.cmax[2]);
     const __m256 fx = _mm256_sub_ps(x, _mm256_cvtepi32_ps(i));
     const __m256 fy = _mm256_sub_ps(y, _mm256_cvtepi32_ps(j));
@@ -165,21 +103,10 @@ template <bool kLoads = kPlainLoads>
                          _mm256_mullo_epi32(k, _mm256_set1_epi32(q.st2)));
     const __m256i oy = _mm256_set1_epi32(q.oy), oz = _mm256_set1_epi32(q.oz);
     __m256 a0, a1, b0, b1, c0, c1, d0, d1;
-    Span sp;
-    int base = 0;
-    if (last >= 0) base = span_base(_mm256_extract_epi32(b, 0), _mm256_extract_epi32(b, 7));
-    if (last >= 0 && base <= last && span8(b, base, sp)) {
-        const __m256i w0 = span_word8(p + base, sp), w1 = span_word8(p + base + q.oy, sp);
-        const __m256i w2 = span_word8(p + base + q.oz, sp);
-        const __m256i w3 = span_word8(p + base + q.oz + q.oy, sp);
-        a0 = low8(w0), a1 = high8(w0), b0 = low8(w1), b1 = high8(w1);
-        c0 = low8(w2), c1 = high8(w2), d0 = low8(w3), d1 = high8(w3);
-    } else {
-        pair8<kLoads>(p, b, a0, a1);
-        pair8<kLoads>(p, _mm256_add_epi32(b, oy), b0, b1);
-        pair8<kLoads>(p, _mm256_add_epi32(b, oz), c0, c1);
-        pair8<kLoads>(p, _mm256_add_epi32(_mm256_add_epi32(b, oz), oy), d0, d1);
-    }
+    pair8(p, b, a0, a1);
+    pair8(p, _mm256_add_epi32(b, oy), b0, b1);
+    pair8(p, _mm256_add_epi32(b, oz), c0, c1);
+    pair8(p, _mm256_add_epi32(_mm256_add_epi32(b, oz), oy), d0, d1);
     const __m256 c00 = lerp8(a0, a1, fx), c10 = lerp8(b0, b1, fx);
     const __m256 c01 = lerp8(c0, c1, fx), c11 = lerp8(d0, d1, fx);
     return lerp8(lerp8(c00, c10, fy), lerp8(c01, c11, fy), fz);
@@ -189,7 +116,6 @@ template <bool kLoads = kPlainLoads>
 /// Needs an x extent >= 2 (the x neighbour is the next int16 of the row). Always inlined: GCC
 /// kept it out of line in the build with effects (a call per 8 samples, +3.4 % on trilinear
 /// MIP against the build without effects, issue 12's 2 % rule) but not in the other.
-template <bool kLoads = kPlainLoads>
 PLANECAST_AVX2 __attribute__((always_inline)) inline void trilinear8_i16(const std::int16_t* p,
                                                                          const TriParams& q, int s0,
                                                                          float* out) noexcept {
@@ -203,7 +129,7 @@ PLANECAST_AVX2 __attribute__((always_inline)) inline void trilinear8_i16(const s
         _mm256_add_ps(_mm256_set1_ps(q.p0[1]), _mm256_mul_ps(tau, _mm256_set1_ps(q.d[1])));
     const __m256 z =
         _mm256_add_ps(_mm256_set1_ps(q.p0[2]), _mm256_mul_ps(tau, _mm256_set1_ps(q.d[2])));
-    _mm256_storeu_ps(out, trilinear_values8<kLoads>(p, q, x, y, z));
+    _mm256_storeu_ps(out, trilinear_values8(p, q, x, y, z));
 }
 
 /// Eight rays at the regular step, lane = ray (trilinear MIP/MinIP packets): sample s of lane l
@@ -214,47 +140,19 @@ struct TriPacket {
     alignas(32) int count[8]{};
     float step = 1;
     TriParams geo{};
-    std::int64_t n_vox = 0;  ///< voxels of the buffer at p: the span loads' guard (0: none)
 };
 
-/// The lane each lane of a packet takes its ray from: itself when `active` (all bits set), else
-/// the nearest active lane to its left (before the first, the first). An inactive lane's values
-/// are discarded; as a copy of a neighbour it keeps the lanes' cell corners within one span
-/// (monotone along the row), where zero parameters would put it at voxel 0.
-PLANECAST_AVX2 inline __m256i lane_sources(__m256i active) noexcept {
-    const int m = _mm256_movemask_ps(_mm256_castsi256_ps(active));
-    alignas(32) int src[8];
-    int from = m != 0 ? __builtin_ctz(static_cast<unsigned>(m)) : 0;
-    for (int l = 0; l < 8; ++l) {
-        if ((m >> l) & 1) from = l;
-        src[l] = from;
-    }
-    return _mm256_load_si256(reinterpret_cast<const __m256i*>(src));
-}
-/// The 8 floats at a, each lane's from its source lane (kFill), or as they are.
-template <bool kFill>
-[[gnu::always_inline]] PLANECAST_AVX2 inline __m256 lane_load(const float* a,
-                                                              __m256i src) noexcept {
-    if constexpr (kFill) return _mm256_permutevar8x32_ps(_mm256_load_ps(a), src);
-    return _mm256_load_ps(a);
-}
 /// MIP (kKind 0) / MinIP (1) of the packet's samples s0 .. s1 − 1 folded into m[lane]: the eight
 /// rays' samples of one step lie side by side, so they share their cache lines, as the plane
 /// packets (packet_fold_i16) do.
-/// kSpan: span loads (span8) where the 8 samples' cells lie within 16 words, plain loads
-/// elsewhere; same values either way.
-template <int kKind, bool kLoads = kPlainLoads, bool kSpan = kSpanLoads>
+template <int kKind>
 PLANECAST_AVX2 inline void tri_packet_fold_i16(const std::int16_t* p, const TriPacket& q, int s1,
                                                float* m, int s0 = 0) noexcept {
     const __m256i count = _mm256_load_si256(reinterpret_cast<const __m256i*>(q.count));
-    const __m256i src = lane_sources(_mm256_cmpgt_epi32(count, _mm256_setzero_si256()));
-    const __m256 p0x = lane_load<kSpan>(q.p0x, src), p0y = lane_load<kSpan>(q.p0y, src),
-                 p0z = lane_load<kSpan>(q.p0z, src);
-    const __m256 dx = lane_load<kSpan>(q.dx, src), dy = lane_load<kSpan>(q.dy, src),
-                 dz = lane_load<kSpan>(q.dz, src);
-    const __m256 off = lane_load<kSpan>(q.off, src), step = _mm256_set1_ps(q.step);
-    const int last =
-        kSpan && q.geo.oy >= 0 && q.geo.oz >= 0 ? span_last(q.n_vox, q.geo.oy + q.geo.oz) : -1;
+    const __m256 p0x = _mm256_load_ps(q.p0x), p0y = _mm256_load_ps(q.p0y),
+                 p0z = _mm256_load_ps(q.p0z);
+    const __m256 dx = _mm256_load_ps(q.dx), dy = _mm256_load_ps(q.dy), dz = _mm256_load_ps(q.dz);
+    const __m256 off = _mm256_load_ps(q.off), step = _mm256_set1_ps(q.step);
     __m256 acc = _mm256_loadu_ps(m);
     for (int s = s0; s < s1; ++s) {
         const __m256i sv = _mm256_set1_epi32(s);
@@ -262,7 +160,7 @@ PLANECAST_AVX2 inline void tri_packet_fold_i16(const std::int16_t* p, const TriP
         const __m256 x = _mm256_add_ps(p0x, _mm256_mul_ps(tau, dx));
         const __m256 y = _mm256_add_ps(p0y, _mm256_mul_ps(tau, dy));
         const __m256 z = _mm256_add_ps(p0z, _mm256_mul_ps(tau, dz));
-        const __m256 val = trilinear_values8<kLoads>(p, q.geo, x, y, z, last);
+        const __m256 val = trilinear_values8(p, q.geo, x, y, z);
         const __m256i in = _mm256_cmpgt_epi32(count, sv);
         acc = _mm256_blendv_ps(acc, fold8<kKind>(val, acc), _mm256_castsi256_ps(in));
     }
@@ -305,29 +203,29 @@ PLANECAST_AVX2 inline void plane_prefetch8_i16(const std::int16_t* p, const Plan
 }
 
 /// The bilinear (or eq. 10) value at cell corners b with in-plane fractions (fu, fv).
-template <bool kPaper, bool kLoads = kPlainLoads>
+template <bool kPaper>
 [[gnu::always_inline]] PLANECAST_AVX2 inline __m256 plane_values8(const std::int16_t* p, __m256i b,
                                                                   __m256 fu, __m256 fv, int off_u,
                                                                   int off_v, int x_role) noexcept {
     const __m256i ou = _mm256_set1_epi32(off_u), ov = _mm256_set1_epi32(off_v);
     __m256 i0, i1, i2, i3;
     if (x_role == 1) {  // u = x: (i0, i1) and (i3, i2) are pairs
-        pair8<kLoads>(p, b, i0, i1);
+        pair8(p, b, i0, i1);
         if constexpr (kPaper)
-            i3 = single8<kLoads>(p, _mm256_add_epi32(b, ov)), i2 = i3;
+            i3 = single8(p, _mm256_add_epi32(b, ov)), i2 = i3;
         else
-            pair8<kLoads>(p, _mm256_add_epi32(b, ov), i3, i2);
+            pair8(p, _mm256_add_epi32(b, ov), i3, i2);
     } else if (x_role == 2) {  // v = x: (i0, i3) and (i1, i2) are pairs
-        pair8<kLoads>(p, b, i0, i3);
+        pair8(p, b, i0, i3);
         if constexpr (kPaper)
-            i1 = single8<kLoads>(p, _mm256_add_epi32(b, ou)), i2 = i1;
+            i1 = single8(p, _mm256_add_epi32(b, ou)), i2 = i1;
         else
-            pair8<kLoads>(p, _mm256_add_epi32(b, ou), i1, i2);
+            pair8(p, _mm256_add_epi32(b, ou), i1, i2);
     } else {
-        i0 = single8<kLoads>(p, b);
-        i1 = single8<kLoads>(p, _mm256_add_epi32(b, ou));
-        i3 = single8<kLoads>(p, _mm256_add_epi32(b, ov));
-        i2 = kPaper ? i3 : single8<kLoads>(p, _mm256_add_epi32(_mm256_add_epi32(b, ou), ov));
+        i0 = single8(p, b);
+        i1 = single8(p, _mm256_add_epi32(b, ou));
+        i3 = single8(p, _mm256_add_epi32(b, ov));
+        i2 = kPaper ? i3 : single8(p, _mm256_add_epi32(_mm256_add_epi32(b, ou), ov));
     }
     if constexpr (kPaper) {
         return _mm256_add_ps(_mm256_add_ps(i0, _mm256_mul_ps(fu, _mm256_sub_ps(i1, i0))),
@@ -339,13 +237,13 @@ template <bool kPaper, bool kLoads = kPlainLoads>
 
 /// In-plane values at crossings j0 + dj·lane (as PlaneLine computes them), bilinear or the
 /// paper's eq. 10. Needs an x extent >= 2 and, when x is the normal axis, j <= E_x − 2.
-template <bool kPaper, bool kLoads = kPlainLoads>
+template <bool kPaper>
 [[gnu::always_inline]] PLANECAST_AVX2 inline __m256 plane8v_i16(const std::int16_t* p,
                                                                 const PlaneParams& q, int j0,
                                                                 int dj) noexcept {
     __m256 fu, fv;
     const __m256i b = plane_index8(q, j0, dj, fu, fv);
-    return plane_values8<kPaper, kLoads>(p, b, fu, fv, q.off_u, q.off_v, q.x_role);
+    return plane_values8<kPaper>(p, b, fu, fv, q.off_u, q.off_v, q.x_role);
 }
 template <bool kPaper>
 PLANECAST_AVX2 inline void plane8_i16(const std::int16_t* p, const PlaneParams& q, int j0, int dj,
@@ -371,32 +269,8 @@ struct PacketParams {
     alignas(32) int klo[8]{}, khi[8]{};
     int n = 1;
     int st_a = 0, st_u = 0, st_v = 0, off_u = 0, off_v = 0, cmax_u = 0, cmax_v = 0, x_role = 0;
-    std::int64_t n_vox = 0;  ///< voxels of the buffer at p: the span loads' guard (0: none)
 };
 
-/// plane_values8 from the two words per lane that x_role 1 or 2 reads: w0 at the cell corner b,
-/// w1 at b + the other in-plane offset (same values, same float operations).
-template <bool kPaper>
-[[gnu::always_inline]] PLANECAST_AVX2 inline __m256 plane_words8(__m256i w0, __m256i w1, __m256 fu,
-                                                                 __m256 fv, int x_role) noexcept {
-    const __m256 i0 = low8(w0);
-    __m256 i1, i2, i3;
-    if (x_role == 1) {  // u = x: (i0, i1) and (i3, i2) are pairs
-        i1 = high8(w0);
-        i3 = low8(w1);
-        i2 = kPaper ? i3 : high8(w1);
-    } else {  // v = x: (i0, i3) and (i1, i2) are pairs
-        i3 = high8(w0);
-        i1 = low8(w1);
-        i2 = kPaper ? i1 : high8(w1);
-    }
-    if constexpr (kPaper) {
-        return _mm256_add_ps(_mm256_add_ps(i0, _mm256_mul_ps(fu, _mm256_sub_ps(i1, i0))),
-                             _mm256_mul_ps(fv, _mm256_sub_ps(i3, i0)));
-    } else {
-        return lerp8(lerp8(i0, i1, fu), lerp8(i3, i2, fu), fv);
-    }
-}
 /// MIP (kKind 0) / MinIP (1) of the knots k0 .. k1 of the packet's lanes, folded into m[lane].
 /// The lanes' crossings of one plane lie side by side, so one plane's cache lines serve all
 /// eight rays at once (one ray at a time would read them eight times, each time from L2 or
@@ -404,23 +278,15 @@ template <bool kPaper>
 /// The cache lines of lanes 0 and 7 kAheadP knots on are prefetched (head MIP, 1 thread, 3
 /// interleaved runs: none 265-274 M/s, 2 ahead 281-288, 4 ahead 306-320, 8 ahead 275-316;
 /// gathers instead of plain loads 189-207).
-/// kSpan: where x is in the plane (x_role 1, 2) and the 8 cell corners of a plane lie within 16
-/// words (one x-row, neighbouring pixels; span8), the two rows of pairs come from span loads
-/// (2 × 2 loads and permutes), else from 16 plain loads; same values either way.
-template <bool kPaper, int kKind, bool kLoads = kPlainLoads, int kAheadP = 4,
-          bool kSpan = kSpanLoads>
+template <bool kPaper, int kKind, int kAheadP = 4>
 PLANECAST_AVX2 inline void packet_fold_i16(const std::int16_t* p, const PacketParams& q, int k0,
                                            int k1, float* m) noexcept {
     const __m256i klo = _mm256_load_si256(reinterpret_cast<const __m256i*>(q.klo));
     const __m256i khi = _mm256_load_si256(reinterpret_cast<const __m256i*>(q.khi));
-    const __m256i src =
-        lane_sources(_mm256_xor_si256(_mm256_cmpgt_epi32(klo, khi), _mm256_set1_epi32(-1)));
-    const __m256 p0a = lane_load<kSpan>(q.p0a, src), inv_da = lane_load<kSpan>(q.inv_da, src);
-    const __m256 p0u = lane_load<kSpan>(q.p0u, src), du = lane_load<kSpan>(q.du, src);
-    const __m256 p0v = lane_load<kSpan>(q.p0v, src), dv = lane_load<kSpan>(q.dv, src);
+    const __m256 p0a = _mm256_load_ps(q.p0a), inv_da = _mm256_load_ps(q.inv_da);
+    const __m256 p0u = _mm256_load_ps(q.p0u), du = _mm256_load_ps(q.du);
+    const __m256 p0v = _mm256_load_ps(q.p0v), dv = _mm256_load_ps(q.dv);
     const __m256i st_u = _mm256_set1_epi32(q.st_u), st_v = _mm256_set1_epi32(q.st_v);
-    const int far = q.x_role == 1 ? q.off_v : q.off_u;  // the second row of pairs
-    const int last = kSpan && q.x_role != 0 && far >= 0 ? span_last(q.n_vox, far) : -1;
     __m256 acc = _mm256_loadu_ps(m);
     for (int k = k0; k <= k1; ++k) {
         const int j = k * q.n;
@@ -444,18 +310,7 @@ PLANECAST_AVX2 inline void packet_fold_i16(const std::int16_t* p, const PacketPa
             __builtin_prefetch(p + (b7 + ahead));
             __builtin_prefetch(p + (b7 + ahead + pf));
         }
-        __m256 val;
-        if constexpr (kSpan) {
-            const int base = span_base(b0, b7);
-            Span sp;
-            if (base <= last && span8(b, base, sp))
-                val = plane_words8<kPaper>(span_word8(p + base, sp), span_word8(p + base + far, sp),
-                                           fu, fv, q.x_role);
-            else
-                val = plane_values8<kPaper, kLoads>(p, b, fu, fv, q.off_u, q.off_v, q.x_role);
-        } else {
-            val = plane_values8<kPaper, kLoads>(p, b, fu, fv, q.off_u, q.off_v, q.x_role);
-        }
+        const __m256 val = plane_values8<kPaper>(p, b, fu, fv, q.off_u, q.off_v, q.x_role);
         const __m256i out =
             _mm256_or_si256(_mm256_cmpgt_epi32(klo, kv), _mm256_cmpgt_epi32(kv, khi));
         acc = _mm256_blendv_ps(fold8<kKind>(val, acc), acc, _mm256_castsi256_ps(out));

@@ -93,7 +93,7 @@ TEST(Issue19, SkippingWithPaperInterpolationKeepsTheImage) {
             s.width = 32, s.height = 28;
             s.sampler = SamplerKind::Plane;
             s.plane_interp = PlaneInterp::Paper;
-            s.step_crossings = crossings;
+            s.step_mode = crossings ? StepMode::Crossings : StepMode::Millimetres;
             s.step_mm = 0.25;
             s.mode = mode;
             const Camera cam = patient_view_camera(vol.geometry(), PatientView::Anterior, 30.0,
@@ -134,7 +134,7 @@ TEST(Issue19, PaperWithPreClassificationWritesValidPixels) {
         s.sampler = SamplerKind::Plane;
         s.plane_interp = PlaneInterp::Paper;
         s.classification = Classification::Pre;
-        s.step_crossings = crossings;
+        s.step_mode = crossings ? StepMode::Crossings : StepMode::Millimetres;
         s.step_mm = 0.3;
         s.background = {0, 0, 0, 0};
         const Camera cam = patient_view_camera(vol.geometry(), PatientView::Anterior, 30.0, 20.0,

@@ -51,7 +51,7 @@ std::vector<SamplerConfig> plane_configs() {
 
 RenderSettings knots(const SamplerConfig& c, Mode m) {
     RenderSettings s = c.settings(1.0);
-    s.step_knots = true;
+    s.step_mode = StepMode::Knots;
     s.mode = m;
     return s;
 }
@@ -169,7 +169,7 @@ TEST(Knots, HardCasesAreFiniteDeterministicAndSimdMatchesScalar) {
 
 TEST(Knots, RefusedWhereTheyDoNotApply) {
     RenderSettings s;
-    s.step_knots = true;
+    s.step_mode = StepMode::Knots;
     s.mode = Mode::Mip;
     EXPECT_THROW(validate(s), Error);  // trilinear
     s.sampler = SamplerKind::Plane;
@@ -177,8 +177,12 @@ TEST(Knots, RefusedWhereTheyDoNotApply) {
     s.mode = Mode::Composite;
     EXPECT_THROW(validate(s), Error);
     s.mode = Mode::Mip;
-    s.step_crossings = true;
+    s.step_mode = StepMode::Crossings;  // crossings too need the plane sampler
+    s.sampler = SamplerKind::Trilinear;
     EXPECT_THROW(validate(s), Error);
+    EXPECT_STREQ(to_string(StepMode::Knots), "knots");
+    EXPECT_EQ(parse_step_mode("crossings"), StepMode::Crossings);
+    EXPECT_EQ(parse_step_mode("0.5"), std::nullopt);
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0 — libs/render/test/plane_ring_test.cpp: the plane sampler's
-// readers of its one crossing source (march.hpp: PlaneLine, KnotRing): the regular-step samples
-// are the blend of the very knots the `knots` cursor emits, in both ray directions and at steps
-// finer and coarser than the knot spacing (8 samples within 8 ring entries, the AVX2 permute,
+// readers of its one crossing source (plane_line.hpp: PlaneLine, KnotRing): the regular-step
+// samples are the blend of the very knots the `knots` cursor emits, in both ray directions and at
+// steps finer and coarser than the knot spacing (8 samples within 8 ring entries, the AVX2 permute,
 // or spread wider, one at a time), and the AVX2 and scalar paths give the same pixels there too,
 // also with MIP skipping (the ring restarts after a skipped stretch).
 #include <algorithm>
@@ -42,14 +42,14 @@ TEST(PlaneRing, RegularStepsAreTheBlendOfTheKnotsOfTheKnotCursor) {
                     ks.sampler = SamplerKind::Plane;
                     ks.plane_interp = interp;
                     ks.plane_stride = stride;
-                    ks.step_knots = true;
+                    ks.step_mode = StepMode::Knots;
                     ks.simd = simd;
                     const auto knots = r.trace(ray, ks);
                     ASSERT_GE(knots.size(), 3u) << dir.name;
                     // steps from a fifth of the knot spacing to several knots per step
                     for (double step : {0.13, 0.37, 1.1, 4.3}) {
                         RenderSettings s = ks;
-                        s.step_knots = false;
+                        s.step_mode = StepMode::Millimetres;
                         s.step_mm = step;
                         const auto ss = r.trace(ray, s);
                         ASSERT_FALSE(ss.empty());

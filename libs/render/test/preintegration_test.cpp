@@ -369,7 +369,7 @@ TEST(Preintegration, KnotCompositeEqualsThePlaneSamplersPostClassifiedLimit) {
                 ls.width = ls.height = 16;
                 const RenderResult limit = r.render(cam, tf, ls);
                 RenderSettings ks = ls;
-                ks.step_knots = true;
+                ks.step_mode = StepMode::Knots;
                 ks.classification = Classification::Preintegrated;
                 const RenderResult k = r.render(cam, tf, ks);
                 ASSERT_TRUE(all_finite(k));
@@ -416,7 +416,7 @@ TEST(Preintegration, EarlyTerminationStopsAtTheThreshold) {
             ks.width = ks.height = 16;
             ks.background = ls.background;
             ks.effects = ls.effects;
-            ks.step_knots = knots;
+            ks.step_mode = knots ? StepMode::Knots : StepMode::Millimetres;
             ks.classification = Classification::Preintegrated;
             const RenderResult k = r.render(cam, tf, ks);
             ASSERT_TRUE(all_finite(k));
@@ -518,15 +518,15 @@ TEST(Preintegration, NamesAndRefusals) {
     EXPECT_STREQ(to_string(Classification::Preintegrated), "preintegrated");
     RenderSettings s;
     s.sampler = SamplerKind::Plane;
-    s.step_knots = true;
+    s.step_mode = StepMode::Knots;
     s.mode = Mode::Composite;
     EXPECT_THROW(validate(s), Error);  // knots composite needs pre-integration
     s.classification = Classification::Pre;
     EXPECT_THROW(validate(s), Error);
     s.classification = Classification::Preintegrated;
     EXPECT_NO_THROW(validate(s));
-    s.step_knots = false;
-    s.step_crossings = true;
+    s.step_mode = StepMode::Millimetres;
+    s.step_mode = StepMode::Crossings;
     EXPECT_THROW(validate(s), Error);  // crossings: use knots
     s.mode = Mode::Mip;                // other modes ignore the classification
     EXPECT_NO_THROW(validate(s));

@@ -79,10 +79,11 @@ struct SamplerConfig {
         s.plane_interp = interp;
         s.plane_family = family;
         s.step_mm = step;
-        s.step_crossings = crossings;
+        s.step_mode = crossings ? StepMode::Crossings
+                      : knots   ? StepMode::Knots
+                                : StepMode::Millimetres;
         s.plane_stride = stride;
         s.classification = classification;
-        s.step_knots = knots;
         return s;
     }
 };

@@ -40,12 +40,9 @@ void apply_overrides(render::RenderSettings& s, const RenderOverrides& o) {
         s.mode = *v;
     }
     if (!o.step.empty()) {
-        if (o.step == "crossings") {
-            s.step_crossings = true;
-            s.step_knots = false;
-        } else if (o.step == "knots") {
-            s.step_knots = true;
-            s.step_crossings = false;
+        const auto mode = render::parse_step_mode(o.step);
+        if (mode && *mode != render::StepMode::Millimetres) {
+            s.step_mode = *mode;
         } else {
             char* end = nullptr;
             const double v = std::strtod(o.step.c_str(), &end);
@@ -53,8 +50,7 @@ void apply_overrides(render::RenderSettings& s, const RenderOverrides& o) {
                 bad("--step: must be a positive number of mm, \"crossings\" or \"knots\", got \"" +
                     o.step + "\"");
             s.step_mm = v;
-            s.step_crossings = false;
-            s.step_knots = false;
+            s.step_mode = render::StepMode::Millimetres;
         }
     }
     if (o.plane_stride_given) {

@@ -18,9 +18,8 @@ std::string render_stats_json(const RenderStats& st, const render::RenderSetting
            {"plane_interp", render::to_string(s.plane_interp)},
            {"plane_family", render::to_string(s.plane_family)},
            {"plane_stride", s.plane_stride}};
-    j["step"] = s.step_crossings ? json("crossings")
-                : s.step_knots   ? json("knots")
-                                 : json(s.step_mm);
+    j["step"] = s.step_mode == render::StepMode::Millimetres ? json(s.step_mm)
+                                                             : json(render::to_string(s.step_mode));
     j.update(json{
         {"classification", render::to_string(s.classification)},
         {"mode", render::to_string(s.mode)},
@@ -56,10 +55,8 @@ TimedRender timed_render(render::Renderer& renderer, const render::Camera& camer
 
 std::vector<std::pair<std::string, std::string>> render_image_metadata(
     const render::RenderSettings& s) {
-    const std::string step = s.step_crossings ? "crossings"
-                             : s.step_knots   ? "knots"
-                                              : std::to_string(s.step_mm);
-    return {{"planecast:sampler", render::to_string(s.sampler)}, {"planecast:step", step}};
+    return {{"planecast:sampler", render::to_string(s.sampler)},
+            {"planecast:step", render::step_label(s)}};
 }
 
 }  // namespace planecast::scene

@@ -252,10 +252,10 @@ void read_sampling(const Node& n, render::RenderSettings& s) {
                       "composite, mip, minip, average");
     if (n.has("step")) {
         const json& st = n.raw("step");
-        if (st.is_string() && st.get<std::string>() == "crossings") {
-            s.step_crossings = true;
-        } else if (st.is_string() && st.get<std::string>() == "knots") {
-            s.step_knots = true;
+        const auto mode = st.is_string() ? render::parse_step_mode(st.get<std::string>())
+                                         : std::optional<render::StepMode>{};
+        if (mode && *mode != render::StepMode::Millimetres) {
+            s.step_mode = *mode;
         } else if (st.is_number()) {
             s.step_mm = st.get<double>();
             if (!(s.step_mm > 0.0)) n.fail("\"step\" must be > 0 mm (got " + st.dump() + ")");
@@ -289,10 +289,9 @@ Scene parse_scene(std::string_view text, std::string_view source,
     if (n.has("image")) read_image(n, s, source);
     read_sampling(n, s);
     if (n.has("effects")) parse_effects(n.child("effects"), sc);
-    if (s.step_crossings && s.sampler != render::SamplerKind::Plane)
-        n.fail("\"step\": \"crossings\" needs \"sampler\": \"plane\"");
-    if (s.step_knots && s.sampler != render::SamplerKind::Plane)
-        n.fail("\"step\": \"knots\" needs \"sampler\": \"plane\"");
+    if (s.step_mode != render::StepMode::Millimetres && s.sampler != render::SamplerKind::Plane)
+        n.fail(std::string("\"step\": \"") + render::to_string(s.step_mode) +
+               "\" needs \"sampler\": \"plane\"");
     try {
         render::validate(s);
     } catch (const Error& e) {

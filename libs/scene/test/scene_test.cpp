@@ -142,7 +142,7 @@ TEST(Scene, LookAtCameraResolves) {
             "sampler": "plane",
             "camera": {"eye": [0, -400, 0], "target": [0, 0, 0], "up": [0, 0, 1], "fov": 40}})",
         "s.json", "/d");
-    EXPECT_TRUE(s.settings.step_crossings);
+    EXPECT_EQ(s.settings.step_mode, render::StepMode::Crossings);
     const render::Camera c = resolve_camera(s.camera, core::Geometry{});
     EXPECT_DOUBLE_EQ(c.eye.y, -400.0);
     EXPECT_DOUBLE_EQ(c.fov_y_deg, 40.0);

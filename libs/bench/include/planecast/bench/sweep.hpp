@@ -85,9 +85,10 @@ struct Timing {
 struct Point {
     Variant variant = Variant::Trilinear;
     render::PlaneFamily family = render::PlaneFamily::Most;  ///< plane variants only
-    std::optional<double> step_mm;                           ///< nullopt: crossings or knots
-    bool knots = false;    ///< plane variants: knot-exact (step "knots")
-    int plane_stride = 1;  ///< plane variants: knots on every N-th plane
+    /// The step mode (plane-crossings: Crossings; plane variants: Knots for knot-exact)
+    render::StepMode step_mode = render::StepMode::Millimetres;
+    std::optional<double> step_mm;  ///< StepMode::Millimetres only
+    int plane_stride = 1;           ///< plane variants: knots on every N-th plane
     render::Classification classification = render::Classification::Post;
     int threads = 0;       ///< as requested (0 = all)
     int threads_used = 1;  ///< as reported by the renderer

@@ -25,17 +25,24 @@ enum class PlaneFamily { Most, Fewest, X, Y, Z };
 /// taken as linear, from a pre-integration table (composite only; SPEC §6).
 enum class Classification { Post, Pre, Preintegrated };
 enum class Mode { Composite, Mip, Minip, Average };
+/// How a ray is sampled: every `step_mm` (millimetres), once per plane crossing (crossings), or
+/// at the plane reconstruction's knots themselves, no step (knots). The plane sampler takes all
+/// three, the others millimetres only. Names: "mm", "crossings", "knots" (the one table the
+/// scene, the stats, the bench and Python use).
+enum class StepMode { Millimetres, Crossings, Knots };
 
 std::optional<SamplerKind> parse_sampler(std::string_view s) noexcept;
 std::optional<PlaneInterp> parse_plane_interp(std::string_view s) noexcept;
 std::optional<PlaneFamily> parse_plane_family(std::string_view s) noexcept;
 std::optional<Classification> parse_classification(std::string_view s) noexcept;
 std::optional<Mode> parse_mode(std::string_view s) noexcept;
+std::optional<StepMode> parse_step_mode(std::string_view s) noexcept;
 const char* to_string(SamplerKind v) noexcept;
 const char* to_string(PlaneInterp v) noexcept;
 const char* to_string(PlaneFamily v) noexcept;
 const char* to_string(Classification v) noexcept;
 const char* to_string(Mode v) noexcept;
+const char* to_string(StepMode v) noexcept;
 
 /// Half-space kept by a clip plane: dot(p - point, normal) >= 0 (LPS mm).
 struct ClipPlane {
@@ -69,10 +76,9 @@ struct RenderSettings {
     SamplerKind sampler = SamplerKind::Trilinear;
     PlaneInterp plane_interp = PlaneInterp::Bilinear;
     PlaneFamily plane_family = PlaneFamily::Most;
-    double step_mm = 0.5;         ///< regular sample spacing along the ray (mm), > 0
-    bool step_crossings = false;  ///< plane sampler: one sample per plane crossing instead
-    /// Plane sampler, MIP/MinIP/average: the exact step → 0 limit, over the knots (no step).
-    bool step_knots = false;
+    StepMode step_mode = StepMode::Millimetres;
+    double step_mm =
+        0.5;  ///< regular sample spacing along the ray (mm), > 0 (StepMode::Millimetres)
     /// Plane sampler: knots on every N-th plane of the family (1 .. kMaxPlaneStride); each knot
     /// is still an exact bilinear value, the reconstruction between knots is linear.
     int plane_stride = 1;
@@ -88,6 +94,8 @@ struct RenderSettings {
 
 /// Throws Error{Usage} (step, sizes, thresholds) or Error{LimitExceeded} (image size).
 void validate(const RenderSettings& s);
+/// The step as text: the millimetres (std::to_string) or the step mode's name.
+std::string step_label(const RenderSettings& s);
 
 /// Linear, premultiplied RGBA float, row-major, top row first: pixel (x, y) at 4·(y·width + x).
 struct RenderResult {
