@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
     cli.add_option("--scene", scene_path, "scene JSON file (docs/scene.md)")->required();
     cli.add_option("--out", out_path, "output image: .png (sRGB 8-bit) or .exr (linear float)")
         ->required();
-    cli.add_option("--sampler", o.sampler, "trilinear|plane");
+    cli.add_option("--sampler", o.sampler, "trilinear|plane|tricubic");
     cli.add_option("--plane-interp", o.plane_interp,
                    "bilinear|paper (plane sampler in-plane formula)");
     cli.add_option("--plane-family", o.plane_family, "most|fewest|x|y|z (plane family policy)");

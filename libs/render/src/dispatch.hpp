@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "image.hpp"
+#include "sampler_tricubic.hpp"
 
 namespace planecast::render::detail {
 
@@ -36,13 +37,15 @@ enum class SamplerId : int {
     CrossingsPaper,
     KnotsBilinear,
     KnotsPaper,
+    Tricubic,
 };
-inline constexpr int kSamplerRows = 7;
+inline constexpr int kSamplerRows = 8;
 
 /// The row of an image's settings (validate() has refused the combinations no row has).
 inline SamplerId sampler_id(const RenderSettings& s) noexcept {
     const bool paper = s.plane_interp == PlaneInterp::Paper;
     if (s.sampler == SamplerKind::Trilinear) return SamplerId::Trilinear;
+    if (s.sampler == SamplerKind::Tricubic) return SamplerId::Tricubic;
     if (s.step_mode == StepMode::Knots)
         return paper ? SamplerId::KnotsPaper : SamplerId::KnotsBilinear;
     if (s.step_mode == StepMode::Crossings)
@@ -89,6 +92,8 @@ template <>
 struct Row<SamplerId::KnotsBilinear> : RowDef<KnotsBilinear, false, true, true> {};
 template <>
 struct Row<SamplerId::KnotsPaper> : RowDef<KnotsPaper, false, true, true> {};
+template <>
+struct Row<SamplerId::Tricubic> : RowDef<TricubicCursor, true, true, false> {};
 
 /// Pre-integrated composite with the effect code the image needs (PreintComp).
 template <class Cur, class GF, bool kKnots>
@@ -198,6 +203,7 @@ PLANECAST_RENDER_ROW(CrossingsBilinear);
 PLANECAST_RENDER_ROW(CrossingsPaper);
 PLANECAST_RENDER_ROW(KnotsBilinear);
 PLANECAST_RENDER_ROW(KnotsPaper);
+PLANECAST_RENDER_ROW(Tricubic);
 #undef PLANECAST_RENDER_ROW
 
 /// The table, in SamplerId order.
@@ -209,6 +215,7 @@ inline constexpr RowFns kRows[kSamplerRows] = {
     {render_row<SamplerId::CrossingsPaper>, trace_row<SamplerId::CrossingsPaper>},
     {render_row<SamplerId::KnotsBilinear>, trace_row<SamplerId::KnotsBilinear>},
     {render_row<SamplerId::KnotsPaper>, trace_row<SamplerId::KnotsPaper>},
+    {render_row<SamplerId::Tricubic>, trace_row<SamplerId::Tricubic>},
 };
 inline const RowFns& row_of(const RenderSettings& s) noexcept {
     return kRows[static_cast<int>(sampler_id(s))];

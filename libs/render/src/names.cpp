@@ -13,6 +13,7 @@ namespace planecast::render {
 std::optional<SamplerKind> parse_sampler(std::string_view s) noexcept {
     if (s == "trilinear") return SamplerKind::Trilinear;
     if (s == "plane") return SamplerKind::Plane;
+    if (s == "tricubic") return SamplerKind::Tricubic;
     return std::nullopt;
 }
 std::optional<PlaneInterp> parse_plane_interp(std::string_view s) noexcept {
@@ -48,7 +49,8 @@ std::optional<StepMode> parse_step_mode(std::string_view s) noexcept {
     return std::nullopt;
 }
 const char* to_string(SamplerKind v) noexcept {
-    return v == SamplerKind::Trilinear ? "trilinear" : "plane";
+    constexpr const char* n[] = {"trilinear", "plane", "tricubic"};
+    return n[static_cast<int>(v)];
 }
 const char* to_string(PlaneInterp v) noexcept {
     return v == PlaneInterp::Bilinear ? "bilinear" : "paper";

@@ -179,7 +179,9 @@ double Renderer::State::prepare_preintegration(detail::Job& job,
 void Renderer::State::prepare_skipping(detail::Job& job, const RenderSettings& s) {
     const bool composite = s.mode == Mode::Composite;
     const bool extremum = s.mode == Mode::Mip || s.mode == Mode::Minip;
-    job.ess = s.effects.empty_space_skipping && (composite || extremum);
+    // Tricubic reads a voxel beyond its macro cell and overshoots: it samples everything
+    job.ess = s.effects.empty_space_skipping && (composite || extremum) &&
+              s.sampler != SamplerKind::Tricubic;
     if (!job.ess) return;
     // The paper's 3-vertex formula reaches [2·min − max, 2·max − min] of its cell (fu + fv <= 2);
     // pre-classified RGBA is clamped to valid colours, so its opacity stays within the cell's

@@ -281,6 +281,8 @@ TEST_P(HardCases, OrthographicMipOfASphereMatchesTheAnalyticDisc) {
 
 INSTANTIATE_TEST_SUITE_P(AllSamplers, HardCases, ::testing::ValuesIn(all_configs()),
                          [](const auto& p) { return p.param.name; });
+INSTANTIATE_TEST_SUITE_P(Tricubic, HardCases, ::testing::ValuesIn(tricubic_configs()),
+                         [](const auto& p) { return p.param.name; });
 INSTANTIATE_TEST_SUITE_P(Preintegrated, HardCases, ::testing::ValuesIn(preintegrated_configs()),
                          [](const auto& p) { return p.param.name; });
 

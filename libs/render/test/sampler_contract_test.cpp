@@ -89,6 +89,8 @@ TEST_P(SamplerContract, SamplesAreOrderedAndCoverTheSegment) {
     }
 }
 
+INSTANTIATE_TEST_SUITE_P(Tricubic, SamplerContract, ::testing::ValuesIn(tricubic_configs()),
+                         [](const auto& p) { return p.param.name; });
 INSTANTIATE_TEST_SUITE_P(AllSamplers, SamplerContract, ::testing::ValuesIn(all_configs()),
                          [](const auto& p) { return p.param.name; });
 

@@ -105,6 +105,14 @@ inline std::vector<SamplerConfig> all_configs() {
             {"plane_paper_stride4", K::Plane, PlaneInterp::Paper, F::Most, false, 4}};
 }
 
+/// The tricubic sampler (post, and pre-integrated): not in all_configs(), whose tests compare the
+/// trilinear and plane samplers; the shared contract and hard-case suites take it too.
+inline std::vector<SamplerConfig> tricubic_configs() {
+    return {{"tricubic", SamplerKind::Tricubic},
+            {"tricubic_preint", SamplerKind::Tricubic, PlaneInterp::Bilinear, PlaneFamily::Most,
+             false, 1, Classification::Preintegrated}};
+}
+
 /// The pre-integrated configurations (classification "preintegrated"): both samplers at the
 /// regular step and the plane sampler over knots (composite knot to knot).
 inline std::vector<SamplerConfig> preintegrated_configs() {

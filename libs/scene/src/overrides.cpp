@@ -13,7 +13,7 @@ void apply_overrides(render::RenderSettings& s, const RenderOverrides& o) {
     auto bad = [](const std::string& m) { throw Error(Errc::Usage, m); };
     if (!o.sampler.empty()) {
         const auto v = render::parse_sampler(o.sampler);
-        if (!v) bad("--sampler: unknown value \"" + o.sampler + "\" (trilinear, plane)");
+        if (!v) bad("--sampler: unknown value \"" + o.sampler + "\" (trilinear, plane, tricubic)");
         s.sampler = *v;
     }
     if (!o.plane_interp.empty()) {

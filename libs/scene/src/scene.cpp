@@ -239,7 +239,7 @@ void read_sampling(const Node& n, render::RenderSettings& s) {
     s.classification = n.choice("classification", render::Classification::Post,
                                 render::parse_classification, "post, pre, preintegrated");
     s.sampler = n.choice("sampler", render::SamplerKind::Trilinear, render::parse_sampler,
-                         "trilinear, plane");
+                         "trilinear, plane, tricubic");
     s.plane_interp = n.choice("plane_interp", render::PlaneInterp::Bilinear,
                               render::parse_plane_interp, "bilinear, paper");
     s.plane_family = n.choice("plane_family", render::PlaneFamily::Most, render::parse_plane_family,

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0 — planecast/render/render.hpp: ray casting a gridded volume
-// with the trilinear or the plane-based sampler (SPEC §6). No I/O: images are float buffers.
+// with the trilinear, the plane-based (SPEC §6) or the tricubic sampler. No I/O: images are float
+// buffers.
 #pragma once
 
 #include <array>
@@ -17,7 +18,9 @@
 
 namespace planecast::render {
 
-enum class SamplerKind { Trilinear, Plane };
+/// trilinear (8 taps), plane (SPEC §6: knots on index planes), tricubic (Catmull–Rom, 64 taps:
+/// the higher-order reference; regular steps, no empty-space or MIP skipping).
+enum class SamplerKind { Trilinear, Plane, Tricubic };
 enum class PlaneInterp { Bilinear, Paper };  ///< 4-vertex bilinear or eq. 10's 3-vertex formula
 enum class PlaneFamily { Most, Fewest, X, Y, Z };
 /// post: interpolate HU, then classify; pre: interpolate per-voxel classified RGBA;
