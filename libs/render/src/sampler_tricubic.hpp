@@ -73,39 +73,20 @@ inline typename F::Value tricubic(const F& f, const Grid& g, float x, float y, f
 
 /// The tricubic sampler: samples at tau = offset + s·step, as TrilinearCursor, one at a time.
 template <class F>
-class TricubicCursor {
+class TricubicCursor : public RegularSampler<F> {
+    using Base = RegularSampler<F>;
+
 public:
-    using Value = typename F::Value;
-    static constexpr bool kVariableStep = false;
     TricubicCursor(const F& f, const Grid& g, const RaySetup&, const RayFrame& fr, float step,
                    PlaneFamily)
-        : m_f(f), m_g(g), m_fr(fr), m_steps(step, fr.offset, fr.tau_end) {}
-    float margin() const noexcept { return 0.0f; }
-
+        : Base(f, g, fr, step) {}
     template <class C>
     bool run(float ta, float tb, C& consume) noexcept {
-        const float end = m_steps.end(tb);
-        int s = m_steps.first(ta);
-        bool go = true;
-        for (float tau = m_steps.tau(s); tau <= end; tau = m_steps.tau(++s)) {
-            const float x = m_fr.p0[0] + tau * m_fr.d[0];
-            const float y = m_fr.p0[1] + tau * m_fr.d[1];
-            const float z = m_fr.p0[2] + tau * m_fr.d[2];
-            if (!consume(tau, m_steps.step(), tricubic(m_f, m_g, x, y, z))) {
-                go = false;
-                ++s;
-                break;
-            }
-        }
-        m_steps.m_next = s;
-        return go;
+        const float end = this->m_steps.end(tb);
+        return this->samples(
+            this->m_steps.first(ta), end, consume,
+            [this](float x, float y, float z) { return tricubic(this->m_f, this->m_g, x, y, z); });
     }
-
-private:
-    F m_f;
-    const Grid& m_g;
-    RayFrame m_fr;
-    RegularSteps m_steps;
 };
 
 }  // namespace planecast::render::detail

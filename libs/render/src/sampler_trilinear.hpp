@@ -33,31 +33,27 @@ private:
     float m_step, m_inv, m_off, m_end;
 };
 
+/// What the regular-step samplers share: the field, the grid, the ray's frame, its steps, and
+/// the one-at-a-time loop (the value at each position from interp(x, y, z)).
 template <class F>
-class TrilinearCursor {
+class RegularSampler {
 public:
     using Value = typename F::Value;
     static constexpr bool kVariableStep = false;
-    TrilinearCursor(const F& f, const Grid& g, const RaySetup&, const RayFrame& fr, float step,
-                    PlaneFamily)
+    RegularSampler(const F& f, const Grid& g, const RayFrame& fr, float step)
         : m_f(f), m_g(g), m_fr(fr), m_steps(step, fr.offset, fr.tau_end) {}
     float margin() const noexcept { return 0.0f; }
 
-    template <class C>
-    bool run(float ta, float tb, C& consume) noexcept {
-        const float end = m_steps.end(tb);
-        int s = m_steps.first(ta);
+protected:
+    /// Samples s, s + 1, ... while tau <= end; records where it stopped.
+    template <class C, class Interp>
+    [[gnu::always_inline]] bool samples(int s, float end, C& consume, Interp&& interp) noexcept {
         bool go = true;
-#if PLANECAST_RENDER_X86
-        if constexpr (kIsInt16Field<F>) {
-            if (m_g.simd && m_steps.tau(s + 7) <= end && !run_simd(s, end, consume)) return false;
-        }
-#endif
         for (float tau = m_steps.tau(s); tau <= end; tau = m_steps.tau(++s)) {
             const float x = m_fr.p0[0] + tau * m_fr.d[0];
             const float y = m_fr.p0[1] + tau * m_fr.d[1];
             const float z = m_fr.p0[2] + tau * m_fr.d[2];
-            if (!consume(tau, m_steps.step(), trilinear(m_f, m_g, x, y, z))) {
+            if (!consume(tau, m_steps.step(), interp(x, y, z))) {
                 go = false;
                 ++s;
                 break;
@@ -65,6 +61,35 @@ public:
         }
         m_steps.m_next = s;
         return go;
+    }
+    F m_f;
+    const Grid& m_g;
+    RayFrame m_fr;
+    RegularSteps m_steps;
+};
+
+template <class F>
+class TrilinearCursor : public RegularSampler<F> {
+    using Base = RegularSampler<F>;
+    using Base::m_f, Base::m_g, Base::m_fr, Base::m_steps;
+
+public:
+    TrilinearCursor(const F& f, const Grid& g, const RaySetup&, const RayFrame& fr, float step,
+                    PlaneFamily)
+        : Base(f, g, fr, step) {}
+
+    template <class C>
+    bool run(float ta, float tb, C& consume) noexcept {
+        const float end = m_steps.end(tb);
+        int s = m_steps.first(ta);
+#if PLANECAST_RENDER_X86
+        if constexpr (kIsInt16Field<F>) {
+            if (m_g.simd && m_steps.tau(s + 7) <= end && !run_simd(s, end, consume)) return false;
+        }
+#endif
+        return this->samples(s, end, consume, [this](float x, float y, float z) {
+            return trilinear(m_f, m_g, x, y, z);
+        });
     }
 
 #if PLANECAST_RENDER_X86
@@ -116,11 +141,6 @@ private:
         q.oy = static_cast<int>(m_g.off[1]), q.oz = static_cast<int>(m_g.off[2]);
         return q;
     }
-
-    F m_f;
-    const Grid& m_g;
-    RayFrame m_fr;
-    RegularSteps m_steps;
 };
 
 }  // namespace planecast::render::detail
