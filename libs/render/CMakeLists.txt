@@ -3,7 +3,7 @@
 file(GLOB _render_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*_test.cpp)
 planecast_add_module(render
   SOURCES src/camera.cpp src/names.cpp src/prepare.cpp src/render.cpp src/render_trilinear.cpp src/render_plane.cpp
-          src/render_crossings.cpp src/render_knots.cpp src/render_tricubic.cpp src/preintegrate.cpp
+          src/render_crossings.cpp src/render_knots.cpp src/render_tricubic.cpp src/render_preint.cpp src/preintegrate.cpp
   DEPS planecast::core planecast::window
   TEST_SOURCES ${_render_tests}
   TEST_DEPS planecast::phantom planecast::testing)

@@ -9,7 +9,7 @@ target_link_libraries(planecast_bench_render PRIVATE planecast::render planecast
 # does not declare costs nothing" (compare its brute-force rows with planecast_bench_render's).
 add_library(planecast_render_noeffects STATIC ../src/camera.cpp ../src/names.cpp ../src/prepare.cpp ../src/render.cpp
             ../src/render_trilinear.cpp ../src/render_plane.cpp ../src/render_crossings.cpp
-            ../src/render_knots.cpp ../src/render_tricubic.cpp ../src/preintegrate.cpp)
+            ../src/render_knots.cpp ../src/render_tricubic.cpp ../src/render_preint.cpp ../src/preintegrate.cpp)
 target_include_directories(planecast_render_noeffects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../include)
 target_compile_definitions(planecast_render_noeffects PUBLIC PLANECAST_RENDER_NO_EFFECTS)
 target_compile_options(planecast_render_noeffects PRIVATE -ffp-contract=off)

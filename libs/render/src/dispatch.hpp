@@ -118,10 +118,7 @@ void render_row(const Job& job) {
         const GF f{static_cast<const T*>(job.voxels)};
         using Cur = typename RowR::template Cursor<GF>;
         switch (job.s->mode) {
-            case Mode::Composite:
-                if constexpr (RowR::kSegments) {
-                    if (job.preint) return cast_preintegrated<Cur, GF, RowR::kKnotSegments>(job, f);
-                }
+            case Mode::Composite:  // pre-integrated: preint_row
                 if constexpr (RowR::kPoints) {
                     if (job.s->classification == Classification::Pre) {
                         const RgbaField rf{job.rgba};
@@ -149,6 +146,25 @@ void render_row(const Job& job) {
         typed(std::int16_t{});
     else
         typed(float{});
+}
+
+/// Pre-integrated composite for row R (its own translation unit, render_preint.cpp, as the
+/// point integrators' code would otherwise crowd one unit and change GCC's inlining there).
+template <SamplerId R>
+void preint_row(const Job& job) {
+    if constexpr (Row<R>::kSegments) {
+        auto typed = [&](auto tag) {
+            using T = decltype(tag);
+            using GF = ScalarField<T>;
+            const GF f{static_cast<const T*>(job.voxels)};
+            cast_preintegrated<typename Row<R>::template Cursor<GF>, GF, Row<R>::kKnotSegments>(job,
+                                                                                                f);
+        };
+        if (job.type == core::VoxelType::Int16)
+            typed(std::int16_t{});
+        else
+            typed(float{});
+    }
 }
 
 /// What trace() hands a row: the ray, its frame and the volume.
@@ -187,14 +203,16 @@ void trace_row(const TraceArgs& a, std::vector<TracedSample>& out) {
         typed(float{});
 }
 
-/// A row of the table: its image loop and its trace.
+/// A row of the table: its image loop, its pre-integrated image loop and its trace.
 struct RowFns {
     void (*render)(const Job&);
+    void (*preint)(const Job&);
     void (*trace)(const TraceArgs&, std::vector<TracedSample>&);
 };
 /// Instantiated in the rows' own translation units (render_<sampler>.cpp, built in parallel).
 #define PLANECAST_RENDER_ROW(R)                                \
     extern template void render_row<SamplerId::R>(const Job&); \
+    extern template void preint_row<SamplerId::R>(const Job&); \
     extern template void trace_row<SamplerId::R>(const TraceArgs&, std::vector<TracedSample>&)
 PLANECAST_RENDER_ROW(Trilinear);
 PLANECAST_RENDER_ROW(PlaneBilinear);
@@ -208,14 +226,22 @@ PLANECAST_RENDER_ROW(Tricubic);
 
 /// The table, in SamplerId order.
 inline constexpr RowFns kRows[kSamplerRows] = {
-    {render_row<SamplerId::Trilinear>, trace_row<SamplerId::Trilinear>},
-    {render_row<SamplerId::PlaneBilinear>, trace_row<SamplerId::PlaneBilinear>},
-    {render_row<SamplerId::PlanePaper>, trace_row<SamplerId::PlanePaper>},
-    {render_row<SamplerId::CrossingsBilinear>, trace_row<SamplerId::CrossingsBilinear>},
-    {render_row<SamplerId::CrossingsPaper>, trace_row<SamplerId::CrossingsPaper>},
-    {render_row<SamplerId::KnotsBilinear>, trace_row<SamplerId::KnotsBilinear>},
-    {render_row<SamplerId::KnotsPaper>, trace_row<SamplerId::KnotsPaper>},
-    {render_row<SamplerId::Tricubic>, trace_row<SamplerId::Tricubic>},
+    {render_row<SamplerId::Trilinear>, preint_row<SamplerId::Trilinear>,
+     trace_row<SamplerId::Trilinear>},
+    {render_row<SamplerId::PlaneBilinear>, preint_row<SamplerId::PlaneBilinear>,
+     trace_row<SamplerId::PlaneBilinear>},
+    {render_row<SamplerId::PlanePaper>, preint_row<SamplerId::PlanePaper>,
+     trace_row<SamplerId::PlanePaper>},
+    {render_row<SamplerId::CrossingsBilinear>, preint_row<SamplerId::CrossingsBilinear>,
+     trace_row<SamplerId::CrossingsBilinear>},
+    {render_row<SamplerId::CrossingsPaper>, preint_row<SamplerId::CrossingsPaper>,
+     trace_row<SamplerId::CrossingsPaper>},
+    {render_row<SamplerId::KnotsBilinear>, preint_row<SamplerId::KnotsBilinear>,
+     trace_row<SamplerId::KnotsBilinear>},
+    {render_row<SamplerId::KnotsPaper>, preint_row<SamplerId::KnotsPaper>,
+     trace_row<SamplerId::KnotsPaper>},
+    {render_row<SamplerId::Tricubic>, preint_row<SamplerId::Tricubic>,
+     trace_row<SamplerId::Tricubic>},
 };
 inline const RowFns& row_of(const RenderSettings& s) noexcept {
     return kRows[static_cast<int>(sampler_id(s))];

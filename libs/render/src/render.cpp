@@ -149,7 +149,8 @@ RenderResult Renderer::render(const Camera& camera, const window::TransferFuncti
     // Rays → intervals → sampler → integrator → pixels, through the row of the dispatch table
     Tiles tiles(job, res, s);
     const auto t0 = std::chrono::steady_clock::now();
-    detail::row_of(s).render(job);
+    const detail::RowFns& row = detail::row_of(s);
+    (job.preint ? row.preint : row.render)(job);
     res.seconds = seconds_since(t0);
     res.preint_table_bytes = job.preint ? job.preint->bytes() : 0;
     for (std::size_t i = 0; i < tiles.samples.size(); ++i)
