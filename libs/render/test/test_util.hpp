@@ -79,10 +79,11 @@ struct SamplerConfig {
         s.plane_interp = interp;
         s.plane_family = family;
         s.step_mm = step;
-        s.step_crossings = crossings;
+        s.step_mode = crossings ? StepMode::Crossings
+                      : knots   ? StepMode::Knots
+                                : StepMode::Millimetres;
         s.plane_stride = stride;
         s.classification = classification;
-        s.step_knots = knots;
         return s;
     }
 };
@@ -102,6 +103,14 @@ inline std::vector<SamplerConfig> all_configs() {
             {"plane_stride2", K::Plane, PlaneInterp::Bilinear, F::Most, false, 2},
             {"plane_stride8_fewest", K::Plane, PlaneInterp::Bilinear, F::Fewest, false, 8},
             {"plane_paper_stride4", K::Plane, PlaneInterp::Paper, F::Most, false, 4}};
+}
+
+/// The tricubic sampler (post, and pre-integrated): not in all_configs(), whose tests compare the
+/// trilinear and plane samplers; the shared contract and hard-case suites take it too.
+inline std::vector<SamplerConfig> tricubic_configs() {
+    return {{"tricubic", SamplerKind::Tricubic},
+            {"tricubic_preint", SamplerKind::Tricubic, PlaneInterp::Bilinear, PlaneFamily::Most,
+             false, 1, Classification::Preintegrated}};
 }
 
 /// The pre-integrated configurations (classification "preintegrated"): both samplers at the
