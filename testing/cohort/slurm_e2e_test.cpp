@@ -56,7 +56,8 @@ TEST(CohortSlurm, ArrayAndGroupJobMatchLocalAndCancelledTaskRerunsAlone) {
     for (int i = 0; i < 300 && !cancelled; ++i) {
         const std::string running = output_of("squeue -h -r -j " + array + " -t RUNNING -o %K");
         if (("\n" + running).find("\n1\n") != std::string::npos) {
-            std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the task is under way
+            // Cancelled at once: a small study's report takes ~0.3 s, so a pause here let the
+            // task finish before scancel (seen failing: its status.json written, 6 of 6 done)
             cancelled = run("scancel " + array + "_1", dir / "scancel.log") == 0;
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(100));

@@ -25,12 +25,14 @@ void cast_image(const Job& job, const F& field, const GF& gfield) {
     if constexpr (std::is_same_v<Cursor, TrilinearCursor<F>> && fold_kind<Comp>() >= 0 &&
                   kIsInt16Field<F>) {
         if (job.grid.simd) {
+            if (job.packets) *job.packets = true;
             cast_tri_packets<F, Comp>(job, field, gfield, ess);
             return;
         }
     }
     if constexpr (kPacketed<Cursor, Comp, F>) {
         if (job.grid.simd) {
+            if (job.packets) *job.packets = true;
             cast_packets<Cursor, Comp>(job, field, gfield, ess);
             return;
         }

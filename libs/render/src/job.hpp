@@ -85,6 +85,7 @@ struct Job {
     int width = 0, height = 0, tile = 16, tiles_x = 1, tiles_y = 1;
     std::vector<std::int64_t>* tile_samples = nullptr;
     std::vector<std::int64_t>* tile_hits = nullptr;
+    bool* packets = nullptr;  ///< set when the image goes in 8-lane packets (RenderResult)
     // Pre-integrated classification (composite, classification "preintegrated")
     const PreintTable* preint = nullptr;
 };

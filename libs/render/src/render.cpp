@@ -134,6 +134,8 @@ RenderResult Renderer::render(const Camera& camera, const window::TransferFuncti
     const RayGenerator rays(camera, s.width, s.height);
     detail::Job job = make_job(st, rays, tf, s);
     RenderResult res;
+    res.simd = job.grid.simd;
+    job.packets = &res.packets;
     const bool composite = s.mode == Mode::Composite;
     build_luts(tf, s.step_mm,
                s.step_mode != StepMode::Millimetres || (job.flags & detail::kFlagGop) != 0, job,

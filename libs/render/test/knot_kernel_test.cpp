@@ -75,6 +75,10 @@ TEST(KnotKernel, PacketsGiveTheScalarAndTheSkippingPixelsOnInt16) {
                 s.threads = 1;
                 s.simd = false;
                 const RenderResult scalar = r.render(cam, tf, s);
+                if (cpu_has_avx2()) {
+                    EXPECT_TRUE(ran_simd_and_scalar(packets, scalar)) << what;
+                    EXPECT_TRUE(packets.packets) << what << ": not rendered in 8-lane packets";
+                }
                 EXPECT_TRUE(same_bits(packets, scalar)) << what;
                 EXPECT_EQ(packets.samples, scalar.samples) << what;
                 s.simd = true;

@@ -55,6 +55,9 @@ TEST(MipSkipping, SameImageAsWithoutSkippingForEverySampler) {
                             << cfg.name << " " << to_string(mode);
                     s.simd = false;
                     const RenderResult scalar = r.render(cam, tf, s);
+                    if (cpu_has_avx2()) {
+                        EXPECT_TRUE(ran_simd_and_scalar(skip, scalar)) << cfg.name;
+                    }
                     EXPECT_TRUE(same_bits(skip, scalar)) << cfg.name << " " << to_string(mode);
                     EXPECT_EQ(skip.samples, scalar.samples);
                 }

@@ -95,6 +95,9 @@ TEST(PlaneRing, SimdAndScalarGiveTheSamePixelsAtStepsFinerAndCoarserThanTheKnots
                         const RenderResult a = r.render(cam, tf, s);
                         s.simd = false;
                         const RenderResult b = r.render(cam, tf, s);
+                        if (cpu_has_avx2()) {
+                            EXPECT_TRUE(ran_simd_and_scalar(a, b));
+                        }
                         EXPECT_TRUE(same_bits(a, b))
                             << "view " << static_cast<int>(view) << " mode "
                             << static_cast<int>(mode) << " skip " << skip << " step " << step

@@ -478,6 +478,9 @@ TEST(Preintegration, SimdScalarThreadsAndSkippingAgree) {
                     EXPECT_TRUE(same_bits(a, b)) << cfg.name << " threads, effects " << fx;
                     s.simd = false;
                     const RenderResult c = r.render(cam, tf, s);
+                    if (cpu_has_avx2()) {
+                        EXPECT_TRUE(ran_simd_and_scalar(a, c)) << cfg.name;
+                    }
                     EXPECT_TRUE(same_bits(a, c)) << cfg.name << " simd, effects " << fx;
                     EXPECT_EQ(a.samples, c.samples) << cfg.name;
                     s.simd = true;

@@ -2,6 +2,7 @@
 // against the scalar code (RenderSettings::simd = false): identical pixels and samples for every
 // sampler configuration, mode and plane family, and int16 rendering equal to float rendering.
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "test_util.hpp"
@@ -43,6 +44,8 @@ const Case kCases[] = {{"mip", Mode::Mip, false, false, Classification::Post},
 const PatientView kViews[] = {PatientView::Anterior, PatientView::Superior, PatientView::Left};
 
 TEST(Simd, Int16KernelsGiveTheScalarPixelsForEveryConfiguration) {
+    PLANECAST_SKIP_WITHOUT_AVX2();
+    int pairs = 0, packets = 0;
     const core::Volume vol = int16_blob({37, 33, 29});
     Renderer r(vol);
     const auto tf = tissue();
@@ -62,6 +65,8 @@ TEST(Simd, Int16KernelsGiveTheScalarPixelsForEveryConfiguration) {
                 const RenderResult a = r.render(cam, tf, s);
                 s.simd = false;
                 const RenderResult b = r.render(cam, tf, s);
+                EXPECT_TRUE(ran_simd_and_scalar(a, b)) << c.name << " " << k.name;
+                ++pairs, packets += a.packets ? 1 : 0;
                 EXPECT_TRUE(same_bits(a, b))
                     << c.name << " " << k.name << " view " << to_string(view);
                 // MIP skipping: the packets skip chunks, the scalar code cells (the same
@@ -73,9 +78,15 @@ TEST(Simd, Int16KernelsGiveTheScalarPixelsForEveryConfiguration) {
             }
         }
     }
+    // Which paths ran: every MIP/MinIP of an int16 volume goes in 8-lane packets
+    std::printf("[ path ] %d SIMD/scalar pairs: %d in 8-lane packets, %d by vector steps\n", pairs,
+                packets, pairs - packets);
+    EXPECT_GT(packets, 0);
+    EXPECT_LT(packets, pairs);
 }
 
 TEST(Simd, FloatVolumesGiveTheScalarPixelsToo) {
+    PLANECAST_SKIP_WITHOUT_AVX2();
     // float volumes share the vectorised plane sample loop (their crossings stay scalar)
     const core::Volume vol = as_float(int16_blob({30, 27, 25}));
     Renderer r(vol);
@@ -93,6 +104,8 @@ TEST(Simd, FloatVolumesGiveTheScalarPixelsToo) {
                 const RenderResult a = r.render(cam, tf, s);
                 s.simd = false;
                 const RenderResult b = r.render(cam, tf, s);
+                EXPECT_TRUE(ran_simd_and_scalar(a, b)) << c.name << " " << to_string(m);
+                EXPECT_FALSE(a.packets) << "float volumes have no packet kernels";
                 EXPECT_TRUE(same_bits(a, b))
                     << c.name << " " << to_string(m) << " view " << to_string(view);
             }
@@ -124,6 +137,7 @@ TEST(Simd, Int16RenderingEqualsFloatRenderingOfTheSameValues) {
 }
 
 TEST(Simd, TracedSamplesMatchTheScalarPathOnLongOddRays) {
+    PLANECAST_SKIP_WITHOUT_AVX2();
     const core::Volume vol = int16_blob({40, 35, 30});
     const Renderer r(vol);
     const core::Vec3 c = vol.geometry().index_to_patient().apply(core::Vec3{19.5, 17.0, 14.5});

@@ -54,6 +54,25 @@ inline bool same_bits(const RenderResult& a, const RenderResult& b) {
            std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)) == 0;
 }
 
+/// Whether this CPU runs the AVX2 kernels; a SIMD-versus-scalar test without them would compare
+/// scalar with scalar, so it skips and says so (issue 25 point 7).
+inline bool cpu_has_avx2() { return __builtin_cpu_supports("avx2") != 0; }
+#define PLANECAST_SKIP_WITHOUT_AVX2()                                                    \
+    do {                                                                                 \
+        if (!::planecast::render::test::cpu_has_avx2())                                  \
+            GTEST_SKIP() << "this CPU has no AVX2: SIMD = scalar cannot be tested here"; \
+    } while (0)
+
+/// A SIMD-versus-scalar pair: `simd` ran the AVX2 kernels and `scalar` did not (else the pair
+/// compares one path with itself).
+inline ::testing::AssertionResult ran_simd_and_scalar(const RenderResult& simd,
+                                                      const RenderResult& scalar) {
+    if (!simd.simd) return ::testing::AssertionFailure() << "the SIMD render ran scalar code";
+    if (scalar.simd || scalar.packets)
+        return ::testing::AssertionFailure() << "the scalar render ran the AVX2 kernels";
+    return ::testing::AssertionSuccess();
+}
+
 /// Grey ramp from lo (transparent black) to hi (white, opacity `a_hi` per mm).
 inline window::TransferFunction ramp_tf(double lo, double hi, double a_hi = 0.5) {
     window::TransferFunction tf;

@@ -113,6 +113,13 @@ struct RenderResult {
     std::size_t preint_table_bytes = 0;
     double preint_build_seconds = 0.0;
     int threads = 1;
+    /// Whether the AVX2 kernels (8-lane packets and vector steps) were enabled for this render:
+    /// the CPU has AVX2, RenderSettings::simd asks for them and the volume allows them. Lets a
+    /// SIMD-versus-scalar test say which path ran instead of comparing scalar with scalar.
+    bool simd = false;
+    /// Whether rays went in 8-lane packets (the int16 packet kernels); false when each ray was
+    /// its own (vector steps along one ray, or scalar).
+    bool packets = false;
     /// Things the caller should tell the user (e.g. a TF too wide for a fine lookup table).
     std::vector<std::string> warnings;
 };
