@@ -5,6 +5,6 @@ if(PLANECAST_BUILD_TESTS AND TARGET planecast-window)
                      DEPS planecast::imageio planecast::volume)
   add_dependencies(planecast_window_app_tests planecast-window)
   planecast_add_test(planecast_window_peer_tests LABEL slow SOURCES peer_dcm2pnm_test.cpp peer_acquired_test.cpp
-                     DEPS planecast::imageio planecast::dicom planecast::dicom_write)
+                     DEPS planecast::testing planecast::imageio planecast::dicom planecast::dicom_write)
   add_dependencies(planecast_window_peer_tests planecast-window)
 endif()

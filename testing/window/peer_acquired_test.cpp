@@ -15,16 +15,12 @@
 #include <utility>
 #include <vector>
 
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <planecast/dicom/series.hpp>
 #include <planecast/imageio/image.hpp>
-
-extern char** environ;
+#include <planecast/testing/process.hpp>
 
 namespace fs = std::filesystem;
 namespace dicom = planecast::dicom;
@@ -35,24 +31,10 @@ namespace {
 const fs::path kShared = fs::path(PLANECAST_SHARED_DIR) / "dicom";
 const fs::path kApp = fs::path(PLANECAST_BINARY_DIR) / "bin" / "planecast-window";
 
-// Runs argv (no shell; found on the PATH), stdout and stderr to /dev/null: the exit status, or
-// -1 when it did not exit normally
+// Runs argv through the tests' process helper (core::run_process: no shell, found on the
+// PATH), its output discarded: the exit status, or -1 when it did not exit normally
 int spawn(const std::vector<std::string>& argv) {
-    std::vector<char*> args;
-    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_adddup2(&fa, 1, 2);
-    pid_t pid = 0;
-    const int rc = posix_spawnp(&pid, args[0], &fa, nullptr, args.data(), environ);
-    posix_spawn_file_actions_destroy(&fa);
-    if (rc != 0) return -1;
-    int st = 0;
-    if (::waitpid(pid, &st, 0) != pid) return -1;
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    return planecast::testing::run_argv(argv, "/dev/null");
 }
 
 std::string number(double v) {
