@@ -7,11 +7,11 @@
 #include <string>
 
 #include "reference_compare.hpp"
-#include "spawn_argv.hpp"
 #include "synthetic_fixture.hpp"
 #include <gtest/gtest.h>
 
 #include <planecast/dicom/series.hpp>
+#include <planecast/testing/process.hpp>
 
 namespace {
 
@@ -20,7 +20,8 @@ using namespace planecast::dicom;
 using namespace planecast::dicom::test;
 
 TEST(CtPerfusionPhantom, EveryTimePointEqualsDcm2niixAndTheCurvesAreRecovered) {
-    if (spawn({"dcm2niix", "-v"}) < 0) GTEST_SKIP() << "dcm2niix absent";
+    if (planecast::testing::run_argv({"dcm2niix", "-v"}, "/dev/null") < 0)
+        GTEST_SKIP() << "dcm2niix absent";
     TempDir in, out;
     CtPerfusion p;
     write_ct_perfusion(in.path(), p);
@@ -32,8 +33,9 @@ TEST(CtPerfusionPhantom, EveryTimePointEqualsDcm2niixAndTheCurvesAreRecovered) {
     opt.time_point = kAllTimePoints;
     const ImportedSeries im = import_series(series[0], opt);
 
-    ASSERT_EQ(spawn({"dcm2niix", "-z", "n", "-b", "n", "-f", "ref", "-o", out.path().string(),
-                     in.path().string()}),
+    ASSERT_EQ(planecast::testing::run_argv({"dcm2niix", "-z", "n", "-b", "n", "-f", "ref", "-o",
+                                            out.path().string(), in.path().string()},
+                                           "/dev/null"),
               0);
     const Nifti ref = read_nifti(out.path() / "ref.nii");
     ASSERT_EQ(ref.volumes, p.times);

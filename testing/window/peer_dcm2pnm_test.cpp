@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include <planecast/dicom/write.hpp>
 #include <planecast/imageio/image.hpp>
 #include <planecast/phantom/scene.hpp>
+#include <planecast/testing/process.hpp>
 
 namespace fs = std::filesystem;
 namespace dicom = planecast::dicom;
@@ -26,10 +28,18 @@ namespace {
 const fs::path kShared = fs::path(PLANECAST_SHARED_DIR) / "dicom";
 const fs::path kApp = fs::path(PLANECAST_BINARY_DIR) / "bin" / "planecast-window";
 
-std::string quote(const fs::path& p) {
-    std::string s(1, '\'');
-    s.append(p.string()).append(1, '\'');
-    return s;
+// The options of a case ("--window 80,40 --function sigmoid") as words (they hold no spaces)
+std::vector<std::string> words(const std::string& text) {
+    std::vector<std::string> out;
+    std::istringstream in(text);
+    for (std::string w; in >> w;) out.push_back(w);
+    return out;
+}
+
+// `head` followed by `more`
+std::vector<std::string> cat(std::vector<std::string> head, const std::vector<std::string>& more) {
+    head.insert(head.end(), more.begin(), more.end());
+    return head;
 }
 
 fs::path work_dir() {
@@ -89,16 +99,16 @@ int max_difference(const pio::Image& a, const pio::Image& b, const AxialMap& m, 
     return worst;
 }
 
-int run(const std::string& cmd) {
-    const int rc = std::system(cmd.c_str());
-    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+// Runs argv through the tests' process helper (no shell), its output discarded: the exit status
+int run(const std::vector<std::string>& argv) {
+    return planecast::testing::run_argv(argv, "/dev/null");
 }
 
 }  // namespace
 
 TEST(PeerDcm2pnm, AxialMiddleSliceEqualsDcm2pnmForEveryCtSeries) {
     if (!fs::is_directory(kShared)) GTEST_SKIP() << "no shared DICOM data at " << kShared;
-    if (run("command -v dcm2pnm > /dev/null 2>&1") != 0) GTEST_SKIP() << "dcm2pnm not installed";
+    if (!planecast::testing::have("dcm2pnm")) GTEST_SKIP() << "dcm2pnm not installed";
     ASSERT_TRUE(fs::exists(kApp)) << kApp;
     const fs::path tmp = work_dir();
     int compared = 0, sheared_compared = 0;
@@ -138,7 +148,7 @@ TEST(PeerDcm2pnm, AxialMiddleSliceEqualsDcm2pnmForEveryCtSeries) {
             }
             const std::size_t mid = s.slices.size() / 2;
             const auto& ref = s.slices[mid];
-            const std::string frame = " +F " + std::to_string(ref.frame + 1);
+            const std::string frame = std::to_string(ref.frame + 1);
             struct Case {
                 std::string ours, theirs;
                 int tolerance;
@@ -161,13 +171,15 @@ TEST(PeerDcm2pnm, AxialMiddleSliceEqualsDcm2pnmForEveryCtSeries) {
                 const fs::path ours = tmp / "ours.png", theirs = tmp / "theirs.png";
                 fs::remove(ours);
                 fs::remove(theirs);
-                ASSERT_EQ(run(quote(kApp) + " " + quote(entry.path()) + " --series " +
-                              std::to_string(s.index) + " " + c.ours + " --view axial --slice " +
-                              std::to_string(mid) + " --out " + quote(ours)),
+                ASSERT_EQ(run(cat(cat({kApp.string(), entry.path().string(), "--series",
+                                       std::to_string(s.index)},
+                                      words(c.ours)),
+                                  {"--view", "axial", "--slice", std::to_string(mid), "--out",
+                                   ours.string()})),
                           0)
                     << c.ours;
-                ASSERT_EQ(run("dcm2pnm " + c.theirs + frame + " +on " + quote(ref.file) + " " +
-                              quote(theirs) + " > /dev/null 2>&1"),
+                ASSERT_EQ(run(cat(cat({"dcm2pnm"}, words(c.theirs)),
+                                  {"+F", frame, "+on", ref.file.string(), theirs.string()})),
                           0)
                     << c.theirs;
                 const auto a = pio::read_image(ours), b = pio::read_image(theirs);
@@ -223,12 +235,12 @@ void expect_own_window(const fs::path& dir, const std::string& view, const fs::p
         if (sl.window_widths.empty()) continue;
         const fs::path ours = tmp / "own.png", theirs = tmp / "own_dcm2pnm.png",
                        first = tmp / "first.png";
-        ASSERT_EQ(run(quote(kApp) + " " + quote(dir) + " --series " + std::to_string(it->index) +
-                      " --file-window --view " + view + " --slice " + std::to_string(k) +
-                      " --out " + quote(ours)),
+        ASSERT_EQ(run({kApp.string(), dir.string(), "--series", std::to_string(it->index),
+                       "--file-window", "--view", view, "--slice", std::to_string(k), "--out",
+                       ours.string()}),
                   0);
-        ASSERT_EQ(run("dcm2pnm +Wi 1 +F " + std::to_string(sl.frame + 1) + " +on " +
-                      quote(sl.file) + " " + quote(theirs) + " > /dev/null 2>&1"),
+        ASSERT_EQ(run({"dcm2pnm", "+Wi", "1", "+F", std::to_string(sl.frame + 1), "+on",
+                       sl.file.string(), theirs.string()}),
                   0);
         const auto a = pio::read_image(ours), b = pio::read_image(theirs);
         EXPECT_EQ(sorted_values(a), sorted_values(b)) << label << " slice " << k;
@@ -239,10 +251,10 @@ void expect_own_window(const fs::path& dir, const std::string& view, const fs::p
             ++differing;
             char w[96];
             std::snprintf(w, sizeof w, "%.17g,%.17g", s0.window_widths[0], s0.window_centers[0]);
-            ASSERT_EQ(run(quote(kApp) + " " + quote(dir) + " --series " +
-                          std::to_string(it->index) + " --window " + w + " --view " + view +
-                          " --slice " + std::to_string(k) + " --out " + quote(first)),
-                      0);
+            ASSERT_EQ(
+                run({kApp.string(), dir.string(), "--series", std::to_string(it->index), "--window",
+                     w, "--view", view, "--slice", std::to_string(k), "--out", first.string()}),
+                0);
             EXPECT_NE(sorted_values(pio::read_image(first)), sorted_values(b))
                 << label << " slice " << k << ": the first window gives the same image";
         }
@@ -257,8 +269,8 @@ void expect_own_window(const fs::path& dir, const std::string& view, const fs::p
 }  // namespace
 
 TEST(PeerDcm2pnm, FileWindowOfOneSliceIsThatSlicesOwn) {
-    if (run("command -v dcm2pnm > /dev/null 2>&1") != 0) GTEST_SKIP() << "dcm2pnm not installed";
-    if (run("command -v dcmodify > /dev/null 2>&1") != 0) GTEST_SKIP() << "dcmodify not installed";
+    if (!planecast::testing::have("dcm2pnm")) GTEST_SKIP() << "dcm2pnm not installed";
+    if (!planecast::testing::have("dcmodify")) GTEST_SKIP() << "dcmodify not installed";
     const fs::path tmp = work_dir() / "own_window";
     fs::create_directories(tmp / "study");
     // A phantom study whose slices store WindowWidth 100 or 85 (as the GE series of issue 11)
@@ -269,10 +281,10 @@ TEST(PeerDcm2pnm, FileWindowOfOneSliceIsThatSlicesOwn) {
     dicom::write_study(scene, tmp / "study", 2);
     int n = 0;
     for (const auto& e : fs::directory_iterator(tmp / "study")) {
-        std::string cmd("dcmodify -nb -m '(0028,1051)=");
-        cmd.append(n++ % 3 == 0 ? "85" : "100").append("' -m '(0028,1050)=40' ");
-        cmd.append(quote(e.path())).append(" > /dev/null 2>&1");
-        ASSERT_EQ(run(cmd), 0);
+        const std::string width = n++ % 3 == 0 ? "85" : "100";
+        ASSERT_EQ(run({"dcmodify", "-nb", "-m", "(0028,1051)=" + width, "-m", "(0028,1050)=40",
+                       e.path().string()}),
+                  0);
     }
     expect_own_window(tmp / "study", "axial", tmp, "phantom");
     // shared/dicom's series with per-slice windows are J2K (no codec in DCMTK's free dcm2pnm)
